@@ -1,0 +1,1 @@
+//! The 1976 U.S. Standard Atmosphere (owned by the atmosphere/motor helper).

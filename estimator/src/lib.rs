@@ -1,0 +1,35 @@
+//! # tipoff-estimator
+//!
+//! Pure physics of the tipoff pad advisor, after the report *A Design Procedure for Maximizing
+//! Altitude Performance* (`shared/report/altitude-design-procedure.txt`, "the report"). Equation
+//! numbers in doc comments are the report's: a bare number (3) is the main text, a letter prefix
+//! (B8, C2) an appendix.
+//!
+//! # Layout
+//! - [`atmosphere`]: the 1976 U.S. Standard Atmosphere and the launch site.
+//! - [`motor`]: thrust curves (RASP `.eng`, RockSim `.rse`), the bundled catalog.
+//! - [`rocket`]: the rocket's geometry and mass, read from TOML, validated.
+//! - [`stability`]: Barrowman static stability, damping moment coefficient, C1/C2 (Appendix A).
+//! - [`large_angle`]: the large-angle normal-force model and α_crit (Appendix A).
+//! - [`estimates`]: the closed-form estimates (Appendices B and C).
+//! - [`advice`]: pad advice (tilt, azimuth, critical wind, GO/NO-GO) from the estimates.
+//!
+//! # Conventions
+//! - SI units, `f64`, the unit in the name (`length_m`, `speed_mps`). Radians inside; degrees
+//!   only where a name says `_deg`.
+//! - Stations are measured aft from the nose tip (m).
+//! - `Zs = Cg − Cp` as the report prints it: **negative for a stable rocket**.
+//! - Angles of the flight (θ body, γ flight path, α = θ − γ) are measured from vertical, positive
+//!   toward +x. In the launch plane +x is the wind *heading* (downwind) when wind is given.
+//! - Wind *direction* is where the wind blows **from**, degrees clockwise from north. *Tilt* is
+//!   from vertical (not RocketPy's inclination from horizontal).
+//! - Nothing here does I/O, reads a clock or touches a network: time arrives as an argument.
+
+pub mod atmosphere;
+pub mod error;
+pub mod motor;
+
+pub use error::{Error, Result};
+
+/// Standard gravity (m/s²), used throughout as the report's `g`.
+pub const G0_MPS2: f64 = 9.80665;

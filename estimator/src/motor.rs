@@ -1,0 +1,1 @@
+//! Thrust curves and the motor catalog (owned by the atmosphere/motor helper).

@@ -1,0 +1,1 @@
+//! The tipoff node and CLI.
