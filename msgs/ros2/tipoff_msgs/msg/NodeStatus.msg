@@ -1,0 +1,18 @@
+# Health of a tipoff node: state, the last bad input or failure, counters.
+
+builtin_interfaces/Time stamp
+string site
+string pad
+string state                    # "waiting" (no advice yet), "ok", "stale" (wind data stale), "error" (last input bad)
+string last_error               # last error, naming the topic and field; empty when none
+builtin_interfaces/Time last_error_stamp
+float64 uptime_s
+float64 advice_age_s            # -1 when no advice yet
+float64 wind_age_s              # -1 when no wind yet
+string motor                    # motor in use
+uint64 wind_received
+uint64 motor_received
+uint64 bad_inputs               # undecodable or invalid samples, unknown motors
+uint64 estimate_errors          # inputs the estimator refused
+uint64 advice_published
+uint64 preview_published

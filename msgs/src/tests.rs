@@ -1,0 +1,411 @@
+//! The `.msg` files, `FIELDS`, the serde structs and the two encodings agree.
+
+use super::*;
+use serde::de::{IgnoredAny, MapAccess, Visitor};
+use std::fmt;
+
+/// Fields of a `.msg` text: `(name, type)` in order, comments, blank lines and constants skipped.
+fn parse_msg(text: &str) -> Vec<(String, String)> {
+    text.lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .filter_map(|l| {
+            let mut parts = l.split_whitespace();
+            let ty = parts.next().expect("a type").to_string();
+            let rest = parts.collect::<Vec<_>>().join(" ");
+            // `type NAME=value` is a constant, not a field
+            if rest.contains('=') {
+                return None;
+            }
+            let name = rest
+                .split_whitespace()
+                .next()
+                .unwrap_or_else(|| panic!("a name after {ty}"));
+            Some((name.to_string(), ty))
+        })
+        .collect()
+}
+
+/// The top-level keys of a JSON object in the order they appear, with their JSON kinds.
+fn json_keys(json: &str) -> Vec<(String, &'static str)> {
+    struct Keys;
+    impl<'de> Visitor<'de> for Keys {
+        type Value = Vec<(String, &'static str)>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut keys = Vec::new();
+            while let Some(k) = map.next_key::<String>()? {
+                let v: serde_json::Value = map.next_value()?;
+                let kind = match v {
+                    serde_json::Value::Null => "null",
+                    serde_json::Value::Bool(_) => "bool",
+                    serde_json::Value::Number(_) => "number",
+                    serde_json::Value::String(_) => "string",
+                    serde_json::Value::Array(_) => "array",
+                    serde_json::Value::Object(_) => "object",
+                };
+                keys.push((k, kind));
+            }
+            let _ = IgnoredAny;
+            Ok(keys)
+        }
+    }
+    use serde::Deserializer as _;
+    serde_json::Deserializer::from_str(json)
+        .deserialize_map(Keys)
+        .expect("a JSON object")
+}
+
+/// The JSON kinds a ROS type may take (an optional `T[<=1]` is `null` or the element's kind).
+fn json_kinds(ros_type: &str) -> &'static [&'static str] {
+    match ros_type {
+        "float64" | "float32" | "uint8" | "uint32" | "uint64" | "int32" => &["number"],
+        "bool" => &["bool"],
+        "string" => &["string"],
+        "float64[<=1]" => &["null", "number"],
+        "string[<=1]" => &["null", "string"],
+        t if t.ends_with("[]") => &["array"],
+        _ => &["object"],
+    }
+}
+
+fn check<T: Message>(value: &T) {
+    // .msg file == FIELDS
+    let from_file = parse_msg(T::DEFINITION);
+    let fields: Vec<(String, String)> = T::FIELDS
+        .iter()
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect();
+    assert_eq!(
+        from_file,
+        fields,
+        "{}: .msg file and FIELDS differ",
+        T::NAME
+    );
+    // JSON keys in struct order == FIELDS, with kinds that fit the ROS types
+    let json = serde_json::to_string(value).expect("serializes");
+    let keys = json_keys(&json);
+    let names: Vec<&str> = keys.iter().map(|(k, _)| k.as_str()).collect();
+    let field_names: Vec<&str> = T::FIELDS.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names,
+        field_names,
+        "{}: struct field order differs from the .msg file",
+        T::NAME
+    );
+    for ((k, kind), (_, ty)) in keys.iter().zip(T::FIELDS) {
+        assert!(
+            json_kinds(ty).contains(kind),
+            "{}.{k}: JSON {kind} does not fit ROS type {ty}",
+            T::NAME
+        );
+    }
+    // both encodings round-trip, CDR with the CDR_LE header
+    for enc in [Encoding::Json, Encoding::Cdr] {
+        let bytes = enc.encode(value).expect("encodes");
+        if enc == Encoding::Cdr {
+            assert_eq!(bytes[..4], encoding::CDR_LE_HEADER, "{}", T::NAME);
+        }
+        let back: T = enc.decode(&bytes).expect("decodes");
+        assert_eq!(
+            format!("{back:?}"),
+            format!("{value:?}"),
+            "{} via {enc}",
+            T::NAME
+        );
+    }
+}
+
+fn wind() -> WindSample {
+    WindSample {
+        stamp: Time { sec: 1, nanosec: 2 },
+        speed_mps: 4.5,
+        direction_from_deg: 270.0,
+        gust_mps: Some(6.0),
+        source: "a".into(),
+    }
+}
+
+fn advice() -> LaunchAdvice {
+    LaunchAdvice {
+        stamp: Time {
+            sec: 1_700_000_000,
+            nanosec: 5,
+        },
+        site: "field".into(),
+        pad: "pad1".into(),
+        seq: 7,
+        motor: "C6".into(),
+        tilt_deg: 3.2,
+        tilt_azimuth_deg: 90.0,
+        go: false,
+        reasons: vec!["wind data stale".into()],
+        ..Default::default()
+    }
+}
+
+fn preview() -> TrajectoryPreview {
+    TrajectoryPreview {
+        site: "field".into(),
+        pad: "pad1".into(),
+        summary: TrajectorySummary {
+            apogee_m: 100.0,
+            outcome: "apogee".into(),
+            ..Default::default()
+        },
+        samples: vec![
+            TrajectorySample {
+                t_s: 0.1,
+                y_m: 1.0,
+                ..Default::default()
+            };
+            3
+        ],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn msg_files_fields_and_serde_order_agree() {
+    check(&wind());
+    check(&WindSample {
+        gust_mps: None,
+        ..wind()
+    });
+    check(&MotorSelection::new("C6"));
+    check(&MotorSelection {
+        manufacturer: Some("Estes".into()),
+        ..MotorSelection::new("C6")
+    });
+    check(&advice());
+    check(&preview());
+    check(&preview().summary);
+    check(&preview().samples[0]);
+    check(&NodeStatus {
+        site: "field".into(),
+        pad: "pad1".into(),
+        state: NodeState::Stale,
+        ..Default::default()
+    });
+}
+
+#[test]
+fn cmakelists_lists_every_msg_file() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/ros2/tipoff_msgs");
+    let cmake = std::fs::read_to_string(format!("{dir}/CMakeLists.txt")).expect("CMakeLists.txt");
+    let mut n = 0;
+    for entry in std::fs::read_dir(format!("{dir}/msg")).expect("msg dir") {
+        let name = entry
+            .expect("entry")
+            .file_name()
+            .into_string()
+            .expect("utf-8");
+        assert!(
+            cmake.contains(&format!("\"msg/{name}\"")),
+            "CMakeLists.txt misses msg/{name}"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 7);
+}
+
+#[test]
+fn wind_cdr_bytes_match_ros2_layout() {
+    let bytes = Encoding::Cdr.encode(&wind()).expect("encodes");
+    #[rustfmt::skip]
+    let expected: Vec<u8> = vec![
+        0x00, 0x01, 0x00, 0x00,                          // CDR_LE encapsulation
+        0x01, 0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00,  // stamp.sec, stamp.nanosec
+        0, 0, 0, 0, 0, 0, 0x12, 0x40,                    // speed_mps 4.5
+        0, 0, 0, 0, 0, 0xe0, 0x70, 0x40,                 // direction_from_deg 270
+        0x01, 0x00, 0x00, 0x00, 0, 0, 0, 0,              // gust_mps: length 1, pad to 8
+        0, 0, 0, 0, 0, 0, 0x18, 0x40,                    // 6.0
+        0x02, 0x00, 0x00, 0x00, b'a', 0x00,              // source "a" with terminating NUL
+    ];
+    assert_eq!(bytes, expected);
+}
+
+#[test]
+fn wind_json_minimal_accepted_unknown_field_refused() {
+    let w: WindSample = Encoding::Json
+        .decode_valid(br#"{"speed_mps": 3, "direction_from_deg": 90}"#)
+        .expect("minimal sample");
+    assert_eq!(
+        (w.speed_mps, w.direction_from_deg, w.gust_mps, w.stamp),
+        (3.0, 90.0, None, Time::ZERO)
+    );
+    let e = Encoding::Json
+        .decode::<WindSample>(br#"{"speed": 3, "direction_from_deg": 90}"#)
+        .expect_err("typo");
+    assert!(e.to_string().contains("speed"), "{e}");
+    let e = Encoding::Json
+        .decode::<WindSample>(b"{\"speed_mps\": NaN, \"direction_from_deg\": 0}")
+        .expect_err("NaN");
+    assert!(
+        e.to_string()
+            .starts_with("cannot decode tipoff_msgs/msg/WindSample from application/json"),
+        "{e}"
+    );
+    let m: MotorSelection = Encoding::Json
+        .decode_valid(br#"{"motor": "C6"}"#)
+        .expect("minimal motor");
+    assert_eq!(m, MotorSelection::new("C6"));
+}
+
+#[test]
+fn cdr_payload_without_header_is_a_decode_error() {
+    let e = Encoding::Cdr
+        .decode::<WindSample>(&[1, 2])
+        .expect_err("short");
+    assert!(e.to_string().contains("encapsulation header"), "{e}");
+    let e = Encoding::Cdr
+        .decode::<WindSample>(&[0x00, 0x01, 0x00, 0x00, 1])
+        .expect_err("truncated");
+    assert!(e.to_string().starts_with("cannot decode"), "{e}");
+}
+
+#[test]
+fn validate_bad_fields_named_errors() {
+    let cases: Vec<(WindSample, &str)> = vec![
+        (
+            WindSample::new(f64::NAN, 0.0),
+            "speed_mps must be finite and >= 0, got NaN",
+        ),
+        (
+            WindSample::new(-1.0, 0.0),
+            "speed_mps must be finite and >= 0, got -1",
+        ),
+        (
+            WindSample::new(80.0, 0.0),
+            "speed_mps must be <= 75 m/s, got 80",
+        ),
+        (
+            WindSample::new(1.0, 361.0),
+            "direction_from_deg must be <= 360 deg, got 361",
+        ),
+        (
+            WindSample::new(1.0, f64::INFINITY),
+            "direction_from_deg must be finite and >= 0, got inf",
+        ),
+        (
+            WindSample {
+                gust_mps: Some(f64::NAN),
+                ..WindSample::new(1.0, 0.0)
+            },
+            "gust_mps must be finite and >= 0, got NaN",
+        ),
+        (
+            WindSample {
+                stamp: Time {
+                    sec: 0,
+                    nanosec: 2_000_000_000,
+                },
+                ..WindSample::new(1.0, 0.0)
+            },
+            "stamp nanosec must be < 1000000000, got 2000000000",
+        ),
+    ];
+    for (w, msg) in cases {
+        assert_eq!(w.validate().expect_err(msg).to_string(), msg);
+    }
+    assert!(WindSample::new(0.0, 360.0).validate().is_ok());
+    let m = MotorSelection {
+        count: 0,
+        ..MotorSelection::new("C6")
+    };
+    assert_eq!(
+        m.validate().expect_err("count").to_string(),
+        "count must be >= 1, got 0"
+    );
+    let m = MotorSelection::new(" ");
+    assert_eq!(
+        m.validate().expect_err("empty").to_string(),
+        "motor must not be empty, got \" \""
+    );
+    let a = LaunchAdvice {
+        tilt_deg: f64::NAN,
+        ..advice()
+    };
+    assert_eq!(
+        a.validate().expect_err("nan").to_string(),
+        "tilt_deg must be finite, got NaN"
+    );
+    let a = LaunchAdvice {
+        reasons: vec![],
+        ..advice()
+    };
+    assert!(a.validate().is_err());
+    assert!(advice().validate().is_ok());
+}
+
+#[test]
+fn encoding_from_mime_accepts_schema_suffix() {
+    assert_eq!(
+        Encoding::from_mime("application/json").ok(),
+        Some(Encoding::Json)
+    );
+    assert_eq!(
+        Encoding::from_mime("application/cdr;tipoff_msgs/msg/WindSample").ok(),
+        Some(Encoding::Cdr)
+    );
+    assert!(Encoding::from_mime("zenoh/bytes").is_err());
+}
+
+#[test]
+fn ros2_names() {
+    assert_eq!(
+        ros2::type_name::<LaunchAdvice>(),
+        "tipoff_msgs/msg/LaunchAdvice"
+    );
+    assert_eq!(LaunchAdvice::TYPE_NAME, "tipoff_msgs/msg/LaunchAdvice");
+    assert_eq!(
+        ros2::dds_type_name::<LaunchAdvice>(),
+        "tipoff_msgs::msg::dds_::LaunchAdvice_"
+    );
+    assert_eq!(
+        ros2::dds_topic("pad1", Topic::Advice),
+        "rt/tipoff/pad1/advice"
+    );
+    assert_eq!(ros2::topic("pad1", Topic::Wind), "/tipoff/pad1/wind");
+    assert_eq!(ros2::Qos::of(Topic::Advice), ros2::Qos::advice());
+}
+
+#[test]
+fn time_conversions() {
+    let t = Time::from_secs_f64(12.25);
+    assert_eq!(
+        t,
+        Time {
+            sec: 12,
+            nanosec: 250_000_000
+        }
+    );
+    assert!((t.as_secs_f64() - 12.25).abs() < 1e-12);
+    assert!(
+        (t.seconds_since(Time {
+            sec: 10,
+            nanosec: 500_000_000
+        }) - 1.75)
+            .abs()
+            < 1e-12
+    );
+    assert_eq!(Time::from_secs_f64(f64::NAN), Time::ZERO);
+}
+
+#[test]
+fn node_state_as_string_in_both_encodings() {
+    let s = NodeStatus {
+        site: "f".into(),
+        pad: "p".into(),
+        state: NodeState::Error,
+        ..Default::default()
+    };
+    let j = String::from_utf8(Encoding::Json.encode(&s).expect("json")).expect("utf8");
+    assert!(j.contains(r#""state":"error""#), "{j}");
+    let c = Encoding::Cdr.encode(&s).expect("cdr");
+    assert!(c.windows(6).any(|w| w == b"error\0"));
+    let bad = j.replace(r#""state":"error""#, r#""state":"bogus""#);
+    assert!(Encoding::Json.decode::<NodeStatus>(bad.as_bytes()).is_err());
+}
