@@ -36,6 +36,14 @@ pub enum Error {
     /// An encoding name that is neither JSON nor CDR.
     #[error("encoding {0:?} is not supported (expected application/json or application/cdr)")]
     UnknownEncoding(String),
+    /// A `.msg` definition or type name the type-description hash cannot use.
+    #[error("type description of {type_name}: {reason}")]
+    TypeDescription {
+        /// The type, e.g. `tipoff_msgs/msg/WindSample`.
+        type_name: String,
+        /// What is wrong, naming the line or field.
+        reason: String,
+    },
     /// A site or pad name that cannot be one chunk of a key expression.
     #[error("{field} {value:?} {reason}")]
     KeyChunk {

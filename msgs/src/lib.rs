@@ -12,6 +12,7 @@
 //! - [`Time`]: stamps, as ROS 2 `builtin_interfaces/Time`.
 //! - [`keys`]: key expressions `tipoff/<site>/<pad>/{wind,motor,advice,preview,status}`.
 //! - [`ros2`]: ROS 2 package, type and topic names, QoS.
+//! - [`rihs`]: REP 2011 type-description hashes (`RIHS01_…`) computed from the `.msg` files.
 //! - [`Encoding`]: JSON (`application/json`) or CDR (`application/cdr`), encode and decode.
 //!
 //! # Conventions
@@ -29,6 +30,7 @@ pub mod keys;
 pub mod motor;
 pub mod optional;
 pub mod preview;
+pub mod rihs;
 pub mod ros2;
 pub mod status;
 pub mod time;
