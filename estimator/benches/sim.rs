@@ -1,0 +1,99 @@
+//! Benchmarks of the 3DOF and the Monte Carlo (issue 4's goals: one flight to apogee with the
+//! accurate integrator ≤ 0.3 ms; a 1000-run Monte Carlo ≤ 2 s on 2 cores). Medians go in
+//! docs/performance.md.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use tipoff_estimator::advice::Conditions;
+use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::estimates::{Scenario, TABLE_2, estimate_flight};
+use tipoff_estimator::montecarlo::{self, MonteCarloConfig};
+use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::rocket::Rocket;
+use tipoff_estimator::sim::{Integrator, Launch, SimConfig, preview, simulate};
+
+fn validation() -> (Rocket, Motor) {
+    let r = Rocket::from_toml_str(
+        include_str!("../../config/rockets/report-validation.toml"),
+        "v.toml",
+    )
+    .expect("validation rocket");
+    let m = r
+        .reference_motor(&Catalog::new())
+        .expect("motor")
+        .expect("reference motor");
+    (r, m)
+}
+
+fn scenario(wind_mps: f64) -> Scenario {
+    Scenario {
+        launcher_m: 0.914,
+        wind_mps,
+        airframe_error_rad: 0.0,
+        thrust_misalignment_rad: 0.0,
+        site: Site::default(),
+        constants: TABLE_2,
+    }
+}
+
+fn flights(c: &mut Criterion) {
+    let (r, m) = validation();
+    let mut g = c.benchmark_group("flight");
+    for (name, wind, integrator) in [
+        ("accurate_wind_0", 0.0, Integrator::default()),
+        ("accurate_wind_5", 5.0, Integrator::default()),
+        ("rk4_1ms_wind_5", 5.0, Integrator::Rk4 { dt_s: 0.001 }),
+        (
+            "euler_0.5ms_wind_5",
+            5.0,
+            Integrator::Euler { dt_s: 0.0005 },
+        ),
+    ] {
+        let launch = Launch::from_scenario(&scenario(wind), 0.0);
+        let config = SimConfig {
+            integrator,
+            ..SimConfig::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| simulate(black_box(&r), &m, &launch, &config).expect("sim"))
+        });
+    }
+    let cond = Conditions {
+        wind_speed_mps: 5.0,
+        wind_from_deg: 270.0,
+        ..Conditions::default()
+    };
+    g.bench_function("preview_200_samples", |b| {
+        b.iter(|| preview(black_box(&r), &m, &cond, 3.0, 90.0, 200).expect("preview"))
+    });
+    g.bench_function("estimate_flight", |b| {
+        b.iter(|| estimate_flight(black_box(&r), &m, &scenario(5.0)).expect("est"))
+    });
+    g.finish();
+}
+
+fn monte_carlo(c: &mut Criterion) {
+    let (r, _) = validation();
+    let mut g = c.benchmark_group("montecarlo");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    let config = MonteCarloConfig {
+        runs: 1000,
+        ..MonteCarloConfig::default()
+    };
+    g.bench_function("1000_runs_parallel", |b| {
+        b.iter(|| montecarlo::run(black_box(&r), &config, true, None).expect("mc"))
+    });
+    let combined = MonteCarloConfig {
+        single_disturbance: false,
+        ..config.clone()
+    };
+    g.bench_function("1000_runs_parallel_combined_only", |b| {
+        b.iter(|| montecarlo::run(black_box(&r), &combined, true, None).expect("mc"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, flights, monte_carlo);
+criterion_main!(benches);
