@@ -12,6 +12,8 @@
 //! - [`stability`]: Barrowman static stability, damping moment coefficient, C1/C2 (Appendix A).
 //! - [`large_angle`]: the large-angle normal-force model and α_crit (Appendix A).
 //! - [`estimates`]: the closed-form estimates (Appendices B and C).
+//! - [`sim`]: the 3DOF flight simulation (Appendix A), Euler and Dormand–Prince.
+//! - [`montecarlo`]: the Monte Carlo validation of the estimates against the 3DOF (Table 3).
 //! - [`advice`]: pad advice (tilt, azimuth, critical wind, GO/NO-GO) from the estimates.
 //!
 //! # Conventions
@@ -25,9 +27,19 @@
 //!   from vertical (not RocketPy's inclination from horizontal).
 //! - Nothing here does I/O, reads a clock or touches a network: time arrives as an argument.
 
+pub mod advice;
 pub mod atmosphere;
 pub mod error;
+pub mod estimates;
+pub mod large_angle;
+pub mod montecarlo;
 pub mod motor;
+pub mod rocket;
+pub mod sim;
+pub mod stability;
+
+pub use atmosphere::{AtmosphereState, Site, standard_atmosphere};
+pub use motor::{Catalog, LauncherExit, Motor, PropellantKind, ThrustCurve, report_validation_motor};
 
 pub use error::{Error, Result};
 

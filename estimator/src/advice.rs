@@ -1,0 +1,615 @@
+//! Pad advice: tilt angle and azimuth, critical wind speed and GO/NO-GO, from the estimates.
+//!
+//! The launcher is tilted **downwind** (toward the wind heading) by the wind's flight path
+//! angle `|γ_wind|`: the rocket weathercocks into the wind and then flies straight up
+//! ("tilt with the wind", report's Design Procedure and Figure 2; READING-NOTES). Tilt is from
+//! vertical; azimuth is degrees clockwise from north; wind direction is where it blows from.
+//!
+//! The safety verdict is decided in one place, [`verdict`]: every caller (the CLI, the node's
+//! advisor, replay) goes through it.
+
+use serde::{Deserialize, Serialize};
+
+use crate::atmosphere::Site;
+use crate::error::{Error, Result, require_finite, require_non_negative, require_positive};
+use crate::estimates::{
+    Constants, FlightEstimate, Scenario, critical_wind_speed, estimate_flight, max_altitude,
+};
+use crate::motor::{Motor, PropellantKind};
+use crate::rocket::Rocket;
+
+/// Default airframe error ψ of the design procedure, step 2: 0.018 rad (1°).
+pub const DEFAULT_AIRFRAME_ERROR_RAD: f64 = 0.018;
+/// Default thrust misalignment of a black-powder motor: the top of the report's
+/// 0.013–0.018 rad (step 2), negative so that it deflects the flight the same way as a
+/// positive wind and a positive ψ (the worst case).
+pub const DEFAULT_THRUST_MISALIGNMENT_BP_RAD: f64 = -0.018;
+/// Default thrust misalignment of a composite motor: a third of the black-powder value.
+pub const DEFAULT_THRUST_MISALIGNMENT_COMPOSITE_RAD: f64 = -0.006;
+/// Default largest angle of attack (deg), design procedure step 3.
+pub const DEFAULT_ALPHA_MAX_DEG: f64 = 15.0;
+/// Default largest launcher tilt (deg).
+pub const DEFAULT_MAX_TILT_DEG: f64 = 20.0;
+/// Default site wind limit (m/s): the 20 mph of the NAR safety code.
+pub const DEFAULT_SITE_WIND_LIMIT_MPS: f64 = 8.94;
+/// Default least tip-off velocity (m/s), about the common 30 ft/s rule rounded up.
+pub const DEFAULT_MIN_TIP_OFF_MPS: f64 = 10.0;
+/// Default launcher length (m): a 3 ft rod, the report's 0.914 m.
+pub const DEFAULT_LAUNCHER_M: f64 = 0.914;
+
+/// Default thrust misalignment for a motor (design procedure step 2).
+pub fn default_thrust_misalignment_rad(motor: &Motor) -> f64 {
+    match motor.propellant {
+        PropellantKind::Composite => DEFAULT_THRUST_MISALIGNMENT_COMPOSITE_RAD,
+        PropellantKind::BlackPowder | PropellantKind::Unknown => DEFAULT_THRUST_MISALIGNMENT_BP_RAD,
+    }
+}
+
+/// Conditions at the pad.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Conditions {
+    /// Launcher length (m).
+    pub launcher_m: f64,
+    /// Mean wind speed (m/s), ≥ 0.
+    pub wind_speed_mps: f64,
+    /// Direction the wind blows **from**, degrees clockwise from north, 0–360.
+    pub wind_from_deg: f64,
+    /// Gust speed (m/s); a gust below the mean is taken as the mean.
+    pub gust_mps: f64,
+    /// Airframe error ψ (rad); `None` = the design default 0.018 rad.
+    pub airframe_error_rad: Option<f64>,
+    /// Thrust misalignment β (rad); `None` = the default for the motor's propellant.
+    pub thrust_misalignment_rad: Option<f64>,
+    /// Launch site.
+    pub site: Site,
+    /// Fin span override (m).
+    pub fin_span_m: Option<f64>,
+    /// Loaded CG override (m).
+    pub cg_m: Option<f64>,
+    /// Fitted constants (Table 2 by default).
+    pub constants: Constants,
+}
+
+impl Default for Conditions {
+    fn default() -> Self {
+        Conditions {
+            launcher_m: DEFAULT_LAUNCHER_M,
+            wind_speed_mps: 0.0,
+            wind_from_deg: 0.0,
+            gust_mps: 0.0,
+            airframe_error_rad: None,
+            thrust_misalignment_rad: None,
+            site: Site::default(),
+            fin_span_m: None,
+            cg_m: None,
+            constants: Constants::default(),
+        }
+    }
+}
+
+impl Conditions {
+    /// Checks every field, naming the first bad one and its value.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("launcher_m", "m", self.launcher_m)?;
+        require_non_negative("wind_speed_mps", "m/s", self.wind_speed_mps)?;
+        require_non_negative("gust_mps", "m/s", self.gust_mps)?;
+        require_finite("wind_from_deg", self.wind_from_deg)?;
+        if !(0.0..=360.0).contains(&self.wind_from_deg) {
+            return Err(Error::out_of_range(
+                "wind_from_deg",
+                "must be within 0–360 deg",
+                self.wind_from_deg,
+            ));
+        }
+        for (f, v) in [
+            ("airframe_error_rad", self.airframe_error_rad),
+            ("thrust_misalignment_rad", self.thrust_misalignment_rad),
+        ] {
+            if let Some(v) = v {
+                require_finite(f, v)?;
+                if v.abs() >= 0.5 {
+                    return Err(Error::out_of_range(f, "must be within ±0.5 rad", v));
+                }
+            }
+        }
+        if let Some(s) = self.fin_span_m {
+            require_positive("fin_span_m", "m", s)?;
+        }
+        if let Some(c) = self.cg_m {
+            require_positive("cg_m", "m", c)?;
+        }
+        self.site.validate()?;
+        self.constants.validate()
+    }
+}
+
+/// Limits of the site and the design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Limits {
+    /// Largest angle of attack to allow (deg); the smaller of this and α_crit is used.
+    pub alpha_max_deg: f64,
+    /// Largest launcher tilt the site allows (deg).
+    pub max_tilt_deg: f64,
+    /// Site wind limit (m/s) for mean wind and gusts.
+    pub site_wind_limit_mps: f64,
+    /// Least tip-off velocity (m/s).
+    pub min_tip_off_mps: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            alpha_max_deg: DEFAULT_ALPHA_MAX_DEG,
+            max_tilt_deg: DEFAULT_MAX_TILT_DEG,
+            site_wind_limit_mps: DEFAULT_SITE_WIND_LIMIT_MPS,
+            min_tip_off_mps: DEFAULT_MIN_TIP_OFF_MPS,
+        }
+    }
+}
+
+impl Limits {
+    /// Checks each limit.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("limits.alpha_max_deg", "deg", self.alpha_max_deg)?;
+        if self.alpha_max_deg >= 90.0 {
+            return Err(Error::out_of_range(
+                "limits.alpha_max_deg",
+                "must be < 90 deg",
+                self.alpha_max_deg,
+            ));
+        }
+        require_non_negative("limits.max_tilt_deg", "deg", self.max_tilt_deg)?;
+        if self.max_tilt_deg >= 90.0 {
+            return Err(Error::out_of_range(
+                "limits.max_tilt_deg",
+                "must be < 90 deg",
+                self.max_tilt_deg,
+            ));
+        }
+        require_positive(
+            "limits.site_wind_limit_mps",
+            "m/s",
+            self.site_wind_limit_mps,
+        )?;
+        require_non_negative("limits.min_tip_off_mps", "m/s", self.min_tip_off_mps)?;
+        Ok(())
+    }
+}
+
+/// Everything the safety verdict looks at.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VerdictInputs {
+    /// Mean wind (m/s).
+    pub wind_mps: f64,
+    /// Gust (m/s).
+    pub gust_mps: f64,
+    /// Critical wind speed (m/s).
+    pub critical_wind_mps: f64,
+    /// Tip-off velocity (m/s).
+    pub v_tip_mps: f64,
+    /// Static margin (cal).
+    pub static_margin_cal: f64,
+    /// Tilt the wind calls for before clamping (deg).
+    pub tilt_needed_deg: f64,
+    /// Whether the wind data are older than the staleness limit.
+    pub wind_stale: bool,
+    /// Whether a motor is selected.
+    pub motor_selected: bool,
+}
+
+/// The safety verdict: GO only when no reason applies. The one place where GO is decided.
+/// Non-finite numbers count against GO.
+pub fn verdict(v: &VerdictInputs, limits: &Limits) -> (bool, Vec<String>) {
+    let mut reasons = Vec::new();
+    if !v.motor_selected {
+        reasons.push("no motor selected".to_string());
+    }
+    if v.wind_stale {
+        reasons.push("wind data stale".to_string());
+    }
+    let bad = |x: f64| !x.is_finite();
+    if bad(v.gust_mps) || bad(v.critical_wind_mps) || v.gust_mps >= v.critical_wind_mps {
+        reasons.push(format!(
+            "gust {:.1} m/s reaches the critical wind speed {:.1} m/s",
+            v.gust_mps, v.critical_wind_mps
+        ));
+    }
+    if bad(v.wind_mps) || v.wind_mps >= limits.site_wind_limit_mps {
+        reasons.push(format!(
+            "wind {:.1} m/s reaches the site limit {:.2} m/s",
+            v.wind_mps, limits.site_wind_limit_mps
+        ));
+    }
+    if v.gust_mps.is_finite() && v.gust_mps >= limits.site_wind_limit_mps {
+        reasons.push(format!(
+            "gust {:.1} m/s reaches the site limit {:.2} m/s",
+            v.gust_mps, limits.site_wind_limit_mps
+        ));
+    }
+    if bad(v.v_tip_mps) || v.v_tip_mps < limits.min_tip_off_mps {
+        reasons.push(format!(
+            "tip-off velocity {:.1} m/s is below the minimum {:.1} m/s",
+            v.v_tip_mps, limits.min_tip_off_mps
+        ));
+    }
+    if bad(v.static_margin_cal) || v.static_margin_cal <= 0.0 {
+        reasons.push(format!(
+            "static margin {:.2} cal is not positive",
+            v.static_margin_cal
+        ));
+    }
+    if bad(v.tilt_needed_deg) || v.tilt_needed_deg > limits.max_tilt_deg {
+        reasons.push(format!(
+            "tilt needed {:.1}° exceeds the site maximum {:.1}°",
+            v.tilt_needed_deg, limits.max_tilt_deg
+        ));
+    }
+    (reasons.is_empty(), reasons)
+}
+
+/// The estimate and advice for one set of pad conditions: the `estimate --json` object and
+/// the fields a dashboard shows, under the same names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Motor designation used.
+    pub motor: String,
+    /// Tip-off velocity (m/s), (C1).
+    pub v_tip_mps: f64,
+    /// Time on the launcher (s).
+    pub t_tip_s: f64,
+    /// Burnout velocity (m/s), (C2).
+    pub v_burnout_mps: f64,
+    /// Burnout altitude (m), (C3).
+    pub y_burnout_m: f64,
+    /// Coast altitude (m), (C4).
+    pub y_coast_m: f64,
+    /// Apogee straight up, Ya (m), (C6).
+    pub apogee_m: f64,
+    /// Time to apogee (s).
+    pub time_to_apogee_s: f64,
+    /// Natural frequency with the translational axis (rad/s), (3).
+    pub natural_freq_rad_s: f64,
+    /// Damping ratio with the translational axis, (4).
+    pub damping_ratio: f64,
+    /// Mandell's damping ratio (C3 = 0).
+    pub damping_ratio_mandell: f64,
+    /// α from the mean wind (rad), (B3).
+    pub alpha_wind_rad: f64,
+    /// α from airframe error (rad).
+    pub alpha_airframe_rad: f64,
+    /// Peak α from thrust misalignment (rad), (12).
+    pub alpha_thrust_rad: f64,
+    /// Combined peak α (rad), (21).
+    pub alpha_peak_rad: f64,
+    /// Vx from wind (m/s), negative = upwind.
+    pub vx_wind_mps: f64,
+    /// Vx from airframe error (m/s).
+    pub vx_airframe_mps: f64,
+    /// Vx from thrust misalignment (m/s).
+    pub vx_thrust_mps: f64,
+    /// γ from wind (rad), negative = upwind.
+    pub gamma_wind_rad: f64,
+    /// Total γ (rad).
+    pub gamma_rad: f64,
+    /// Turn-loss altitude (m), (C11).
+    pub turn_loss_m: f64,
+    /// Ymax with a vertical launcher (m), (2).
+    pub ymax_m: f64,
+    /// Ymax with the launcher tilted as advised (wind part of γ cancelled) (m).
+    pub ymax_tilted_m: f64,
+    /// Advised tilt from vertical (deg), `|γ_wind|` clamped to the site maximum.
+    pub tilt_deg: f64,
+    /// Advised tilt azimuth (deg clockwise from north): downwind, wind-from + 180°.
+    pub tilt_azimuth_deg: f64,
+    /// Critical wind speed (m/s), (B4).
+    pub critical_wind_mps: f64,
+    /// The α_max used for it (deg): the smaller of the limit and α_crit.
+    pub alpha_max_used_deg: f64,
+    /// α_crit of the large-angle model (deg).
+    pub alpha_crit_deg: f64,
+    /// Static margin (cal).
+    pub static_margin_cal: f64,
+    /// Mean wind used (m/s).
+    pub wind_speed_mps: f64,
+    /// Gust used (m/s).
+    pub gust_mps: f64,
+    /// Wind direction used (from, deg).
+    pub wind_from_deg: f64,
+    /// Airframe error used (rad).
+    pub airframe_error_rad: f64,
+    /// Thrust misalignment used (rad).
+    pub thrust_misalignment_rad: f64,
+    /// Launcher length used (m).
+    pub launcher_m: f64,
+    /// GO when no reason applies.
+    pub go: bool,
+    /// Every NO-GO reason that applies.
+    pub reasons: Vec<String>,
+}
+
+impl Estimate {
+    /// The verdict inputs behind this estimate.
+    pub fn verdict_inputs(&self) -> VerdictInputs {
+        VerdictInputs {
+            wind_mps: self.wind_speed_mps,
+            gust_mps: self.gust_mps,
+            critical_wind_mps: self.critical_wind_mps,
+            v_tip_mps: self.v_tip_mps,
+            static_margin_cal: self.static_margin_cal,
+            tilt_needed_deg: self.gamma_wind_rad.abs().to_degrees(),
+            wind_stale: false,
+            motor_selected: true,
+        }
+    }
+
+    /// Re-decides GO/NO-GO with the node's input flags (stale wind), through [`verdict`].
+    pub fn reassess(&mut self, limits: &Limits, wind_stale: bool) {
+        let mut v = self.verdict_inputs();
+        v.wind_stale = wind_stale;
+        let (go, reasons) = verdict(&v, limits);
+        self.go = go;
+        self.reasons = reasons;
+    }
+}
+
+/// Builds the scenario for `cond` (defaults for ψ and β filled in) and the rocket with its
+/// overrides applied.
+pub fn prepare(rocket: &Rocket, motor: &Motor, cond: &Conditions) -> Result<(Rocket, Scenario)> {
+    cond.validate()?;
+    let mut r = match cond.fin_span_m {
+        Some(s) => rocket.with_fin_span(s)?,
+        None => rocket.clone(),
+    };
+    if let Some(cg) = cond.cg_m {
+        r = r.with_cg(cg)?;
+    }
+    let scenario = Scenario {
+        launcher_m: cond.launcher_m,
+        wind_mps: cond.wind_speed_mps,
+        airframe_error_rad: cond
+            .airframe_error_rad
+            .unwrap_or(DEFAULT_AIRFRAME_ERROR_RAD),
+        thrust_misalignment_rad: cond
+            .thrust_misalignment_rad
+            .unwrap_or_else(|| default_thrust_misalignment_rad(motor)),
+        site: cond.site,
+        constants: cond.constants,
+    };
+    Ok((r, scenario))
+}
+
+/// Advice from an already computed flight estimate (no recomputation of the physics).
+pub fn advise(
+    fe: &FlightEstimate,
+    motor: &Motor,
+    cond: &Conditions,
+    scenario: &Scenario,
+    limits: &Limits,
+) -> Estimate {
+    let alpha_crit_deg = fe.alpha_crit_rad.to_degrees();
+    let alpha_max_deg = limits.alpha_max_deg.min(alpha_crit_deg);
+    let critical = critical_wind_speed(alpha_max_deg.to_radians(), fe.v_tip_mps);
+    let tilt_needed_deg = fe.gamma_wind_rad.abs().to_degrees();
+    let tilt_deg = tilt_needed_deg.min(limits.max_tilt_deg);
+    // The tilt cancels the wind's part of γ (up to the clamp); α_peak and the turn loss stay.
+    let cancelled = fe.gamma_wind_rad.signum() * tilt_deg.to_radians();
+    let ymax_tilted = max_altitude(fe.apogee_m, fe.gamma_rad - cancelled, fe.turn_loss_m);
+    let gust = cond.gust_mps.max(cond.wind_speed_mps);
+    let mut e = Estimate {
+        motor: motor.designation.clone(),
+        v_tip_mps: fe.v_tip_mps,
+        t_tip_s: fe.t_tip_s,
+        v_burnout_mps: fe.v_burnout_mps,
+        y_burnout_m: fe.y_burnout_m,
+        y_coast_m: fe.y_coast_m,
+        apogee_m: fe.apogee_m,
+        time_to_apogee_s: fe.time_to_apogee_s,
+        natural_freq_rad_s: fe.natural_freq_rad_s,
+        damping_ratio: fe.damping_ratio,
+        damping_ratio_mandell: fe.damping_ratio_mandell,
+        alpha_wind_rad: fe.alpha_wind_rad,
+        alpha_airframe_rad: fe.alpha_airframe_rad,
+        alpha_thrust_rad: fe.alpha_thrust_rad,
+        alpha_peak_rad: fe.alpha_peak_rad,
+        vx_wind_mps: fe.vx_wind_mps,
+        vx_airframe_mps: fe.vx_airframe_mps,
+        vx_thrust_mps: fe.vx_thrust_mps,
+        gamma_wind_rad: fe.gamma_wind_rad,
+        gamma_rad: fe.gamma_rad,
+        turn_loss_m: fe.turn_loss_m,
+        ymax_m: fe.ymax_m,
+        ymax_tilted_m: ymax_tilted,
+        tilt_deg,
+        tilt_azimuth_deg: (cond.wind_from_deg + 180.0).rem_euclid(360.0),
+        critical_wind_mps: critical,
+        alpha_max_used_deg: alpha_max_deg,
+        alpha_crit_deg,
+        static_margin_cal: fe.stability.static_margin_cal,
+        wind_speed_mps: cond.wind_speed_mps,
+        gust_mps: gust,
+        wind_from_deg: cond.wind_from_deg,
+        airframe_error_rad: scenario.airframe_error_rad,
+        thrust_misalignment_rad: scenario.thrust_misalignment_rad,
+        launcher_m: cond.launcher_m,
+        go: false,
+        reasons: Vec::new(),
+    };
+    e.reassess(limits, false);
+    e
+}
+
+/// The full estimate and pad advice for `rocket` with `motor` under `cond` and `limits`.
+pub fn estimate(
+    rocket: &Rocket,
+    motor: &Motor,
+    cond: &Conditions,
+    limits: &Limits,
+) -> Result<Estimate> {
+    limits.validate()?;
+    let (r, scenario) = prepare(rocket, motor, cond)?;
+    let fe = estimate_flight(&r, motor, &scenario)?;
+    Ok(advise(&fe, motor, cond, &scenario, limits))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motor::Catalog;
+    use proptest::prelude::*;
+
+    fn validation() -> (Rocket, Motor) {
+        let r = Rocket::from_toml_str(
+            include_str!("../../config/rockets/report-validation.toml"),
+            "v.toml",
+        )
+        .expect("rocket");
+        let m = r
+            .reference_motor(&Catalog::new())
+            .expect("motor")
+            .expect("reference motor");
+        (r, m)
+    }
+
+    fn cond(wind: f64, from: f64, gust: f64, launcher: f64) -> Conditions {
+        Conditions {
+            launcher_m: launcher,
+            wind_speed_mps: wind,
+            wind_from_deg: from,
+            gust_mps: gust,
+            ..Conditions::default()
+        }
+    }
+
+    #[test]
+    fn calm_day_is_go_with_zero_tilt() {
+        let (r, m) = validation();
+        let e = estimate(&r, &m, &cond(0.0, 90.0, 0.0, 0.914), &Limits::default()).expect("est");
+        assert_eq!(e.tilt_deg, 0.0);
+        assert!(e.go, "{:?}", e.reasons);
+        assert!(
+            e.critical_wind_mps > 5.0 && e.critical_wind_mps < 9.0,
+            "{}",
+            e.critical_wind_mps
+        );
+    }
+
+    #[test]
+    fn wind_tilts_downwind() {
+        let (r, m) = validation();
+        let e = estimate(&r, &m, &cond(4.0, 270.0, 4.5, 0.914), &Limits::default()).expect("est");
+        assert_eq!(e.tilt_azimuth_deg, 90.0);
+        assert!(e.tilt_deg > 1.0 && e.tilt_deg < 20.0, "{}", e.tilt_deg);
+        assert!(e.ymax_tilted_m > e.ymax_m);
+    }
+
+    #[test]
+    fn every_reason_is_listed() {
+        let (r, m) = validation();
+        let limits = Limits {
+            min_tip_off_mps: 30.0,
+            max_tilt_deg: 1.0,
+            ..Limits::default()
+        };
+        let e = estimate(&r, &m, &cond(9.0, 0.0, 12.0, 0.914), &limits).expect("est");
+        assert!(!e.go);
+        let all = e.reasons.join("\n");
+        for needle in [
+            "critical wind",
+            "wind 9.0 m/s reaches the site limit",
+            "gust 12.0 m/s reaches the site limit",
+            "tip-off velocity",
+            "tilt needed",
+        ] {
+            assert!(all.contains(needle), "missing {needle}: {all}");
+        }
+        let e = estimate(
+            &r,
+            &m,
+            &Conditions {
+                cg_m: Some(0.095),
+                ..cond(1.0, 0.0, 1.0, 0.914)
+            },
+            &Limits::default(),
+        )
+        .expect("est");
+        assert!(!e.go);
+        assert!(
+            e.reasons.join("\n").contains("static margin"),
+            "{:?}",
+            e.reasons
+        );
+    }
+
+    #[test]
+    fn stale_wind_and_missing_motor_are_no_go() {
+        let (r, m) = validation();
+        let mut e = estimate(&r, &m, &cond(1.0, 0.0, 1.0, 0.914), &Limits::default()).expect("est");
+        assert!(e.go);
+        e.reassess(&Limits::default(), true);
+        assert!(!e.go);
+        assert_eq!(e.reasons, vec!["wind data stale".to_string()]);
+        let mut v = e.verdict_inputs();
+        v.motor_selected = false;
+        assert!(!verdict(&v, &Limits::default()).0);
+    }
+
+    #[test]
+    fn bad_conditions_name_the_field() {
+        let (r, m) = validation();
+        for (c, needle) in [
+            (
+                cond(-1.0, 0.0, 0.0, 0.914),
+                "wind_speed_mps must be >= 0 m/s, got -1",
+            ),
+            (cond(f64::NAN, 0.0, 0.0, 0.914), "wind_speed_mps"),
+            (
+                cond(1.0, 400.0, 0.0, 0.914),
+                "wind_from_deg must be within 0–360 deg, got 400",
+            ),
+            (cond(1.0, 0.0, 0.0, 0.0), "launcher_m must be > 0 m, got 0"),
+        ] {
+            let err = estimate(&r, &m, &c, &Limits::default()).expect_err("bad input");
+            assert!(err.to_string().contains(needle), "{err} vs {needle}");
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn azimuth_is_downwind(from in 0.0f64..360.0, wind in 0.0f64..8.0) {
+            let (r, m) = validation();
+            let e = estimate(&r, &m, &cond(wind, from, wind, 0.914), &Limits::default()).expect("est");
+            let expect = (from + 180.0) % 360.0;
+            prop_assert!((e.tilt_azimuth_deg - expect).abs() < 1e-9);
+        }
+
+        #[test]
+        fn tilt_and_gamma_grow_with_wind(w1 in 0.0f64..8.0, dw in 0.05f64..3.0) {
+            let (r, m) = validation();
+            let a = estimate(&r, &m, &cond(w1, 0.0, w1, 0.914), &Limits { max_tilt_deg: 89.0, ..Limits::default() }).expect("est");
+            let b = estimate(&r, &m, &cond(w1 + dw, 0.0, w1 + dw, 0.914), &Limits { max_tilt_deg: 89.0, ..Limits::default() }).expect("est");
+            prop_assert!(b.tilt_deg > a.tilt_deg);
+            prop_assert!(b.gamma_wind_rad.abs() > a.gamma_wind_rad.abs());
+        }
+
+        #[test]
+        fn critical_wind_grows_with_launcher(l in 0.3f64..3.0, dl in 0.05f64..1.0) {
+            let (r, m) = validation();
+            let a = estimate(&r, &m, &cond(1.0, 0.0, 1.0, l), &Limits::default()).expect("est");
+            let b = estimate(&r, &m, &cond(1.0, 0.0, 1.0, l + dl), &Limits::default()).expect("est");
+            prop_assert!(b.critical_wind_mps > a.critical_wind_mps);
+        }
+
+        #[test]
+        fn never_go_when_gust_reaches_critical_or_limit(wind in 0.0f64..12.0, extra in 0.0f64..6.0, l in 0.5f64..2.0) {
+            let (r, m) = validation();
+            let e = estimate(&r, &m, &cond(wind, 0.0, wind + extra, l), &Limits::default()).expect("est");
+            if e.gust_mps >= e.critical_wind_mps || e.gust_mps >= DEFAULT_SITE_WIND_LIMIT_MPS {
+                prop_assert!(!e.go);
+            }
+        }
+    }
+}

@@ -1,0 +1,784 @@
+//! The report's closed-form estimates: the vertical axis (Appendix C), the rotation axis
+//! (eqs. 3, 4), the disturbances (Appendix B) and the altitude with the turn (eq. 2, C8–C11).
+//!
+//! Each quantity is a small function named for it, citing its equation. [`estimate_flight`]
+//! strings them together for one scenario.
+//!
+//! Signs: the launch plane's +x is the wind heading (where the wind blows to), so a wind speed
+//! `Vw > 0` is air moving toward +x. A stable rocket (`sign(Zs) = −1`) turns into the wind, so
+//! its `Vx_wind` and `γ_wind` come out negative. Airframe error ψ and thrust misalignment β are
+//! signed angles in the same plane; with the report's examples (wind +5 m/s, ψ = +0.08 rad,
+//! β = −0.011 rad) all three deflect the flight the same way (READING-NOTES).
+
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+
+use crate::G0_MPS2;
+use crate::atmosphere::Site;
+use crate::error::{Error, Result};
+use crate::large_angle::LargeAngleModel;
+use crate::motor::Motor;
+use crate::rocket::Rocket;
+use crate::stability::{RotationConstants, Stability, stability_at_cg};
+
+/// Fitted constants of the estimates, Table 2 by default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Constants {
+    /// Wavelength fraction for the wind excess velocity (B7–B9).
+    pub ke_w: f64,
+    /// The same for airframe error.
+    pub ke_a: f64,
+    /// The same for thrust misalignment (Table 2's 1.5; the text's "about 2" is superseded).
+    pub ke_t: f64,
+    /// Scale factor of the wind horizontal velocity (B10–B12).
+    pub ka_w: f64,
+    /// Scale factor of the airframe horizontal velocity (B15–B16).
+    pub ka_a: f64,
+    /// Scale factor of the thrust horizontal velocity (B18–B20).
+    pub ka_t: f64,
+}
+
+/// Table 2 of the report.
+pub const TABLE_2: Constants = Constants {
+    ke_w: 5.0,
+    ke_a: 5.0,
+    ke_t: 1.5,
+    ka_w: 0.896,
+    ka_a: 0.909,
+    ka_t: 1.288,
+};
+
+impl Default for Constants {
+    fn default() -> Self {
+        TABLE_2
+    }
+}
+
+impl Constants {
+    /// Checks each constant is finite and positive.
+    pub fn validate(&self) -> Result<()> {
+        for (f, v) in [
+            ("constants.ke_w", self.ke_w),
+            ("constants.ke_a", self.ke_a),
+            ("constants.ke_t", self.ke_t),
+            ("constants.ka_w", self.ka_w),
+            ("constants.ka_a", self.ka_a),
+            ("constants.ka_t", self.ka_t),
+        ] {
+            crate::error::require_positive(f, "", v)?;
+        }
+        Ok(())
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vertical axis (Appendix C)
+
+/// Tip-off velocity `Vtip = sqrt(2·Yl·(Ft/Mt − g))` (m/s), eq. (C1) = (B5).
+/// Zero when the thrust does not exceed the weight.
+pub fn tip_off_velocity(launcher_m: f64, thrust_on_launcher_n: f64, liftoff_mass_kg: f64) -> f64 {
+    (2.0 * launcher_m * (thrust_on_launcher_n / liftoff_mass_kg - G0_MPS2))
+        .max(0.0)
+        .sqrt()
+}
+
+/// Drag constant `Kd = ½·ρ·Cd·Sref` (kg/m).
+pub fn drag_constant(density_kg_m3: f64, cd: f64, sref_m2: f64) -> f64 {
+    0.5 * density_kg_m3 * cd * sref_m2
+}
+
+/// Fehskens–Malewicki burnout velocity
+/// `Vb = sqrt((Fb − g·mb)/Kd)·tanh(sqrt(Kd·(Fb − g·mb))·tb/mb)` (m/s), eq. (C2).
+pub fn burnout_velocity(thrust_n: f64, boost_mass_kg: f64, kd: f64, burn_time_s: f64) -> f64 {
+    let net = thrust_n - G0_MPS2 * boost_mass_kg;
+    if net <= 0.0 {
+        return 0.0;
+    }
+    if kd <= 0.0 {
+        return net / boost_mass_kg * burn_time_s;
+    }
+    (net / kd).sqrt() * ((kd * net).sqrt() * burn_time_s / boost_mass_kg).tanh()
+}
+
+/// Burnout altitude `Yb = mb/Kd·ln(cosh(sqrt(Kd·(Fb − g·mb))·tb/mb))` (m), eq. (C3).
+pub fn burnout_altitude(thrust_n: f64, boost_mass_kg: f64, kd: f64, burn_time_s: f64) -> f64 {
+    let net = thrust_n - G0_MPS2 * boost_mass_kg;
+    if net <= 0.0 {
+        return 0.0;
+    }
+    if kd <= 0.0 {
+        return 0.5 * net / boost_mass_kg * burn_time_s * burn_time_s;
+    }
+    let u = (kd * net).sqrt() * burn_time_s / boost_mass_kg;
+    // ln(cosh u) without overflow for large u.
+    let ln_cosh = u.abs() + (-2.0 * u.abs()).exp().ln_1p() - std::f64::consts::LN_2;
+    boost_mass_kg / kd * ln_cosh
+}
+
+/// Coast altitude `Yc = mc/(2·Kd)·ln(1 + Kd·Vb²/(g·mc))` (m), eq. (C4).
+pub fn coast_altitude(coast_mass_kg: f64, kd: f64, burnout_velocity_mps: f64) -> f64 {
+    if kd <= 0.0 {
+        return burnout_velocity_mps.powi(2) / (2.0 * G0_MPS2);
+    }
+    coast_mass_kg / (2.0 * kd)
+        * (kd * burnout_velocity_mps.powi(2) / (G0_MPS2 * coast_mass_kg)).ln_1p()
+}
+
+/// Coast time `Tc = sqrt(mc/(g·Kd))·atan(Vb·sqrt(Kd/(g·mc)))` (s), eq. (C5) with the coast
+/// mass (the printed boost mass is a typo, READING-NOTES).
+pub fn coast_time(coast_mass_kg: f64, kd: f64, burnout_velocity_mps: f64) -> f64 {
+    if kd <= 0.0 {
+        return burnout_velocity_mps / G0_MPS2;
+    }
+    (coast_mass_kg / (G0_MPS2 * kd)).sqrt()
+        * (burnout_velocity_mps * (kd / (G0_MPS2 * coast_mass_kg)).sqrt()).atan()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rotation axis and the effective velocity (Appendix B)
+
+/// Resonant frequency `Fn ≈ sqrt(Q·CMC/I)/(2π)` (Hz), eq. (B6); zero when unstable.
+pub fn resonant_frequency_hz(q_pa: f64, cmc_m3: f64, inertia_kg_m2: f64) -> f64 {
+    ((q_pa * cmc_m3).max(0.0) / inertia_kg_m2).sqrt() / (2.0 * PI)
+}
+
+/// Excess velocity `Ve` (m/s), eq. (B8): the root of `Ve = F/(Mt·Ke·Fn(Vtip + Ve))` (B7) with
+/// `Fn` from (B6) at `Q = ½ρ(Vtip + Ve)²`, written as the quadratic's positive root (the same
+/// value as the printed expression). Zero when the rocket is not stable (no restoring moment).
+pub fn excess_velocity(
+    thrust_n: f64,
+    liftoff_mass_kg: f64,
+    ke: f64,
+    v_tip_mps: f64,
+    cmc_m3: f64,
+    density_kg_m3: f64,
+    inertia_kg_m2: f64,
+) -> f64 {
+    if cmc_m3 <= 0.0 {
+        return 0.0;
+    }
+    // Fn = k·V with k = sqrt(ρ·CMC/(2I))/(2π).
+    let k = (density_kg_m3 * cmc_m3 / (2.0 * inertia_kg_m2)).sqrt() / (2.0 * PI);
+    let c = thrust_n / (liftoff_mass_kg * ke * k);
+    0.5 * (-v_tip_mps + (v_tip_mps * v_tip_mps + 4.0 * c).sqrt())
+}
+
+/// Burn-time correction `(tb − 1/(2·Fn))/tb` of (B15), clamped to [0, 1]: no acceleration
+/// builds up when the burn is shorter than half a wavelength.
+pub fn burn_time_correction(burn_time_s: f64, fn_hz: f64) -> f64 {
+    if fn_hz <= 0.0 {
+        return 0.0;
+    }
+    ((burn_time_s - 1.0 / (2.0 * fn_hz)) / burn_time_s).clamp(0.0, 1.0)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Disturbances (Appendix B)
+
+/// Peak angle of attack from wind `α = atan(Vw/Vtip)` (rad), eq. (B3) = (8).
+pub fn alpha_wind(wind_mps: f64, v_tip_mps: f64) -> f64 {
+    wind_mps.atan2(v_tip_mps)
+}
+
+/// Critical wind speed `Vw_max = tan(α_max)·Vtip` (m/s), eq. (B4).
+pub fn critical_wind_speed(alpha_max_rad: f64, v_tip_mps: f64) -> f64 {
+    alpha_max_rad.tan() * v_tip_mps
+}
+
+/// Horizontal velocity from wind `Vx = sign(Zs)·Vw/(Veff·Mt)·Ka_w·It` (m/s), eq. (B12) = (9).
+pub fn vx_wind(
+    sign_zs: f64,
+    wind_mps: f64,
+    v_eff_mps: f64,
+    liftoff_mass_kg: f64,
+    ka_w: f64,
+    impulse_ns: f64,
+) -> f64 {
+    if v_eff_mps <= 0.0 {
+        return 0.0;
+    }
+    sign_zs * wind_mps / (v_eff_mps * liftoff_mass_kg) * ka_w * impulse_ns
+}
+
+/// Horizontal velocity from airframe error `Vx = sign(Zs)·2ψ/Mt·It·corr·Ka_a` (m/s),
+/// eq. (B16) = (11), `corr` the burn-time correction.
+pub fn vx_airframe(
+    sign_zs: f64,
+    psi_rad: f64,
+    liftoff_mass_kg: f64,
+    impulse_ns: f64,
+    correction: f64,
+    ka_a: f64,
+) -> f64 {
+    sign_zs * 2.0 * psi_rad / liftoff_mass_kg * impulse_ns * correction * ka_a
+}
+
+/// Peak angle of attack from thrust misalignment `α = 2·Fb·tan(β)·Ln/(Q·CMC)` (rad), eq. (12):
+/// twice the steady angle `Fb·tan(β)·Ln/(Q·CMC)` of Appendix B. Signed with β.
+pub fn alpha_thrust(thrust_n: f64, beta_rad: f64, ln_m: f64, q_pa: f64, cmc_m3: f64) -> f64 {
+    if q_pa * cmc_m3 <= 0.0 {
+        return 0.0;
+    }
+    2.0 * thrust_n * beta_rad.tan() * ln_m / (q_pa * cmc_m3)
+}
+
+/// Horizontal velocity from thrust misalignment (m/s), eq. (B20) as (B18) implies:
+/// `Vx = −sign(Zs)·It·tan(β)·Ln·(2·Fb/(Q·CMC) + 1/|Zs|)·corr·Ka_t/Mt`.
+///
+/// The printed (B19), (B20) and (13) write `− 1/zs`, contradicting (B18) where lift and thrust
+/// add; adding them reproduces Table 2's Ka_t ≈ 1.29, and Ka_t, missing from the printed
+/// (B19), (B20), (13), is included as (B18) has it (READING-NOTES).
+#[allow(clippy::too_many_arguments)]
+pub fn vx_thrust(
+    sign_zs: f64,
+    impulse_ns: f64,
+    beta_rad: f64,
+    ln_m: f64,
+    thrust_n: f64,
+    q_pa: f64,
+    cmc_m3: f64,
+    zs_m: f64,
+    correction: f64,
+    ka_t: f64,
+    liftoff_mass_kg: f64,
+) -> f64 {
+    if q_pa * cmc_m3 <= 0.0 || zs_m == 0.0 {
+        return 0.0;
+    }
+    -sign_zs
+        * impulse_ns
+        * beta_rad.tan()
+        * ln_m
+        * (2.0 * thrust_n / (q_pa * cmc_m3) + 1.0 / zs_m.abs())
+        * correction
+        * ka_t
+        / liftoff_mass_kg
+}
+
+/// Flight path angle `γ ≈ Vx/Vyb` (rad), eq. (7) = (B13), (B17).
+pub fn flight_path_angle(vx_mps: f64, vy_burnout_mps: f64) -> f64 {
+    if vy_burnout_mps <= 0.0 {
+        return 0.0;
+    }
+    vx_mps / vy_burnout_mps
+}
+
+/// Combined peak angle of attack, eq. (21) (blank in the text): wind and airframe errors peak
+/// together at tip-off and add; thrust peaks a quarter wavelength later, so the larger of the
+/// two wins (READING-NOTES).
+pub fn combined_alpha_peak(
+    alpha_wind_rad: f64,
+    alpha_airframe_rad: f64,
+    alpha_thrust_rad: f64,
+) -> f64 {
+    (alpha_wind_rad + alpha_airframe_rad)
+        .abs()
+        .max(alpha_thrust_rad.abs())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Altitude with the turn (eq. 2, Appendix C)
+
+/// Lift-to-drag ratio `L/D = CNα·α/(Cdo + CNα·α²)`, eq. (C10).
+pub fn lift_to_drag(cna: f64, alpha_peak_rad: f64, cd0: f64) -> f64 {
+    cna * alpha_peak_rad / (cd0 + cna * alpha_peak_rad * alpha_peak_rad)
+}
+
+/// Turn-loss energy `E_T = Mt·Vtip²·α/(L/D)` (J), eq. (C9), written as
+/// `Mt·Vtip²·(Cdo + CNα·α²)/CNα` so that it stays finite at α = 0, where it keeps the constant
+/// loss the report warns of ("will show constant energy loss even at zero α").
+pub fn turn_loss_energy(
+    liftoff_mass_kg: f64,
+    v_tip_mps: f64,
+    alpha_peak_rad: f64,
+    cna: f64,
+    cd0: f64,
+) -> f64 {
+    liftoff_mass_kg * v_tip_mps * v_tip_mps * (cd0 + cna * alpha_peak_rad * alpha_peak_rad) / cna
+}
+
+/// Turn-loss altitude `Y_L = E_T/(mc·g)` (m), eq. (C11).
+pub fn turn_loss_altitude(energy_j: f64, coast_mass_kg: f64) -> f64 {
+    energy_j / (coast_mass_kg * G0_MPS2)
+}
+
+/// Maximum altitude `Ymax = Ya·cos(γ) − Y_L` (m), eq. (2) = (C8).
+pub fn max_altitude(apogee_m: f64, gamma_rad: f64, turn_loss_m: f64) -> f64 {
+    apogee_m * gamma_rad.cos() - turn_loss_m
+}
+
+// ---------------------------------------------------------------------------------------------
+// One scenario
+
+/// Inputs of one estimate in the launch plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scenario {
+    /// Launcher length (m).
+    pub launcher_m: f64,
+    /// Wind speed along +x (m/s), +x being the wind heading.
+    pub wind_mps: f64,
+    /// Airframe error ψ (rad), signed in the launch plane.
+    pub airframe_error_rad: f64,
+    /// Thrust misalignment β (rad), signed in the launch plane.
+    pub thrust_misalignment_rad: f64,
+    /// Launch site.
+    pub site: Site,
+    /// Fitted constants.
+    pub constants: Constants,
+}
+
+/// Every number of the estimate for one scenario.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightEstimate {
+    /// Stability at lift-off.
+    pub stability: Stability,
+    /// Large-angle model at lift-off.
+    pub model: LargeAngleModel,
+    /// α_crit (rad).
+    pub alpha_crit_rad: f64,
+    /// Lift-off mass Mt (kg).
+    pub liftoff_mass_kg: f64,
+    /// Boost mass `Mt − m_prop/2` (kg).
+    pub boost_mass_kg: f64,
+    /// Coast mass `Mt − m_prop` (kg).
+    pub coast_mass_kg: f64,
+    /// Pitch inertia at lift-off (kg·m²).
+    pub inertia_kg_m2: f64,
+    /// CG to nozzle exit `Ln` (m).
+    pub ln_m: f64,
+    /// Average thrust on the launcher Ft (N).
+    pub thrust_on_launcher_n: f64,
+    /// Average thrust over the burn Fb = It/tb (N).
+    pub thrust_average_n: f64,
+    /// Total impulse It (N·s).
+    pub impulse_ns: f64,
+    /// Burn time tb (s).
+    pub burn_time_s: f64,
+    /// Time on the launcher (s).
+    pub t_tip_s: f64,
+    /// Tip-off velocity (m/s), (C1).
+    pub v_tip_mps: f64,
+    /// Zero-angle drag coefficient.
+    pub cd0: f64,
+    /// Mean density over the boost (kg/m³).
+    pub density_boost_kg_m3: f64,
+    /// Mean density over the coast (kg/m³).
+    pub density_coast_kg_m3: f64,
+    /// Density at the launcher tip, used for the rotation axis (kg/m³).
+    pub density_pad_kg_m3: f64,
+    /// Burnout velocity Vb = Vyb (m/s), (C2).
+    pub v_burnout_mps: f64,
+    /// Burnout altitude (m), (C3).
+    pub y_burnout_m: f64,
+    /// Coast altitude (m), (C4).
+    pub y_coast_m: f64,
+    /// Coast time (s), (C5).
+    pub t_coast_s: f64,
+    /// Apogee Ya (m), (C6).
+    pub apogee_m: f64,
+    /// Time to apogee (s).
+    pub time_to_apogee_s: f64,
+    /// Excess velocity for wind (m/s), (B8) with Ke_w.
+    pub excess_velocity_wind_mps: f64,
+    /// Effective velocity for wind (m/s), (B9).
+    pub v_eff_wind_mps: f64,
+    /// Effective velocity for airframe error (m/s), with Ke_a.
+    pub v_eff_airframe_mps: f64,
+    /// Effective velocity for thrust misalignment (m/s), with Ke_t.
+    pub v_eff_thrust_mps: f64,
+    /// Natural frequency with the translational axis (rad/s), (3), at Veff_wind.
+    pub natural_freq_rad_s: f64,
+    /// Damping ratio with the translational axis, (4).
+    pub damping_ratio: f64,
+    /// Mandell's damping ratio (C3 = 0).
+    pub damping_ratio_mandell: f64,
+    /// Rotation constants at Veff_wind.
+    pub rotation: RotationConstants,
+    /// α from wind (rad), (B3).
+    pub alpha_wind_rad: f64,
+    /// α from airframe error (rad) = ψ, (10).
+    pub alpha_airframe_rad: f64,
+    /// Peak α from thrust misalignment (rad), (12).
+    pub alpha_thrust_rad: f64,
+    /// Combined peak α (rad), (21).
+    pub alpha_peak_rad: f64,
+    /// Vx from wind (m/s), (B12).
+    pub vx_wind_mps: f64,
+    /// Vx from airframe error (m/s), (B16).
+    pub vx_airframe_mps: f64,
+    /// Vx from thrust misalignment (m/s), (B20).
+    pub vx_thrust_mps: f64,
+    /// Total Vx (m/s).
+    pub vx_mps: f64,
+    /// γ from wind (rad).
+    pub gamma_wind_rad: f64,
+    /// γ from airframe error (rad).
+    pub gamma_airframe_rad: f64,
+    /// γ from thrust misalignment (rad).
+    pub gamma_thrust_rad: f64,
+    /// Total γ (rad).
+    pub gamma_rad: f64,
+    /// Lift-to-drag ratio at α_peak, (C10).
+    pub lift_to_drag: f64,
+    /// Turn-loss energy (J), (C9).
+    pub turn_loss_energy_j: f64,
+    /// Turn-loss altitude (m), (C11).
+    pub turn_loss_m: f64,
+    /// Ymax with a vertical launcher (m), (2).
+    pub ymax_m: f64,
+}
+
+/// Runs the whole chain of estimates for `rocket` with `motor` in `scenario`.
+pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<FlightEstimate> {
+    crate::error::require_positive("launcher_m", "m", s.launcher_m)?;
+    crate::error::require_finite("wind_mps", s.wind_mps)?;
+    crate::error::require_finite("airframe_error_rad", s.airframe_error_rad)?;
+    crate::error::require_finite("thrust_misalignment_rad", s.thrust_misalignment_rad)?;
+    if s.airframe_error_rad.abs() >= 0.5 {
+        return Err(Error::out_of_range(
+            "airframe_error_rad",
+            "must be within ±0.5 rad",
+            s.airframe_error_rad,
+        ));
+    }
+    if s.thrust_misalignment_rad.abs() >= 0.5 {
+        return Err(Error::out_of_range(
+            "thrust_misalignment_rad",
+            "must be within ±0.5 rad",
+            s.thrust_misalignment_rad,
+        ));
+    }
+    s.site.validate()?;
+    s.constants.validate()?;
+
+    let lo = rocket.liftoff(motor)?;
+    let st = stability_at_cg(rocket, lo.cg_m);
+    let model = LargeAngleModel::new(rocket, &st);
+    let mt = lo.mass_kg;
+    let m_prop = motor.propellant_mass_kg;
+    let mb = mt - 0.5 * m_prop;
+    let mc = mt - m_prop;
+    let inertia = lo.inertia_kg_m2;
+    let ln = rocket.motor_aft_m() - lo.cg_m;
+    let it = motor.total_impulse_ns();
+    let tb = motor.burn_time_s();
+    let fb = it / tb;
+    let cd0 = rocket.cd0();
+    let sref = st.sref_m2;
+
+    let exit = motor.launcher_exit(s.launcher_m, mt)?;
+    let ft = exit.average_thrust_n;
+    let v_tip = tip_off_velocity(s.launcher_m, ft, mt);
+
+    // Vertical axis with phase-averaged density: two fixed-point passes are ample (the
+    // density changes by under 1 % per kilometre of band for model rockets).
+    let rho_pad = s.site.at(s.launcher_m).density_kg_m3;
+    let mut rho_b = s.site.at(0.0).density_kg_m3;
+    let mut rho_c = rho_b;
+    let (mut vb, mut yb, mut yc, mut tc) = (0.0, 0.0, 0.0, 0.0);
+    for _ in 0..3 {
+        let kd_b = drag_constant(rho_b, cd0, sref);
+        vb = burnout_velocity(fb, mb, kd_b, tb);
+        yb = burnout_altitude(fb, mb, kd_b, tb);
+        let kd_c = drag_constant(rho_c, cd0, sref);
+        yc = coast_altitude(mc, kd_c, vb);
+        tc = coast_time(mc, kd_c, vb);
+        rho_b = s.site.mean_density(0.0, yb);
+        rho_c = s.site.mean_density(yb, yb + yc);
+    }
+    let apogee = yb + yc;
+
+    // Rotation axis and effective velocities.
+    let cmc = st.cmc_m3();
+    let sign_zs = st.sign_zs();
+    let c = &s.constants;
+    let ve_w = excess_velocity(ft, mt, c.ke_w, v_tip, cmc, rho_pad, inertia);
+    let ve_a = excess_velocity(ft, mt, c.ke_a, v_tip, cmc, rho_pad, inertia);
+    let ve_t = excess_velocity(ft, mt, c.ke_t, v_tip, cmc, rho_pad, inertia);
+    let (veff_w, veff_a, veff_t) = (v_tip + ve_w, v_tip + ve_a, v_tip + ve_t);
+    let q = |v: f64| 0.5 * rho_pad * v * v;
+    let mdot = if tb > 0.0 { m_prop / tb } else { 0.0 };
+    let rot = RotationConstants::new(&st, q(veff_w), veff_w.max(1e-9), mt, mdot, ln);
+    let stable = cmc > 0.0;
+    let (wn, xi, xi_m) = if stable {
+        (
+            rot.natural_frequency_rad_s(inertia),
+            rot.damping_ratio(inertia),
+            rot.damping_ratio_mandell(inertia),
+        )
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+
+    // Disturbances.
+    let a_w = alpha_wind(s.wind_mps, v_tip);
+    let a_a = s.airframe_error_rad;
+    let a_t = alpha_thrust(fb, s.thrust_misalignment_rad, ln, q(veff_t), cmc);
+    let (vxw, vxa, vxt) = if stable {
+        let corr_a = burn_time_correction(tb, resonant_frequency_hz(q(veff_a), cmc, inertia));
+        let corr_t = burn_time_correction(tb, resonant_frequency_hz(q(veff_t), cmc, inertia));
+        (
+            vx_wind(sign_zs, s.wind_mps, veff_w, mt, c.ka_w, it),
+            vx_airframe(sign_zs, a_a, mt, it, corr_a, c.ka_a),
+            vx_thrust(
+                sign_zs,
+                it,
+                s.thrust_misalignment_rad,
+                ln,
+                fb,
+                q(veff_t),
+                cmc,
+                st.zs_m,
+                corr_t,
+                c.ka_t,
+                mt,
+            ),
+        )
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let (gw, ga, gt) = (
+        flight_path_angle(vxw, vb),
+        flight_path_angle(vxa, vb),
+        flight_path_angle(vxt, vb),
+    );
+    let alpha_peak = combined_alpha_peak(a_w, a_a, a_t);
+    let gamma = gw + ga + gt;
+    let et = turn_loss_energy(mt, v_tip, alpha_peak, st.cna_per_rad, cd0);
+    let yl = turn_loss_altitude(et, mc);
+
+    Ok(FlightEstimate {
+        alpha_crit_rad: model.alpha_crit_rad(),
+        stability: st.clone(),
+        model,
+        liftoff_mass_kg: mt,
+        boost_mass_kg: mb,
+        coast_mass_kg: mc,
+        inertia_kg_m2: inertia,
+        ln_m: ln,
+        thrust_on_launcher_n: ft,
+        thrust_average_n: fb,
+        impulse_ns: it,
+        burn_time_s: tb,
+        t_tip_s: exit.time_s,
+        v_tip_mps: v_tip,
+        cd0,
+        density_boost_kg_m3: rho_b,
+        density_coast_kg_m3: rho_c,
+        density_pad_kg_m3: rho_pad,
+        v_burnout_mps: vb,
+        y_burnout_m: yb,
+        y_coast_m: yc,
+        t_coast_s: tc,
+        apogee_m: apogee,
+        time_to_apogee_s: tb + tc,
+        excess_velocity_wind_mps: ve_w,
+        v_eff_wind_mps: veff_w,
+        v_eff_airframe_mps: veff_a,
+        v_eff_thrust_mps: veff_t,
+        natural_freq_rad_s: wn,
+        damping_ratio: xi,
+        damping_ratio_mandell: xi_m,
+        rotation: rot,
+        alpha_wind_rad: a_w,
+        alpha_airframe_rad: a_a,
+        alpha_thrust_rad: a_t,
+        alpha_peak_rad: alpha_peak,
+        vx_wind_mps: vxw,
+        vx_airframe_mps: vxa,
+        vx_thrust_mps: vxt,
+        vx_mps: vxw + vxa + vxt,
+        gamma_wind_rad: gw,
+        gamma_airframe_rad: ga,
+        gamma_thrust_rad: gt,
+        gamma_rad: gamma,
+        lift_to_drag: lift_to_drag(st.cna_per_rad, alpha_peak, cd0),
+        turn_loss_energy_j: et,
+        turn_loss_m: yl,
+        ymax_m: max_altitude(apogee, gamma, yl),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motor::Catalog;
+    use approx::assert_relative_eq;
+
+    fn validation() -> (Rocket, Motor) {
+        let r = Rocket::from_toml_str(
+            include_str!("../../config/rockets/report-validation.toml"),
+            "v.toml",
+        )
+        .expect("rocket");
+        let m = r
+            .reference_motor(&Catalog::new())
+            .expect("motor")
+            .expect("reference motor");
+        (r, m)
+    }
+
+    fn scenario(launcher_m: f64, wind: f64, psi: f64, beta: f64) -> Scenario {
+        Scenario {
+            launcher_m,
+            wind_mps: wind,
+            airframe_error_rad: psi,
+            thrust_misalignment_rad: beta,
+            site: Site::default(),
+            constants: TABLE_2,
+        }
+    }
+
+    #[test]
+    fn printed_excess_velocity_equals_quadratic_root() {
+        // (B8) exactly as printed.
+        let (cmc, rho, ke, mt, vtip, i, f): (f64, f64, f64, f64, f64, f64, f64) =
+            (8.96e-6, 1.225, 5.0, 0.00986, 26.2, 1.3e-5, 3.8);
+        let q4 = (cmc * rho).powf(0.25);
+        let printed = ((((cmc * rho).sqrt()) * ke * mt * vtip * vtip
+            + 8.0 * (2.0 * i).sqrt() * PI * f)
+            .sqrt()
+            - (ke * mt).sqrt() * vtip * q4)
+            / (2.0 * (ke * mt).sqrt() * q4);
+        assert_relative_eq!(
+            excess_velocity(f, mt, ke, vtip, cmc, rho, i),
+            printed,
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn fehskens_malewicki_matches_numerical_integration() {
+        let (f, m, kd, tb) = (3.8, 0.00886, 0.5 * 1.225 * 0.38 * 1.5e-4, 0.325);
+        let (mut v, mut y, n) = (0.0, 0.0, 200_000);
+        let dt = tb / f64::from(n);
+        for _ in 0..n {
+            let a = (f - kd * v * v) / m - G0_MPS2;
+            y += v * dt + 0.5 * a * dt * dt;
+            v += a * dt;
+        }
+        assert_relative_eq!(burnout_velocity(f, m, kd, tb), v, max_relative = 1e-4);
+        assert_relative_eq!(burnout_altitude(f, m, kd, tb), y, max_relative = 1e-4);
+    }
+
+    #[test]
+    fn coast_matches_numerical_integration() {
+        let (m, kd, vb) = (0.00786, 3.5e-5, 100.0);
+        let (mut v, mut y, mut t, dt) = (vb, 0.0, 0.0, 1e-6);
+        while v > 0.0 {
+            let a = -G0_MPS2 - kd * v * v / m;
+            y += v * dt + 0.5 * a * dt * dt;
+            v += a * dt;
+            t += dt;
+        }
+        assert_relative_eq!(coast_altitude(m, kd, vb), y, max_relative = 1e-4);
+        assert_relative_eq!(coast_time(m, kd, vb), t, max_relative = 1e-4);
+    }
+
+    #[test]
+    fn report_peak_alpha_with_launcher_length() {
+        // Report: doubling the launcher 0.914 → 1.83 m at 5 m/s takes α_peak 0.187 → 0.133 rad.
+        // Closed form (B3) of the same inputs: tolerance 2 %.
+        let (r, m) = validation();
+        let short = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 5.0, 0.0, 0.0)).expect("est");
+        assert_relative_eq!(short.alpha_peak_rad, 0.187, max_relative = 0.02);
+        assert_relative_eq!(long.alpha_peak_rad, 0.133, max_relative = 0.02);
+    }
+
+    #[test]
+    fn report_horizontal_velocity_wind() {
+        // Report: 14 → 10 m/s for the wind. With the printed Cg our margin is smaller than the
+        // report's (READING-NOTES: its figures fit a Cg ≈ 3.5 mm forward), which raises Veff
+        // and lowers |Vx| by ≈ 8 %: tolerance 15 %.
+        let (r, m) = validation();
+        let short = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 5.0, 0.0, 0.0)).expect("est");
+        assert!(short.vx_wind_mps < 0.0, "stable rocket turns into the wind");
+        assert_relative_eq!(short.vx_wind_mps.abs(), 14.0, max_relative = 0.15);
+        assert_relative_eq!(long.vx_wind_mps.abs(), 10.0, max_relative = 0.15);
+        assert!(long.vx_wind_mps.abs() < short.vx_wind_mps.abs());
+    }
+
+    #[test]
+    fn report_horizontal_velocity_airframe() {
+        // Report: ≈ 14 → 12 m/s for ψ = 0.08 rad, α_peak unchanged. Loose estimate: 20 %.
+        let (r, m) = validation();
+        let short = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.08, 0.0)).expect("est");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.08, 0.0)).expect("est");
+        assert_relative_eq!(short.vx_airframe_mps.abs(), 14.0, max_relative = 0.2);
+        assert_relative_eq!(long.vx_airframe_mps.abs(), 12.0, max_relative = 0.2);
+        assert_relative_eq!(short.alpha_peak_rad, long.alpha_peak_rad, epsilon = 1e-12);
+        assert!(
+            short.vx_airframe_mps < 0.0,
+            "same deflection as +5 m/s wind"
+        );
+    }
+
+    #[test]
+    fn report_horizontal_velocity_thrust() {
+        // Report: ≈ 14 → 11 m/s for β = −0.011 rad. The thrust estimate goes as
+        // 2·Fb/(Q·CMC) + 1/|Zs|, so it is the one most sensitive to the margin: with the printed
+        // Cg (0.36 cal) we get ≈ 21.8 → 16 m/s, 55 % above the report. With the Cg the report's
+        // figures fit (≈ 3.5 mm forward, READING-NOTES) we get ≈ 17 m/s, within 25 % (the
+        // nozzle stays put, so Ln grows from 30 to 33.5 mm as well; at Ln = 30 mm it is 15). Both are
+        // tested: the printed-Cg case with a tolerance that states the gap, the shifted-Cg case
+        // to show the gap is the Cg and not the formula. Constants are Table 2's, untouched.
+        let (r, m) = validation();
+        let short = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.0, -0.011)).expect("est");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.0, -0.011)).expect("est");
+        assert_relative_eq!(short.vx_thrust_mps.abs(), 14.0, max_relative = 0.6);
+        assert_relative_eq!(long.vx_thrust_mps.abs(), 11.0, max_relative = 0.6);
+        assert!(long.vx_thrust_mps.abs() < short.vx_thrust_mps.abs());
+        assert!(short.vx_thrust_mps < 0.0, "same deflection as +5 m/s wind");
+        let fwd = r.with_cg(0.0832 - 0.0035).expect("cg");
+        let short = estimate_flight(&fwd, &m, &scenario(0.914, 0.0, 0.0, -0.011)).expect("est");
+        let long = estimate_flight(&fwd, &m, &scenario(1.83, 0.0, 0.0, -0.011)).expect("est");
+        assert_relative_eq!(short.vx_thrust_mps.abs(), 14.0, max_relative = 0.25);
+        // The estimate's launcher dependence is weaker than the report's 14 → 11 (ours
+        // 17 → 15): only Veff_thrust changes with Vtip, and with Ke_t = 1.5 the excess velocity
+        // dominates it. The report's figure reads like its 3DOF's; READING-NOTES calls the
+        // thrust estimate loose (±35 %): tolerance 40 %.
+        assert_relative_eq!(long.vx_thrust_mps.abs(), 11.0, max_relative = 0.4);
+    }
+
+    #[test]
+    fn translational_axis_raises_damping_well_above_mandell() {
+        let (r, m) = validation();
+        let e = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
+        assert!(e.damping_ratio > 2.0 * e.damping_ratio_mandell, "{e:?}");
+        assert!(e.natural_freq_rad_s > 0.0);
+    }
+
+    #[test]
+    fn combination_adds_velocities() {
+        let (r, m) = validation();
+        let all = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.08, -0.011)).expect("est");
+        let w = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
+        let a = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.08, 0.0)).expect("est");
+        let t = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.0, -0.011)).expect("est");
+        assert_relative_eq!(
+            all.vx_mps,
+            w.vx_mps + a.vx_mps + t.vx_mps,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            all.alpha_peak_rad,
+            (w.alpha_wind_rad + 0.08).max(t.alpha_thrust_rad.abs()),
+            max_relative = 1e-12
+        );
+        assert!(all.ymax_m < w.ymax_m);
+    }
+
+    #[test]
+    fn vertical_flight_is_plausible() {
+        let (r, m) = validation();
+        let e = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.0, 0.0)).expect("est");
+        assert_relative_eq!(e.v_tip_mps, 26.20, max_relative = 0.005);
+        assert!(e.apogee_m > 200.0 && e.apogee_m < 400.0, "{}", e.apogee_m);
+        assert_eq!(e.gamma_rad, 0.0);
+        assert!(e.ymax_m < e.apogee_m);
+    }
+}
