@@ -417,7 +417,8 @@ pub struct MonteCarloReport {
     pub table_2: Constants,
     /// The constants the estimates used.
     pub constants: Constants,
-    /// Every run, in index order.
+    /// Every run, in index order (may be left out of JSON).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub records: Vec<RunRecord>,
 }
 

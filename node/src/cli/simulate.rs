@@ -1,0 +1,282 @@
+//! `tipoff simulate`: the 3DOF flight (report Appendix A) under the same flags as `estimate`,
+//! from a launcher tilted `--tilt-deg` toward `--tilt-azimuth-deg`.
+//!
+//! The mean wind (`--wind`, `--wind-from`) is resolved into the vertical plane of the tilt
+//! azimuth, by default downwind; the cross component is neglected (a 3DOF has no yaw). To fly
+//! a gust, give it as `--wind`. `--gust` and `--alpha-max` are accepted for symmetry with
+//! `estimate` and do not change the flight.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use tipoff_estimator::advice::prepare;
+use tipoff_estimator::sim::{
+    Integrator, Launch, Outcome, SimConfig, SimResult, simulate, wind_in_plane_mps,
+};
+
+use super::scenario::{ConditionArgs, RocketArgs, flag_names, print_json};
+
+/// Samples written to `--csv` when `--samples` is not given.
+pub const DEFAULT_CSV_SAMPLES: usize = 500;
+
+/// Arguments of `tipoff simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    rocket: RocketArgs,
+    #[command(flatten)]
+    conditions: ConditionArgs,
+    /// Launcher tilt from vertical (deg).
+    #[arg(
+        long = "tilt-deg",
+        value_name = "D",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    tilt_deg: f64,
+    /// Azimuth the launcher leans toward (deg clockwise from north); default: downwind
+    /// (wind-from + 180°). +x of the output points this way.
+    #[arg(
+        long = "tilt-azimuth-deg",
+        value_name = "A",
+        allow_hyphen_values = true
+    )]
+    tilt_azimuth_deg: Option<f64>,
+    /// Integrator: `accurate` (adaptive Dormand–Prince), `rk4` (fixed step) or `euler` (the
+    /// report's, fixed step).
+    #[arg(long, value_name = "NAME", default_value = "accurate", value_parser = ["accurate", "rk4", "euler"])]
+    integrator: String,
+    /// Step of `euler`/`rk4` (s); largest step of `accurate`.
+    #[arg(long = "dt", value_name = "S", allow_hyphen_values = true)]
+    dt_s: Option<f64>,
+    /// Number of trajectory samples, evenly spaced in time (JSON `samples`, CSV rows).
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Write the samples as CSV to FILE (500 samples unless --samples).
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Print one JSON object (`summary`, and `samples` with --samples) instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Flag names for the simulation's own fields, then the shared ones.
+fn sim_flag_names(message: &str) -> String {
+    for (field, flag) in [
+        ("tilt_deg", "--tilt-deg"),
+        ("dt_s", "--dt"),
+        ("integrator", "--integrator"),
+    ] {
+        if let Some(rest) = message.strip_prefix(field) {
+            return format!("{flag}{rest}");
+        }
+    }
+    flag_names(message)
+}
+
+/// Runs `tipoff simulate`.
+pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    let loaded = args.rocket.load()?;
+    let cond = args.conditions.conditions(&args.rocket)?;
+    let (rocket, scenario) = prepare(&loaded.rocket, &loaded.motor, &cond)
+        .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    let azimuth_deg = args
+        .tilt_azimuth_deg
+        .unwrap_or((cond.wind_from_deg + 180.0).rem_euclid(360.0));
+    if !azimuth_deg.is_finite() {
+        anyhow::bail!("--tilt-azimuth-deg must be a finite number, got {azimuth_deg}");
+    }
+    let mut launch = Launch::from_scenario(&scenario, args.tilt_deg.to_radians());
+    launch.wind_mps = wind_in_plane_mps(cond.wind_speed_mps, cond.wind_from_deg, azimuth_deg);
+    let integrator = Integrator::from_name(&args.integrator, args.dt_s)
+        .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    let samples = args.samples.unwrap_or(if args.csv.is_some() {
+        DEFAULT_CSV_SAMPLES
+    } else {
+        0
+    });
+    let config = SimConfig {
+        integrator,
+        samples,
+        ..SimConfig::default()
+    };
+    let mut result = simulate(&rocket, &loaded.motor, &launch, &config)
+        .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &result).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if args.samples.is_none() {
+        result.samples.clear();
+    }
+    if args.json {
+        return print_json(&result);
+    }
+    let cross = cond.wind_speed_mps
+        * (cond.wind_from_deg + 180.0 - azimuth_deg)
+            .to_radians()
+            .sin();
+    println!(
+        "{} with {} on a {:.2} m launcher tilted {:.1}° toward {:.0}° ({})",
+        rocket.name,
+        loaded.motor.designation,
+        cond.launcher_m,
+        args.tilt_deg,
+        azimuth_deg,
+        result.summary.integrator
+    );
+    println!(
+        "wind {:.1} m/s from {:.0}°: {:+.2} m/s along the launch plane (+ toward {:.0}°), {:.2} m/s across neglected",
+        cond.wind_speed_mps,
+        cond.wind_from_deg,
+        launch.wind_mps,
+        azimuth_deg,
+        cross.abs()
+    );
+    println!(
+        "airframe error {:+.4} rad, thrust misalignment {:+.4} rad",
+        launch.airframe_error_rad, launch.thrust_misalignment_rad
+    );
+    println!();
+    print_summary(&result);
+    Ok(())
+}
+
+/// The summary a rocketeer reads.
+pub fn print_summary(result: &SimResult) {
+    let s = &result.summary;
+    match &s.outcome {
+        Outcome::Nominal => println!("  outcome    apogee reached"),
+        Outcome::Tumble { t_s, reason } => println!("  outcome    TUMBLE at {t_s:.3} s: {reason}"),
+        Outcome::Truncated { t_s, reason } => {
+            println!("  outcome    stopped at {t_s:.3} s: {reason}")
+        }
+    }
+    println!(
+        "  tip-off    {:.2} m/s after {:.3} s",
+        s.v_tip_mps, s.t_tip_s
+    );
+    println!(
+        "  α peak     {:.4} rad ({:.1}°) at {:.3} s",
+        s.alpha_peak_rad,
+        s.alpha_peak_rad.to_degrees(),
+        s.t_alpha_peak_s
+    );
+    match (
+        s.vx_burnout_mps,
+        s.gamma_burnout_rad,
+        s.vy_burnout_mps,
+        s.y_burnout_m,
+    ) {
+        (Some(vx), Some(g), Some(vy), Some(y)) => println!(
+            "  burnout    at {:.3} s: Vx {vx:+.2} m/s, Vy {vy:.1} m/s, γ {g:+.4} rad ({:+.1}°), {y:.1} m up",
+            s.t_burnout_s,
+            g.to_degrees()
+        ),
+        _ => println!("  burnout    not reached"),
+    }
+    println!(
+        "  apogee     {:.1} m at {:.2} s, {:+.1} m downrange",
+        s.apogee_m, s.time_to_apogee_s, s.downrange_m
+    );
+    println!("  steps      {} ({} rejected)", s.steps, s.rejected_steps);
+}
+
+/// Writes the samples as CSV with a header row.
+fn write_csv(path: &std::path::Path, result: &SimResult) -> anyhow::Result<()> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(
+        out,
+        "t_s,x_m,y_m,vx_mps,vy_mps,theta_rad,alpha_rad,gamma_rad"
+    )?;
+    for p in &result.samples {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{}",
+            p.t_s, p.x_m, p.y_m, p.vx_mps, p.vy_mps, p.theta_rad, p.alpha_rad, p.gamma_rad
+        )?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: SimulateArgs,
+    }
+
+    fn parse(extra: &[&str]) -> SimulateArgs {
+        let rocket = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../config/rockets/report-validation.toml"
+        );
+        let mut argv = vec!["simulate", "--rocket", rocket];
+        argv.extend_from_slice(extra);
+        Cli::try_parse_from(argv).expect("flags parse").args
+    }
+
+    #[test]
+    fn flags_parse_and_csv_is_written() {
+        let csv = std::env::temp_dir().join(format!("tipoff-simulate-{}.csv", std::process::id()));
+        let csv_arg = csv.display().to_string();
+        let args = parse(&[
+            "--wind",
+            "5",
+            "--wind-from",
+            "270",
+            "--tilt-deg",
+            "-2",
+            "--integrator",
+            "rk4",
+            "--dt",
+            "0.002",
+            "--csv",
+            &csv_arg,
+            "--json",
+        ]);
+        assert_eq!(args.tilt_deg, -2.0);
+        assert_eq!(args.dt_s, Some(0.002));
+        run(&args).expect("simulate");
+        let text = std::fs::read_to_string(&csv).expect("csv written");
+        std::fs::remove_file(&csv).ok();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("t_s,x_m,y_m,vx_mps,vy_mps,theta_rad,alpha_rad,gamma_rad")
+        );
+        assert_eq!(lines.count(), DEFAULT_CSV_SAMPLES);
+    }
+
+    #[test]
+    fn bad_values_name_the_flag() {
+        for (extra, needle) in [
+            (
+                vec!["--tilt-deg", "75"],
+                "--tilt-deg must be within ±60 deg, got 75",
+            ),
+            (
+                vec!["--integrator", "euler", "--dt", "-1"],
+                "--dt must be > 0 s, got -1",
+            ),
+            (vec!["--launcher", "0"], "--launcher must be > 0 m, got 0"),
+        ] {
+            let err = run(&parse(&extra)).expect_err("invalid");
+            assert!(format!("{err:#}").contains(needle), "{err:#} vs {needle}");
+        }
+        let rocket = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../config/rockets/report-validation.toml"
+        );
+        assert!(
+            Cli::try_parse_from(["simulate", "--rocket", rocket, "--integrator", "verlet"])
+                .is_err()
+        );
+    }
+}
