@@ -79,7 +79,7 @@ impl ThrustCurve {
             acc += 0.5 * (w[1].0 - w[0].0) * (w[0].1 + w[1].1);
             cumulative_ns.push(acc);
         }
-        if !(acc > 0.0) {
+        if acc.is_nan() || acc <= 0.0 {
             return Err(Error::out_of_range(
                 "curve.total_impulse_ns",
                 "must be > 0 N·s (all thrusts are zero)",
@@ -140,7 +140,7 @@ impl ThrustCurve {
     /// Impulse delivered from ignition up to `t_s`, N·s: `∫₀ᵗ F dt`, exact for the
     /// piecewise-linear curve. 0 before ignition, the total after burnout.
     pub fn impulse_at(&self, t_s: f64) -> f64 {
-        if !(t_s > 0.0) {
+        if t_s.is_nan() || t_s <= 0.0 {
             return 0.0;
         }
         if t_s >= self.last_time_s() {

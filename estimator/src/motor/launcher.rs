@@ -128,8 +128,7 @@ enum Event {
 fn advance(c: &Cubic, end: f64, launcher_m: f64) -> Event {
     let (roots, n) = c.velocity_roots(end);
     let mut lo = 0.0;
-    for k in 0..=n {
-        let hi = if k < n { roots[k] } else { end };
+    for hi in roots[..n].iter().copied().chain(std::iter::once(end)) {
         let (x_lo, x_hi) = (c.x(lo), c.x(hi));
         if x_hi >= launcher_m && x_hi > x_lo {
             return Event::Exit(c.solve_x(launcher_m, lo, hi));
@@ -478,8 +477,13 @@ mod tests {
         }
         assert!(sum.is_finite() && sum > 0.0);
         eprintln!(
-            "launcher_exit: {:?} per call (debug build)",
-            started.elapsed() / 10_000
+            "launcher_exit: {:?} per call ({} build)",
+            started.elapsed() / 10_000,
+            if cfg!(debug_assertions) {
+                "debug"
+            } else {
+                "optimised"
+            }
         );
     }
 

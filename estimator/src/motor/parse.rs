@@ -120,16 +120,16 @@ fn check_point(file: &str, line: usize, prev: Option<(f64, f64)>, t: f64, f: f64
             format!("thrust must be >= 0 N, got {f} at t = {t} s"),
         ));
     }
-    if let Some((t_prev, _)) = prev {
-        if t <= t_prev {
-            return Err(parse_error(
-                file,
-                line,
-                format!(
-                    "time {t} s is not after the previous point's {t_prev} s (times must strictly increase)"
-                ),
-            ));
-        }
+    if let Some((t_prev, _)) = prev
+        && t <= t_prev
+    {
+        return Err(parse_error(
+            file,
+            line,
+            format!(
+                "time {t} s is not after the previous point's {t_prev} s (times must strictly increase)"
+            ),
+        ));
     }
     Ok(())
 }
