@@ -440,6 +440,85 @@ pub fn advise(
     e
 }
 
+/// Everything of the advice that does not depend on the wind, computed once per
+/// configuration (rocket, motor, launcher, site, error specifications); [`PadModel::advise`]
+/// then answers each wind sample by recomputing only the wind's share.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PadModel {
+    calm: FlightEstimate,
+    motor: Motor,
+    cond: Conditions,
+    scenario: Scenario,
+    limits: Limits,
+}
+
+impl PadModel {
+    /// Prepares the configuration of `cond` (its wind fields are ignored).
+    pub fn new(rocket: &Rocket, motor: &Motor, cond: &Conditions, limits: &Limits) -> Result<Self> {
+        limits.validate()?;
+        let calm_cond = Conditions {
+            wind_speed_mps: 0.0,
+            gust_mps: 0.0,
+            wind_from_deg: 0.0,
+            ..cond.clone()
+        };
+        let (r, scenario) = prepare(rocket, motor, &calm_cond)?;
+        let calm = estimate_flight(&r, motor, &scenario)?;
+        Ok(PadModel {
+            calm,
+            motor: motor.clone(),
+            cond: calm_cond,
+            scenario,
+            limits: *limits,
+        })
+    }
+
+    /// The advice for one wind: mean speed (m/s), direction it blows from (deg), gust (m/s).
+    pub fn advise(
+        &self,
+        wind_speed_mps: f64,
+        wind_from_deg: f64,
+        gust_mps: f64,
+    ) -> Result<Estimate> {
+        let cond = Conditions {
+            wind_speed_mps,
+            wind_from_deg,
+            gust_mps,
+            ..self.cond.clone()
+        };
+        validate_wind(&cond)?;
+        let fe = self.calm.with_wind(wind_speed_mps);
+        let mut scenario = self.scenario;
+        scenario.wind_mps = wind_speed_mps;
+        Ok(advise(&fe, &self.motor, &cond, &scenario, &self.limits))
+    }
+
+    /// The calm-air estimate behind the model.
+    pub fn calm(&self) -> &FlightEstimate {
+        &self.calm
+    }
+
+    /// The limits in force.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+}
+
+/// Checks the wind fields of `cond` only.
+fn validate_wind(cond: &Conditions) -> Result<()> {
+    require_non_negative("wind_speed_mps", "m/s", cond.wind_speed_mps)?;
+    require_non_negative("gust_mps", "m/s", cond.gust_mps)?;
+    require_finite("wind_from_deg", cond.wind_from_deg)?;
+    if !(0.0..=360.0).contains(&cond.wind_from_deg) {
+        return Err(Error::out_of_range(
+            "wind_from_deg",
+            "must be within 0–360 deg",
+            cond.wind_from_deg,
+        ));
+    }
+    Ok(())
+}
+
 /// The full estimate and pad advice for `rocket` with `motor` under `cond` and `limits`.
 pub fn estimate(
     rocket: &Rocket,
@@ -447,10 +526,12 @@ pub fn estimate(
     cond: &Conditions,
     limits: &Limits,
 ) -> Result<Estimate> {
-    limits.validate()?;
-    let (r, scenario) = prepare(rocket, motor, cond)?;
-    let fe = estimate_flight(&r, motor, &scenario)?;
-    Ok(advise(&fe, motor, cond, &scenario, limits))
+    validate_wind(cond)?;
+    PadModel::new(rocket, motor, cond, limits)?.advise(
+        cond.wind_speed_mps,
+        cond.wind_from_deg,
+        cond.gust_mps,
+    )
 }
 
 #[cfg(test)]
@@ -480,6 +561,17 @@ mod tests {
             gust_mps: gust,
             ..Conditions::default()
         }
+    }
+
+    #[test]
+    fn pad_model_equals_a_fresh_estimate() {
+        let (r, m) = validation();
+        let pad = PadModel::new(&r, &m, &Conditions::default(), &Limits::default()).expect("pad");
+        let c = cond(5.5, 200.0, 7.0, DEFAULT_LAUNCHER_M);
+        let fresh = estimate(&r, &m, &c, &Limits::default()).expect("est");
+        assert_eq!(pad.advise(5.5, 200.0, 7.0).expect("advice"), fresh);
+        let err = pad.advise(f64::NAN, 0.0, 0.0).expect_err("NaN wind");
+        assert!(err.to_string().contains("wind_speed_mps"), "{err}");
     }
 
     #[test]

@@ -312,6 +312,18 @@ pub fn max_altitude(apogee_m: f64, gamma_rad: f64, turn_loss_m: f64) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // One scenario
 
+/// Altitude-mean density over `[from, to]` above the site (kg/m³) by 3-point Gauss–Legendre,
+/// exact for a fifth-degree profile and within 1e-6 of the exact mean for bands of a few km.
+pub fn band_density(site: &Site, from_agl_m: f64, to_agl_m: f64) -> f64 {
+    let mid = 0.5 * (from_agl_m + to_agl_m);
+    let half = 0.5 * (to_agl_m - from_agl_m);
+    let k = (0.6_f64).sqrt() * half;
+    (5.0 * site.at(mid - k).density_kg_m3
+        + 8.0 * site.at(mid).density_kg_m3
+        + 5.0 * site.at(mid + k).density_kg_m3)
+        / 18.0
+}
+
 /// Inputs of one estimate in the launch plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scenario {
@@ -428,6 +440,59 @@ pub struct FlightEstimate {
     pub turn_loss_m: f64,
     /// Ymax with a vertical launcher (m), (2).
     pub ymax_m: f64,
+    /// Wind speed of the estimate (m/s, +x).
+    pub wind_mps: f64,
+    /// The fitted constants used.
+    pub constants: Constants,
+}
+
+impl FlightEstimate {
+    /// The same estimate in another wind: only the wind-dependent quantities (B3, B12, B13,
+    /// the combination (21), C9–C11 and (2)) are recomputed, everything else is reused, so a
+    /// pad advisor can answer each anemometer sample in well under a microsecond.
+    pub fn with_wind(&self, wind_mps: f64) -> FlightEstimate {
+        let mut e = self.clone();
+        e.set_wind(wind_mps);
+        e
+    }
+
+    /// In-place form of [`FlightEstimate::with_wind`].
+    pub fn set_wind(&mut self, wind_mps: f64) {
+        let stable = self.stability.cmc_m3() > 0.0;
+        self.wind_mps = wind_mps;
+        self.alpha_wind_rad = alpha_wind(wind_mps, self.v_tip_mps);
+        self.vx_wind_mps = if stable {
+            vx_wind(
+                self.stability.sign_zs(),
+                wind_mps,
+                self.v_eff_wind_mps,
+                self.liftoff_mass_kg,
+                self.constants.ka_w,
+                self.impulse_ns,
+            )
+        } else {
+            0.0
+        };
+        self.gamma_wind_rad = flight_path_angle(self.vx_wind_mps, self.v_burnout_mps);
+        self.alpha_peak_rad = combined_alpha_peak(
+            self.alpha_wind_rad,
+            self.alpha_airframe_rad,
+            self.alpha_thrust_rad,
+        );
+        self.vx_mps = self.vx_wind_mps + self.vx_airframe_mps + self.vx_thrust_mps;
+        self.gamma_rad = self.gamma_wind_rad + self.gamma_airframe_rad + self.gamma_thrust_rad;
+        let cna = self.stability.cna_per_rad;
+        self.lift_to_drag = lift_to_drag(cna, self.alpha_peak_rad, self.cd0);
+        self.turn_loss_energy_j = turn_loss_energy(
+            self.liftoff_mass_kg,
+            self.v_tip_mps,
+            self.alpha_peak_rad,
+            cna,
+            self.cd0,
+        );
+        self.turn_loss_m = turn_loss_altitude(self.turn_loss_energy_j, self.coast_mass_kg);
+        self.ymax_m = max_altitude(self.apogee_m, self.gamma_rad, self.turn_loss_m);
+    }
 }
 
 /// Runs the whole chain of estimates for `rocket` with `motor` in `scenario`.
@@ -468,25 +533,28 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
     let cd0 = rocket.cd0();
     let sref = st.sref_m2;
 
+    // "Average thrust on the launcher" read as the average over the launcher's length, which
+    // makes (C1) exact for any curve; the time average reads ≈ 20 % low on real curves with an
+    // early peak (READING-NOTES leaves it open; docs/physics.md).
     let exit = motor.launcher_exit(s.launcher_m, mt)?;
-    let ft = exit.average_thrust_n;
+    let ft = exit.distance_average_thrust_n;
     let v_tip = tip_off_velocity(s.launcher_m, ft, mt);
 
-    // Vertical axis with phase-averaged density: two fixed-point passes are ample (the
-    // density changes by under 1 % per kilometre of band for model rockets).
+    // Vertical axis with phase-averaged density: two fixed-point passes are ample (the second
+    // changes apogee by well under 0.1 % for model rockets).
     let rho_pad = s.site.at(s.launcher_m).density_kg_m3;
     let mut rho_b = s.site.at(0.0).density_kg_m3;
     let mut rho_c = rho_b;
     let (mut vb, mut yb, mut yc, mut tc) = (0.0, 0.0, 0.0, 0.0);
-    for _ in 0..3 {
+    for _ in 0..2 {
         let kd_b = drag_constant(rho_b, cd0, sref);
         vb = burnout_velocity(fb, mb, kd_b, tb);
         yb = burnout_altitude(fb, mb, kd_b, tb);
         let kd_c = drag_constant(rho_c, cd0, sref);
         yc = coast_altitude(mc, kd_c, vb);
         tc = coast_time(mc, kd_c, vb);
-        rho_b = s.site.mean_density(0.0, yb);
-        rho_c = s.site.mean_density(yb, yb + yc);
+        rho_b = band_density(&s.site, 0.0, yb);
+        rho_c = band_density(&s.site, yb, yb + yc);
     }
     let apogee = yb + yc;
 
@@ -512,15 +580,13 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
         (0.0, 0.0, 0.0)
     };
 
-    // Disturbances.
-    let a_w = alpha_wind(s.wind_mps, v_tip);
+    // Disturbances other than wind; the wind's share is added by `set_wind` below.
     let a_a = s.airframe_error_rad;
     let a_t = alpha_thrust(fb, s.thrust_misalignment_rad, ln, q(veff_t), cmc);
-    let (vxw, vxa, vxt) = if stable {
+    let (vxa, vxt) = if stable {
         let corr_a = burn_time_correction(tb, resonant_frequency_hz(q(veff_a), cmc, inertia));
         let corr_t = burn_time_correction(tb, resonant_frequency_hz(q(veff_t), cmc, inertia));
         (
-            vx_wind(sign_zs, s.wind_mps, veff_w, mt, c.ka_w, it),
             vx_airframe(sign_zs, a_a, mt, it, corr_a, c.ka_a),
             vx_thrust(
                 sign_zs,
@@ -537,21 +603,13 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
             ),
         )
     } else {
-        (0.0, 0.0, 0.0)
+        (0.0, 0.0)
     };
-    let (gw, ga, gt) = (
-        flight_path_angle(vxw, vb),
-        flight_path_angle(vxa, vb),
-        flight_path_angle(vxt, vb),
-    );
-    let alpha_peak = combined_alpha_peak(a_w, a_a, a_t);
-    let gamma = gw + ga + gt;
-    let et = turn_loss_energy(mt, v_tip, alpha_peak, st.cna_per_rad, cd0);
-    let yl = turn_loss_altitude(et, mc);
+    let (ga, gt) = (flight_path_angle(vxa, vb), flight_path_angle(vxt, vb));
 
-    Ok(FlightEstimate {
+    let mut fe = FlightEstimate {
         alpha_crit_rad: model.alpha_crit_rad(),
-        stability: st.clone(),
+        stability: st,
         model,
         liftoff_mass_kg: mt,
         boost_mass_kg: mb,
@@ -582,23 +640,27 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
         damping_ratio: xi,
         damping_ratio_mandell: xi_m,
         rotation: rot,
-        alpha_wind_rad: a_w,
+        alpha_wind_rad: 0.0,
         alpha_airframe_rad: a_a,
         alpha_thrust_rad: a_t,
-        alpha_peak_rad: alpha_peak,
-        vx_wind_mps: vxw,
+        alpha_peak_rad: 0.0,
+        vx_wind_mps: 0.0,
         vx_airframe_mps: vxa,
         vx_thrust_mps: vxt,
-        vx_mps: vxw + vxa + vxt,
-        gamma_wind_rad: gw,
+        vx_mps: 0.0,
+        gamma_wind_rad: 0.0,
         gamma_airframe_rad: ga,
         gamma_thrust_rad: gt,
-        gamma_rad: gamma,
-        lift_to_drag: lift_to_drag(st.cna_per_rad, alpha_peak, cd0),
-        turn_loss_energy_j: et,
-        turn_loss_m: yl,
-        ymax_m: max_altitude(apogee, gamma, yl),
-    })
+        gamma_rad: 0.0,
+        lift_to_drag: 0.0,
+        turn_loss_energy_j: 0.0,
+        turn_loss_m: 0.0,
+        ymax_m: 0.0,
+        wind_mps: 0.0,
+        constants: s.constants,
+    };
+    fe.set_wind(s.wind_mps);
+    Ok(fe)
 }
 
 #[cfg(test)]
@@ -770,6 +832,26 @@ mod tests {
             max_relative = 1e-12
         );
         assert!(all.ymax_m < w.ymax_m);
+    }
+
+    #[test]
+    fn with_wind_equals_a_fresh_estimate() {
+        let (r, m) = validation();
+        let calm = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.02, -0.01)).expect("est");
+        let fresh = estimate_flight(&r, &m, &scenario(0.914, 6.5, 0.02, -0.01)).expect("est");
+        assert_eq!(calm.with_wind(6.5), fresh);
+    }
+
+    #[test]
+    fn band_density_matches_simpson() {
+        let site = Site::default();
+        for (a, b) in [(0.0, 30.0), (0.0, 300.0), (200.0, 3000.0)] {
+            assert_relative_eq!(
+                band_density(&site, a, b),
+                site.mean_density(a, b),
+                max_relative = 1e-6
+            );
+        }
     }
 
     #[test]

@@ -126,30 +126,39 @@ impl LargeAngleModel {
 
     /// `α_crit` (rad): the smallest positive angle of attack at which the pitching moment stops
     /// restoring (`M̂(α) ≥ 0`). Zero when it never restores (statically unstable); π/2 when it
-    /// restores all the way to 90°. Found by a 0.5° scan and bisection to 1e-6 rad.
+    /// restores all the way to 90°.
+    ///
+    /// Below stall the moment changes sign only where `Cpf(α)` crosses the CG, which is linear
+    /// in `sin|α|` and solved in closed form; above stall a 1° scan brackets the first sign
+    /// change and bisection refines it to 1e-6 rad.
     pub fn alpha_crit_rad(&self) -> f64 {
         let restoring = |a: f64| self.moment_m(a) < 0.0;
-        let tiny = 1e-4;
-        if !restoring(tiny) {
+        if !restoring(1e-4) {
             return 0.0;
         }
-        let step = 0.5_f64.to_radians();
+        // Below stall: M̂ < 0 while Cg < Cpo + sin α·(CLA − Cpob).
+        let slope = self.cla_m - self.cpob_m;
+        if slope < 0.0 {
+            let s_cross = (self.cg_m - self.cpo_m) / slope;
+            if s_cross <= self.stall_rad.sin() {
+                return s_cross.clamp(0.0, 1.0).asin();
+            }
+        }
         let top = std::f64::consts::FRAC_PI_2;
-        let mut lo = tiny;
+        let step = 1.0_f64.to_radians();
+        let mut lo = self.stall_rad;
         let mut hi = f64::NAN;
-        let mut a = step;
-        while a <= top + 1e-12 {
+        while lo < top {
+            let a = (lo + step).min(top);
             if !restoring(a) {
                 hi = a;
                 break;
             }
             lo = a;
-            a += step;
         }
         if hi.is_nan() {
             return top;
         }
-        // The only kink of M̂ is at stall; bisection handles it.
         while hi - lo > 1e-6 {
             let mid = 0.5 * (lo + hi);
             if restoring(mid) {
@@ -159,6 +168,19 @@ impl LargeAngleModel {
             }
         }
         0.5 * (lo + hi)
+    }
+
+    /// `α_crit` by brute force (0.01° scan), for tests of [`LargeAngleModel::alpha_crit_rad`].
+    pub fn alpha_crit_scan_rad(&self) -> f64 {
+        let step = 0.01_f64.to_radians();
+        let mut a = step;
+        while a <= std::f64::consts::FRAC_PI_2 {
+            if self.moment_m(a) >= 0.0 {
+                return a;
+            }
+            a += step;
+        }
+        std::f64::consts::FRAC_PI_2
     }
 }
 
@@ -224,6 +246,26 @@ mod tests {
         let (_, m) = model_at(m.cpo_m);
         assert!(m.cna_alpha_printed(0.1).is_none());
         assert!(m.moment_m(0.1).is_finite());
+    }
+
+    #[test]
+    fn alpha_crit_agrees_with_brute_force() {
+        for cg in [0.080, 0.0832, 0.085, 0.087, 0.088] {
+            let (_, m) = model_at(cg);
+            let fast = m.alpha_crit_rad();
+            let slow = m.alpha_crit_scan_rad();
+            assert!(
+                (fast - slow).abs() <= 0.011_f64.to_radians(),
+                "cg {cg}: {fast} vs {slow}"
+            );
+        }
+        // A body whose planform centroid lies ahead of its Cp: the crossing is below stall.
+        let (_, mut m) = model_at(0.0832);
+        m.cla_m = 0.0;
+        m.stall_rad = 60f64.to_radians();
+        let fast = m.alpha_crit_rad();
+        assert!((fast - m.alpha_crit_scan_rad()).abs() <= 0.011_f64.to_radians());
+        assert!(fast < m.stall_rad);
     }
 
     #[test]

@@ -259,6 +259,22 @@ pub struct Rocket {
     /// Loaded CG override (m) for every motor (the `--cg` flag); not read from files.
     #[serde(skip)]
     pub cg_override_m: Option<f64>,
+    /// Airframe mass properties and the reference motor's identity, resolved once when the
+    /// file is read (so the hot path never builds or looks up a motor).
+    #[serde(skip)]
+    resolved: Option<Resolved>,
+}
+
+/// What [`Rocket::resolve`] caches.
+#[derive(Debug, Clone, PartialEq)]
+struct Resolved {
+    /// Airframe mass (kg), CG (m), inertia about its CG (kg·m²).
+    airframe: (f64, f64, f64),
+    /// Designation and source of the reference motor, if any.
+    reference: Option<(String, String)>,
+    /// The inputs it was resolved from: a cache is used only while they are unchanged, so a
+    /// caller that edits the public mass or motor fields never sees stale values.
+    key: (MassSpec, Option<MotorSpec>),
 }
 
 /// Mass, CG and pitch inertia of the loaded rocket at one instant.
@@ -297,8 +313,25 @@ impl Rocket {
             line: e.span().map(|s| line_of(text, s.start)).unwrap_or(0),
             message: e.message().trim().to_string(),
         })?;
+        let mut rocket = rocket;
         rocket.validate()?;
+        rocket.resolve()?;
         Ok(rocket)
+    }
+
+    /// Resolves the reference motor and the airframe mass properties once and caches them.
+    /// Called by [`Rocket::from_toml_str`]; after an edit of the mass or motor fields the
+    /// cache is ignored (and the values recomputed each time) until `resolve` is called again.
+    pub fn resolve(&mut self) -> Result<()> {
+        self.resolved = None;
+        let reference = self.reference_motor(&Catalog::new())?;
+        let airframe = self.airframe_properties(reference.as_ref())?;
+        self.resolved = Some(Resolved {
+            airframe,
+            reference: reference.map(|m| (m.designation, m.source)),
+            key: (self.mass.clone(), self.motor.clone()),
+        });
+        Ok(())
     }
 
     /// Checks every field, reporting all problems at once.
@@ -556,8 +589,7 @@ impl Rocket {
     /// A copy with `ballast_kg` added at station `at_m` (design mass sweeps; the report: keep the
     /// ballast as far forward as possible). Negative ballast removes mass.
     pub fn with_ballast(&self, ballast_kg: f64, at_m: f64) -> Result<Rocket> {
-        let reference = self.reference_motor(&Catalog::new())?;
-        let (m0, cg0, i0) = self.airframe_properties(reference.as_ref())?;
+        let (m0, cg0, i0) = self.airframe()?;
         let m1 = m0 + ballast_kg;
         crate::error::require_positive("ballast (airframe mass after ballast)", "kg", m1)?;
         let cg1 = (m0 * cg0 + ballast_kg * at_m) / m1;
@@ -569,6 +601,7 @@ impl Rocket {
         r.mass.loaded_cg_m = None;
         r.mass.loaded_inertia_kg_m2 = None;
         r.validate()?;
+        r.resolve()?;
         Ok(r)
     }
 
@@ -607,6 +640,24 @@ impl Rocket {
                     .cloned()
             })?;
         Ok(Some(found))
+    }
+
+    /// The cache, if it was resolved from the current mass and motor fields.
+    fn fresh_cache(&self) -> Option<&Resolved> {
+        self.resolved
+            .as_ref()
+            .filter(|r| r.key.0 == self.mass && r.key.1 == self.motor)
+    }
+
+    /// Airframe mass (kg), CG (m) and pitch inertia about its CG (kg·m²), the motor excluded.
+    pub fn airframe(&self) -> Result<(f64, f64, f64)> {
+        match self.fresh_cache() {
+            Some(r) => Ok(r.airframe),
+            None => {
+                let reference = self.reference_motor(&Catalog::new())?;
+                self.airframe_properties(reference.as_ref())
+            }
+        }
     }
 
     /// Motor (mass, CG, inertia about its own CG) at time `t`, the motor a uniform cylinder
@@ -651,11 +702,21 @@ impl Rocket {
     /// out over the curve). With the reference motor and pinned loaded values, `t = 0`
     /// reproduces the pinned values exactly. A `--cg` override pins the CG at every instant.
     pub fn mass_properties(&self, motor: &Motor, t_s: f64) -> Result<MassProperties> {
-        let reference = self.reference_motor(&Catalog::new())?;
-        let is_reference = reference
+        let resolved;
+        let res = match self.fresh_cache() {
+            Some(r) => r,
+            None => {
+                let mut copy = self.clone();
+                copy.resolve()?;
+                resolved = copy.resolved.expect("resolve() sets it");
+                &resolved
+            }
+        };
+        let is_reference = res
+            .reference
             .as_ref()
-            .is_some_and(|r| r.designation == motor.designation && r.source == motor.source);
-        let (ma, acg, ai) = self.airframe_properties(reference.as_ref())?;
+            .is_some_and(|(d, s)| *d == motor.designation && *s == motor.source);
+        let (ma, acg, ai) = res.airframe;
         let (mm, mcg, mi) = self.motor_properties(motor, t_s);
         let mass = ma + mm;
         let mut cg = (ma * acg + mm * mcg) / mass;
@@ -681,22 +742,53 @@ impl Rocket {
         self.mass_properties(motor, 0.0)
     }
 
+    /// Nose planform (side-view) area (m²), its centroid station (m) and the nose volume (m³).
+    /// Closed forms for the power-series family (cone, paraboloid) and the ellipsoid; a
+    /// 200-point midpoint rule for the ogive and Haack profiles.
+    pub fn nose_integrals(&self) -> (f64, f64, f64) {
+        let n = &self.nose;
+        let (l, r) = (n.length_m, n.diameter_m / 2.0);
+        let pi = std::f64::consts::PI;
+        let power = |e: f64| {
+            (
+                2.0 * r * l / (e + 1.0),
+                l * (e + 1.0) / (e + 2.0),
+                pi * r * r * l / (2.0 * e + 1.0),
+            )
+        };
+        match n.shape {
+            NoseShape::Conical => power(1.0),
+            NoseShape::Parabolic => power(0.5),
+            NoseShape::PowerSeries => power(n.parameter()),
+            NoseShape::Elliptical => (
+                pi * r * l / 2.0,
+                l * (1.0 - 4.0 / (3.0 * pi)),
+                2.0 / 3.0 * pi * r * r * l,
+            ),
+            NoseShape::Ogive | NoseShape::Haack => {
+                let steps = 200;
+                let h = l / f64::from(steps);
+                let (mut area, mut moment, mut volume) = (0.0, 0.0, 0.0);
+                for k in 0..steps {
+                    let x = (f64::from(k) + 0.5) * h;
+                    let y = n.shape.radius_at(x, l, r, n.parameter());
+                    area += 2.0 * y * h;
+                    moment += 2.0 * y * h * x;
+                    volume += pi * y * y * h;
+                }
+                (area, moment / area, volume)
+            }
+        }
+    }
+
     /// Planform (side-view) area of nose, body and transition (m²) and its centroid station
     /// (m): the body's cross-flow ("cutout") area and `CLA` of Appendix A.
     pub fn body_planform(&self) -> (f64, f64) {
-        let n = &self.nose;
-        let r = n.diameter_m / 2.0;
-        let steps = 200;
-        let h = n.length_m / f64::from(steps);
-        let (mut area, mut moment) = (0.0, 0.0);
-        for k in 0..steps {
-            let x = (f64::from(k) + 0.5) * h;
-            let w = 2.0 * n.shape.radius_at(x, n.length_m, r, n.parameter());
-            area += w * h;
-            moment += w * h * x;
-        }
+        let (nose_area, nose_x, _) = self.nose_integrals();
+        let (mut area, mut moment) = (nose_area, nose_area * nose_x);
         // Body tube, with the transition's diameter change: after a transition the diameter
         // is the aft diameter.
+        let n = &self.nose;
         let d = self.body.diameter_m;
         let start = n.length_m;
         let end = self.total_length_m();
@@ -735,17 +827,7 @@ impl Rocket {
 
     /// Nose volume (m³), for the Barrowman Cp `Xn = L − V/A_base`.
     pub fn nose_volume_m3(&self) -> f64 {
-        let n = &self.nose;
-        let r = n.diameter_m / 2.0;
-        let steps = 400;
-        let h = n.length_m / f64::from(steps);
-        (0..steps)
-            .map(|k| {
-                let x = (f64::from(k) + 0.5) * h;
-                let y = n.shape.radius_at(x, n.length_m, r, n.parameter());
-                std::f64::consts::PI * y * y * h
-            })
-            .sum()
+        self.nose_integrals().2
     }
 }
 
@@ -865,6 +947,36 @@ mod tests {
         let r = validation();
         let text = r.with_cg(0.2).expect_err("cg outside").to_string();
         assert!(text.contains("cg must lie inside the body"), "{text}");
+    }
+
+    #[test]
+    fn closed_form_nose_integrals_match_numerical() {
+        let base = validation();
+        for (shape, p) in [
+            (NoseShape::Conical, None),
+            (NoseShape::Parabolic, None),
+            (NoseShape::Elliptical, None),
+            (NoseShape::PowerSeries, Some(0.7)),
+        ] {
+            let mut r = base.clone();
+            r.nose.shape = shape;
+            r.nose.shape_parameter = p;
+            let (a, x, v) = r.nose_integrals();
+            let (l, rr) = (r.nose.length_m, r.nose.diameter_m / 2.0);
+            let steps = 20_000;
+            let h = l / f64::from(steps);
+            let (mut na, mut nm, mut nv) = (0.0, 0.0, 0.0);
+            for k in 0..steps {
+                let xx = (f64::from(k) + 0.5) * h;
+                let y = shape.radius_at(xx, l, rr, r.nose.parameter());
+                na += 2.0 * y * h;
+                nm += 2.0 * y * h * xx;
+                nv += std::f64::consts::PI * y * y * h;
+            }
+            assert_relative_eq!(a, na, max_relative = 1e-4);
+            assert_relative_eq!(x, nm / na, max_relative = 1e-4);
+            assert_relative_eq!(v, nv, max_relative = 1e-4);
+        }
     }
 
     #[test]

@@ -14,7 +14,7 @@ use crate::rocket::Rocket;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Component {
     /// `nose`, `transition` or `fins`.
-    pub name: String,
+    pub name: &'static str,
     /// Normal-force slope (1/rad), referenced to `Sref`.
     pub cna_per_rad: f64,
     /// Centre-of-pressure station (m from the nose tip).
@@ -55,7 +55,7 @@ pub fn nose_component(rocket: &Rocket) -> Component {
     let a_base = std::f64::consts::PI * n.diameter_m.powi(2) / 4.0;
     let cna = 2.0 * (n.diameter_m / rocket.reference_diameter_m()).powi(2);
     Component {
-        name: "nose".into(),
+        name: "nose",
         cna_per_rad: cna,
         cp_m: n.length_m - rocket.nose_volume_m3() / a_base,
     }
@@ -75,7 +75,7 @@ pub fn transition_component(rocket: &Rocket) -> Option<Component> {
     let ratio = d1 / d2;
     let x = t.position_m + t.length_m / 3.0 * (1.0 + (1.0 - ratio) / (1.0 - ratio * ratio));
     Some(Component {
-        name: "transition".into(),
+        name: "transition",
         cna_per_rad: cna,
         cp_m: x,
     })
@@ -103,7 +103,7 @@ pub fn fin_component(rocket: &Rocket) -> Component {
         + xt * (cr + 2.0 * ct) / (3.0 * (cr + ct))
         + (cr + ct - cr * ct / (cr + ct)) / 6.0;
     Component {
-        name: "fins".into(),
+        name: "fins",
         cna_per_rad: kfb * cna_alone,
         cp_m: x,
     }
