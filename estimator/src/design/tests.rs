@@ -1,0 +1,376 @@
+use super::*;
+use crate::estimates::TABLE_2;
+use crate::motor::Catalog;
+use approx::assert_abs_diff_eq;
+
+type Case<'a> = (&'a dyn Fn(f64) -> f64, [f64; 2], f64);
+
+const VALIDATION: &str = include_str!("../../../config/rockets/report-validation.toml");
+const SPEC_REPORT: &str = include_str!("../../../config/design/report-validation.toml");
+const SPEC_CLUB: &str = include_str!("../../../config/design/club-field.toml");
+
+fn validation() -> (Rocket, Motor) {
+    let r = Rocket::from_toml_str(VALIDATION, "report-validation.toml").expect("rocket");
+    let m = r
+        .reference_motor(&Catalog::new())
+        .expect("motor")
+        .expect("reference motor");
+    (r, m)
+}
+
+fn scenario(launcher_m: f64, wind: f64, psi: f64, beta: f64) -> Scenario {
+    Scenario {
+        launcher_m,
+        wind_mps: wind,
+        airframe_error_rad: psi,
+        thrust_misalignment_rad: beta,
+        site: Site::default(),
+        constants: TABLE_2,
+    }
+}
+
+fn problem(variable: Variable, sc: Scenario) -> Problem {
+    let (rocket, motor) = validation();
+    Problem {
+        rocket,
+        motor,
+        scenario: sc,
+        variable,
+        alpha_max_rad: DEFAULT_ALPHA_MAX_DEG.to_radians(),
+    }
+}
+
+fn spans() -> Vec<f64> {
+    linspace(0.010, 0.040, 31)
+}
+
+// ---- the optimiser on synthetic curves
+
+#[test]
+fn brent_finds_known_maxima() {
+    // (f, interval, known maximiser)
+    let cases: [Case; 5] = [
+        (&|x| -(x - 0.3).powi(2), [0.0, 1.0], 0.3),
+        (&|x| 5.0 - 2.0 * (x - 17.5).powi(2), [10.0, 40.0], 17.5),
+        // Asymmetric: x³e^{−x} peaks at 3, steep before, long tail after.
+        (&|x| x.powi(3) * (-x).exp(), [0.5, 12.0], 3.0),
+        // Asymmetric with a kink of slope: −|x − 2| on one side, −4(x − 2)² on the other.
+        (
+            &|x| {
+                if x < 2.0 {
+                    -(2.0 - x)
+                } else {
+                    -4.0 * (x - 2.0).powi(2)
+                }
+            },
+            [0.0, 5.0],
+            2.0,
+        ),
+        // ln x − x/2 peaks at 2.
+        (&|x| x.ln() - x / 2.0, [0.5, 10.0], 2.0),
+    ];
+    for (f, [a, b], known) in cases {
+        let (x, fx, evals) = brent_max(f, a, b, 1e-7);
+        assert_abs_diff_eq!(x, known, epsilon = 1e-5);
+        assert_abs_diff_eq!(fx, f(known), epsilon = 1e-8);
+        assert!(evals < 80, "{evals} evaluations");
+    }
+}
+
+#[test]
+fn locate_optimum_beats_the_grid() {
+    // A parabola whose peak lies between grid points: the best grid point is 0.02 off.
+    let f = |x: f64| Some(100.0 - 3.0 * (x - 0.0173).powi(2) * 1e4);
+    let xs = linspace(0.010, 0.040, 16);
+    let ys: Vec<_> = xs.iter().map(|&x| f(x)).collect();
+    let best_grid = xs
+        .iter()
+        .copied()
+        .max_by(|a, b| f(*a).expect("defined").total_cmp(&f(*b).expect("defined")))
+        .expect("grid is not empty");
+    assert!((best_grid - 0.0173).abs() > 5e-4);
+    let o = locate_optimum(&xs, &ys, f, 1e-6).expect("optimum");
+    assert_abs_diff_eq!(o.value, 0.0173, epsilon = 2e-6);
+    assert_eq!(o.kind, OptimumKind::Interior);
+    assert!(o.bracket[0] < o.value && o.value < o.bracket[1]);
+
+    // Asymmetric (a drag-like linear fall after a sharp rise): peak at 2.
+    let g = |x: f64| {
+        Some(if x < 2.0 {
+            -8.0 * (2.0 - x).powi(2)
+        } else {
+            -(x - 2.0)
+        })
+    };
+    let xs = linspace(0.0, 10.0, 7);
+    let ys: Vec<_> = xs.iter().map(|&x| g(x)).collect();
+    let o = locate_optimum(&xs, &ys, g, 1e-7).expect("optimum");
+    assert_abs_diff_eq!(o.value, 2.0, epsilon = 1e-5);
+}
+
+#[test]
+fn locate_optimum_on_constraint_and_range_end() {
+    // Falling objective, feasible only from 0.0137: the edge is the optimum.
+    let f = |x: f64| (x >= 0.0137).then_some(300.0 - 1000.0 * x);
+    let xs = linspace(0.010, 0.040, 31);
+    let ys: Vec<_> = xs.iter().map(|&x| f(x)).collect();
+    let o = locate_optimum(&xs, &ys, f, 1e-6).expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Constraint);
+    assert!(o.value >= 0.0137 && o.value - 0.0137 < 2e-6, "{}", o.value);
+
+    // Rising objective: the end of the range, flagged.
+    let g = |x: f64| Some(x);
+    let ys: Vec<_> = xs.iter().map(|&x| g(x)).collect();
+    let o = locate_optimum(&xs, &ys, g, 1e-6).expect("optimum");
+    assert_eq!(o.kind, OptimumKind::RangeEnd);
+    assert_abs_diff_eq!(o.value, 0.040, epsilon = 2e-6);
+
+    // Nothing feasible.
+    let none: Vec<Option<f64>> = vec![None; xs.len()];
+    assert!(locate_optimum(&xs, &none, |_| None, 1e-6).is_none());
+}
+
+#[test]
+fn bisect_edge_finds_threshold() {
+    let (x, _) = bisect_edge(|x| x >= 0.731, 0.0, 1.0, 1e-9);
+    assert!(x >= 0.731 && x - 0.731 < 1e-9);
+    let (x, _) = bisect_edge(|x| x <= 0.25, 1.0, 0.0, 1e-9);
+    assert!(x <= 0.25 && 0.25 - x < 1e-9);
+}
+
+// ---- the validation rocket
+
+#[test]
+fn thrust_error_alone_has_interior_fin_optimum() {
+    // Figure 6: β = −0.011 rad, no wind, ψ = 0. The report's estimate peaks at 17 mm; with the
+    // printed Cg our margin is ≈ 0.25 cal smaller at every span (READING-NOTES), which moves
+    // the peak a few mm up: accepted 17–24 mm.
+    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
+    let sw = sweep(&p, &spans(), None, &mut |_, _| {}).expect("sweep");
+    let o = sw.optimum.expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Interior, "{o:?}");
+    assert!(
+        o.value > 0.017 && o.value < 0.024,
+        "optimum at {} m",
+        o.value
+    );
+    // A true optimum: above both neighbours and every grid point.
+    for pt in sw.points.iter().filter(|p| p.feasible) {
+        assert!(pt.ymax_m <= o.ymax_m + 1e-9, "{pt:?}");
+    }
+    let left = p.point(o.value - 1e-3).expect("left");
+    let right = p.point(o.value + 1e-3).expect("right");
+    assert!(left.ymax_m < o.ymax_m && right.ymax_m < o.ymax_m);
+    // The report: 3 mm more span costs about 1 %; a 30 mm span about 250 m.
+    let plus3 = p.point(o.value + 3e-3).expect("+3 mm");
+    let loss = 1.0 - plus3.ymax_m / o.ymax_m;
+    assert!(loss > 0.002 && loss < 0.02, "loss {loss}");
+    let at30 = p.point(0.030).expect("30 mm");
+    approx::assert_relative_eq!(at30.ymax_m, 250.0, max_relative = 0.05);
+    // Larger fins are safer: the margin grows with the span.
+    assert!(at30.static_margin_cal > 0.9 && at30.static_margin_cal < 1.0);
+}
+
+#[test]
+fn wind_alone_smallest_stable_fin_wins() {
+    // The report: for wind (and airframe) errors the best fin is as small as possible while
+    // the peak angle of attack stays short of α_crit, which falls with the fin.
+    let p = problem(Variable::FinSpan, scenario(0.914, 5.0, 0.0, 0.0));
+    let sw = sweep(&p, &spans(), None, &mut |_, _| {}).expect("sweep");
+    let o = sw.optimum.expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Constraint, "{o:?}");
+    let at = p.point(o.value).expect("at optimum");
+    assert!(at.feasible);
+    let smaller = p.point(o.value - 1e-4).expect("0.1 mm smaller");
+    assert!(!smaller.feasible, "{smaller:?}");
+    // Ymax falls with every mm of fin beyond it.
+    let feasible: Vec<_> = sw.points.iter().filter(|p| p.feasible).collect();
+    assert!(feasible.windows(2).all(|w| w[1].ymax_m < w[0].ymax_m));
+    assert!(feasible[0].value >= o.value);
+    // The same conclusion for the airframe error.
+    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.08, 0.0));
+    let o = sweep(&p, &spans(), None, &mut |_, _| {})
+        .expect("sweep")
+        .optimum
+        .expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Constraint);
+}
+
+#[test]
+fn launcher_sweep_behaviour() {
+    // Wind alone: α_peak falls as the launcher grows (higher tip-off speed, eq. 8) and the
+    // shortest launcher within the limit bounds the optimum.
+    let p = problem(Variable::Launcher, scenario(0.914, 5.0, 0.0, 0.0));
+    let grid = linspace(0.2, 3.0, 29);
+    let sw = sweep(&p, &grid, None, &mut |_, _| {}).expect("sweep");
+    assert!(
+        sw.points
+            .windows(2)
+            .all(|w| w[1].alpha_peak_rad < w[0].alpha_peak_rad && w[1].v_tip_mps > w[0].v_tip_mps)
+    );
+    let limit = p.alpha_max_rad;
+    let shortest =
+        smallest_launcher_within_alpha(&p.rocket, &p.motor, &p.scenario, limit, 0.2, 3.0)
+            .expect("estimate")
+            .expect("some launcher is long enough");
+    assert!(p.point(shortest).expect("at").alpha_peak_rad <= limit);
+    assert!(p.point(shortest - 2e-3).expect("below").alpha_peak_rad > limit);
+    // Closed form: Vtip = Vw/tan(15°), Vtip² = 2·L·(F/Mt − g).
+    let (r, m) = validation();
+    let mt = r.liftoff(&m).expect("liftoff").mass_kg;
+    let v = 5.0 / limit.tan();
+    let expect = v * v / (2.0 * (3.8 / mt - crate::G0_MPS2));
+    assert_abs_diff_eq!(shortest, expect, epsilon = 2e-3);
+    let o = sw.optimum.expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Constraint);
+    assert_abs_diff_eq!(o.value, shortest, epsilon = 2e-3);
+    // No launcher is long enough for a limit below the α of the longest one.
+    let none = smallest_launcher_within_alpha(&p.rocket, &p.motor, &p.scenario, 0.05, 0.2, 3.0)
+        .expect("estimate");
+    assert!(none.is_none());
+}
+
+#[test]
+fn sweep_with_3dof_reports_apogees() {
+    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
+    let grid = linspace(0.018, 0.030, 5);
+    let sw = sweep(&p, &grid, Some(&SimConfig::default()), &mut |_, _| {}).expect("sweep");
+    for pt in &sw.points {
+        let a = pt.apogee_3dof_m.expect("3DOF apogee");
+        assert_eq!(pt.outcome_3dof.as_deref(), Some("apogee"));
+        // The estimate and the 3DOF agree within a few per cent (the report: about 1 m).
+        approx::assert_relative_eq!(a, pt.ymax_m, max_relative = 0.04);
+    }
+    assert!(sw.optimum_3dof.is_some());
+}
+
+#[test]
+fn mass_sweep_adds_ballast_forward() {
+    let p = problem(
+        Variable::LiftoffMass {
+            ballast_at_m: 0.031,
+        },
+        scenario(0.914, 0.0, 0.0, -0.011),
+    );
+    let m0 = p.base_value().expect("base");
+    let sw = sweep(&p, &linspace(m0, 3.0 * m0, 9), None, &mut |_, _| {}).expect("sweep");
+    assert_abs_diff_eq!(sw.points[0].liftoff_mass_kg, m0, epsilon = 1e-12);
+    // Forward ballast raises the margin; a ½A3 rocket is already heavy enough (the report:
+    // optimum mass "may not be possible for engines below B").
+    assert!(
+        sw.points
+            .windows(2)
+            .all(|w| w[1].static_margin_cal > w[0].static_margin_cal && w[1].ymax_m < w[0].ymax_m)
+    );
+    let o = sw.optimum.expect("optimum");
+    assert!(o.value < m0 * 1.1, "{o:?}");
+}
+
+#[test]
+fn sweep_rejects_a_bad_value_by_name() {
+    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
+    let err = sweep(&p, &[-0.01, 0.02], None, &mut |_, _| {}).expect_err("negative span");
+    let text = err.to_string();
+    assert!(
+        text.contains("fin span") && text.contains("-0.01"),
+        "{text}"
+    );
+}
+
+// ---- the procedure
+
+#[test]
+fn example_specs_parse() {
+    for (name, text) in [
+        ("report-validation.toml", SPEC_REPORT),
+        ("club-field.toml", SPEC_CLUB),
+    ] {
+        let spec = DesignSpec::from_toml_str(text, name).expect(name);
+        assert!(spec.name.is_some());
+        assert!(spec.cg.motor_mass_range_kg.is_some());
+    }
+}
+
+#[test]
+fn bad_spec_names_every_key() {
+    let bad = SPEC_REPORT
+        .replace("alpha_max_deg = 15.0", "alpha_max_deg = 95.0")
+        .replace("steps = 29", "steps = 1");
+    let text = DesignSpec::from_toml_str(&bad, "bad.toml")
+        .expect_err("bad")
+        .to_string();
+    assert!(
+        text.contains("limits.alpha_max_deg") && text.contains("95"),
+        "{text}"
+    );
+    assert!(text.contains("fins.steps"), "{text}");
+    let bad = SPEC_REPORT.replace("[fins]", "[fins]\nchord_m = 0.01");
+    let text = DesignSpec::from_toml_str(&bad, "bad.toml")
+        .expect_err("unknown key")
+        .to_string();
+    assert!(
+        text.contains("bad.toml:") && text.contains("chord_m"),
+        "{text}"
+    );
+}
+
+#[test]
+fn heavier_motor_moves_cg_aft() {
+    let (r, m) = validation();
+    let nominal = r.liftoff(&m).expect("liftoff").cg_m;
+    let cg = CgSpec {
+        worst_case_m: None,
+        motor_mass_range_kg: Some([0.0057, 0.0069]),
+    };
+    let worst = worst_case_cg_m(&r, &m, &cg).expect("cg");
+    assert!(
+        worst > nominal && worst - nominal < 2e-3,
+        "{nominal} → {worst}"
+    );
+    let pinned = CgSpec {
+        worst_case_m: Some(0.09),
+        motor_mass_range_kg: None,
+    };
+    assert_abs_diff_eq!(worst_case_cg_m(&r, &m, &pinned).expect("cg"), 0.09);
+}
+
+#[test]
+fn procedure_on_the_report_case() {
+    let (r, m) = validation();
+    let spec = DesignSpec::from_toml_str(SPEC_REPORT, "report-validation.toml").expect("spec");
+    let out = design_procedure(&r, &m, &spec).expect("procedure");
+    assert!(out.meets_spec, "{:#?}", out.notes);
+    // The fin of Figure 6 (interior optimum, a few mm above the report's 17 mm), stable at the
+    // worst-case CG.
+    assert!(
+        out.fin_span_m > 0.017 && out.fin_span_m < 0.025,
+        "{}",
+        out.fin_span_m
+    );
+    assert!(out.static_margin_worst_cal >= out.required_margin_cal);
+    assert!(out.static_margin_worst_cal < out.static_margin_cal);
+    assert!(out.alpha_peak_rad <= out.alpha_limit_rad);
+    for step in 1..=5 {
+        assert!(
+            out.notes.iter().any(|n| n.step == step),
+            "step {step} has no note"
+        );
+    }
+    assert_eq!(out.fin_sweep.points.len(), 29);
+    assert_eq!(out.launcher_sweep.points.len(), 28);
+}
+
+#[test]
+fn procedure_with_step_2_targets_lengthens_the_launcher() {
+    // 10 m/s on a ½A3 needs a long launcher for 15°; half a caliber at the worst-case CG needs
+    // a larger fin than the altitude alone would choose.
+    let (r, m) = validation();
+    let spec = DesignSpec::from_toml_str(SPEC_CLUB, "club-field.toml").expect("spec");
+    let out = design_procedure(&r, &m, &spec).expect("procedure");
+    assert!(out.meets_spec, "{:#?}", out.notes);
+    assert!(out.static_margin_worst_cal >= 0.5 - 1e-6, "{out:#?}");
+    assert!(out.alpha_peak_rad <= 15f64.to_radians() + 1e-9);
+    let shortest = out.smallest_launcher_m.expect("a launcher is long enough");
+    assert!(out.launcher_m >= shortest - 1e-9);
+    assert!(out.launcher_m > 0.914, "{}", out.launcher_m);
+}
