@@ -14,6 +14,8 @@
 //! - [`estimates`]: the closed-form estimates (Appendices B and C).
 //! - [`sim`]: the 3DOF flight simulation (Appendix A), Euler and Dormand–Prince.
 //! - [`montecarlo`]: the Monte Carlo validation of the estimates against the 3DOF (Table 3).
+//! - [`design`]: the report's design procedure: fin-span, launcher and mass sweeps, the optimum,
+//!   steps 1–5.
 //! - [`advice`]: pad advice (tilt, azimuth, critical wind, GO/NO-GO) from the estimates.
 //!
 //! # Conventions
@@ -29,6 +31,7 @@
 
 pub mod advice;
 pub mod atmosphere;
+pub mod design;
 pub mod error;
 pub mod estimates;
 pub mod large_angle;
