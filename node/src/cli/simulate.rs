@@ -60,6 +60,30 @@ pub struct SimulateArgs {
     /// Print one JSON object (`summary`, and `samples` with --samples) instead of a summary.
     #[arg(long)]
     json: bool,
+    /// Fly the same flight N times and report the time per flight (JSON `timing`), measured in
+    /// the process (for the side-by-side timing in bench/rocketpy_compare.py).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    repeat: usize,
+}
+
+/// Time per flight over `--repeat` runs (s).
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Timing {
+    /// Flights timed.
+    pub repeat: usize,
+    /// Median time per flight (s).
+    pub median_s: f64,
+    /// Fastest flight (s).
+    pub min_s: f64,
+}
+
+/// The `--json` object: the result, plus `timing` with `--repeat`.
+#[derive(Debug, serde::Serialize)]
+struct Output<'a> {
+    #[serde(flatten)]
+    result: &'a SimResult,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing: Option<Timing>,
 }
 
 /// Flag names for the simulation's own fields, then the shared ones.
@@ -104,6 +128,22 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     };
     let mut result = simulate(&rocket, &loaded.motor, &launch, &config)
         .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    let timing = (args.repeat > 1).then(|| {
+        let mut times: Vec<f64> = (0..args.repeat)
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                let r = simulate(&rocket, &loaded.motor, &launch, &config);
+                std::hint::black_box(r).ok();
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        Timing {
+            repeat: args.repeat,
+            median_s: times[times.len() / 2],
+            min_s: times[0],
+        }
+    });
     if let Some(path) = &args.csv {
         write_csv(path, &result).with_context(|| format!("cannot write {}", path.display()))?;
     }
@@ -111,7 +151,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         result.samples.clear();
     }
     if args.json {
-        return print_json(&result);
+        return print_json(&Output {
+            result: &result,
+            timing,
+        });
     }
     let cross = cond.wind_speed_mps
         * (cond.wind_from_deg + 180.0 - azimuth_deg)
@@ -140,6 +183,14 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     );
     println!();
     print_summary(&result);
+    if let Some(t) = timing {
+        println!(
+            "  timing     {:.1} µs per flight (median of {}, fastest {:.1} µs)",
+            t.median_s * 1e6,
+            t.repeat,
+            t.min_s * 1e6
+        );
+    }
     Ok(())
 }
 
