@@ -2,7 +2,8 @@
 //! estimates against the 3DOF over random rockets, and the refitted Ka beside Table 2.
 //!
 //! Settings: defaults (Table 3, 100 runs, seed 1) < `--config FILE` < `--runs`, `--seed`.
-//! A progress bar is drawn on stderr when stderr is a terminal.
+//! A progress bar is drawn on stderr when stderr is a terminal. `--plot` draws Figure B1 with
+//! the plotting module.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -42,6 +43,9 @@ pub struct MontecarloArgs {
     /// Include every run's inputs and results in the JSON (`records`).
     #[arg(long)]
     records: bool,
+    /// Draw Figure B1 (estimate against 3DOF: Vx at burnout and Ymax) to FILE (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
 }
 
 /// Runs `tipoff montecarlo`.
@@ -83,6 +87,9 @@ pub fn run(args: &MontecarloArgs) -> anyhow::Result<()> {
     let tick = || bar.inc(1);
     let mut report = mc::run(&rocket, &config, !args.serial, Some(&tick))?;
     bar.finish_and_clear();
+    if let Some(path) = &args.plot {
+        crate::plot::render(&crate::plot::figures::figb1(&report), path)?;
+    }
     if !args.records {
         report.records.clear();
     }
