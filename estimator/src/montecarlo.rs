@@ -702,11 +702,12 @@ fn least_squares(rows: &[([f64; 3], f64)]) -> Option<Refit> {
         if a[c][c].abs() < 1e-300 {
             return None;
         }
-        for r in 0..k {
+        let pivot = a[c].clone();
+        for (r, row) in a.iter_mut().enumerate() {
             if r != c {
-                let f = a[r][c] / a[c][c];
-                for q in c..=k {
-                    a[r][q] -= f * a[c][q];
+                let f = row[c] / pivot[c];
+                for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                    *x -= f * p;
                 }
             }
         }

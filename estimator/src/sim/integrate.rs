@@ -145,12 +145,9 @@ impl Segment {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        let mut out = [0.0; 6];
-        for i in 0..6 {
-            out[i] =
-                h00 * self.y0[i] + h10 * h * self.f0[i] + h01 * self.y1[i] + h11 * h * self.f1[i];
-        }
-        out
+        std::array::from_fn(|i| {
+            h00 * self.y0[i] + h10 * h * self.f0[i] + h01 * self.y1[i] + h11 * h * self.f1[i]
+        })
     }
 
     /// The time in `[t0, t1]` where `g(state)` crosses zero, given `g` has opposite signs (or

@@ -670,7 +670,7 @@ impl<'m, 'a> Run<'m, 'a> {
                     } else {
                         (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
                     };
-                    if !(err <= 1.0) {
+                    if err.is_nan() || err > 1.0 {
                         self.rejected += 1;
                         h = h_step * factor.min(0.9);
                         if h < 1e-12 {

@@ -82,7 +82,7 @@ impl MotorTable {
     /// `(thrust N, propellant burnt kg, mass flow kg/s)` at `t_s`.
     #[inline]
     pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
-        if !(t_s > 0.0) {
+        if t_s.is_nan() || t_s <= 0.0 {
             let f0 = if t_s == 0.0 { self.points[0].1 } else { 0.0 };
             return (f0, 0.0, self.propellant_kg * f0 / self.total_ns);
         }
@@ -147,7 +147,7 @@ impl DensityCells {
     /// Density (kg/m³) at `h_m` above the pad.
     #[inline]
     pub fn at(&self, h_m: f64) -> f64 {
-        if !(h_m >= 0.0 && h_m < DENSITY_GRID_TOP_M) {
+        if !(0.0..DENSITY_GRID_TOP_M).contains(&h_m) {
             return self.site.at(h_m).density_kg_m3;
         }
         let u = h_m / DENSITY_CELL_M;
