@@ -1,1 +1,29 @@
-//! The tipoff node and CLI.
+//! # tipoff-node
+//!
+//! The `tipoff` binary's library: the pad-advice node over Zenoh and the command line.
+//!
+//! # Layout
+//! - [`config`]: `config/node.toml`, raw → validated, every bad key reported at once.
+//! - [`advisor`]: the pure advisor state machine (no async, no clock: `now` is passed in).
+//! - [`preview`]: the 3DOF preview hook ([`preview::Previewer`]).
+//! - [`transport`]: the only code that touches Zenoh.
+//! - [`daemon`]: loads rocket and motors, builds the advisor, `run(config, shutdown)`.
+//! - [`demo`]: the synthetic anemometer and table of `run --demo`.
+//! - [`cli`]: the command line; `main.rs` only calls [`cli::main`].
+//! - [`logging`]: tracing setup.
+//!
+//! # Conventions
+//! Wind direction is where the wind blows **from**, degrees clockwise from north; tilt is from
+//! vertical, toward the wind heading. Degrees only at the edges (messages, CLI, config).
+
+pub mod advisor;
+pub mod cli;
+pub mod config;
+pub mod daemon;
+pub mod demo;
+pub mod error;
+pub mod logging;
+pub mod preview;
+pub mod transport;
+
+pub use error::{Error, Result};

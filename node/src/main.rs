@@ -1,1 +1,5 @@
-fn main() {}
+//! `tipoff`: thin main; everything is in the library's `cli`.
+
+fn main() -> std::process::ExitCode {
+    tipoff_node::cli::main()
+}

@@ -1,0 +1,809 @@
+//! The advisor: a pure state machine from wind and motor inputs to launch advice.
+//!
+//! No async, no clock, no I/O: every event carries `now` (a wall-clock [`Time`]) and returns an
+//! [`Update`] saying what to publish. The transport feeds it and publishes what it returns.
+//!
+//! - **Wind window.** Samples are kept for `span_s` after they are received (the newest is always
+//!   kept). The estimate's wind is the window's mean speed and the direction of its mean wind
+//!   vector (the speed-weighted mean of the unit vectors, so 350° and 10° average to 0°, not
+//!   180°); its gust is the window's maximum of each sample's gust (or speed when none).
+//! - **Ages** are measured from when the node received a sample, not from the sample's own stamp,
+//!   so an anemometer with a wrong clock cannot make data look fresh or stale.
+//! - **Staleness.** When the newest wind sample is older than `staleness_s`, the advice turns NO-GO
+//!   with the reason "wind data stale" (through the estimator's `reassess`).
+//! - **Bad input** (undecodable, invalid field, unknown motor, estimator refusal): a named error
+//!   kept as `last_error`, counters incremented, state `error`; the last good advice is kept and
+//!   repeated by the heartbeat with its growing `age_s`.
+//! - **Preview.** After each recompute that changed the advice, [`Update::preview`] carries what a
+//!   3DOF needs; the transport runs it off this thread at a bounded rate (see `crate::preview`).
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+
+use tipoff_estimator::advice::{Conditions, Estimate, Limits, estimate};
+use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::rocket::Rocket;
+use tipoff_msgs::{LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, WindSample};
+
+/// Reason the estimator's verdict gives for old wind, as the issue asks.
+pub const STALE_REASON: &str = "wind data stale";
+
+/// What the advisor needs besides the rocket and the motors.
+#[derive(Clone, Debug)]
+pub struct AdvisorSettings {
+    /// Site name.
+    pub site: String,
+    /// Pad name.
+    pub pad: String,
+    /// Wind window span (s).
+    pub span_s: f64,
+    /// Staleness limit (s).
+    pub staleness_s: f64,
+    /// Launcher length (m).
+    pub launcher_m: f64,
+    /// Airframe error (rad); none: the estimator's default.
+    pub airframe_error_rad: Option<f64>,
+    /// Thrust misalignment (rad); none: the estimator's default for the motor.
+    pub thrust_misalignment_rad: Option<f64>,
+    /// Pad atmosphere.
+    pub atmosphere: Site,
+    /// GO/NO-GO limits.
+    pub limits: Limits,
+    /// Whether to ask for previews.
+    pub preview: bool,
+}
+
+/// Counters reported in [`NodeStatus`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Wind samples received, good and bad.
+    pub wind_received: u64,
+    /// Motor selections received, good and bad.
+    pub motor_received: u64,
+    /// Bad inputs (undecodable, invalid, unknown motor).
+    pub bad_inputs: u64,
+    /// Inputs the estimator refused.
+    pub estimate_errors: u64,
+    /// Advice handed out for publishing.
+    pub advice_published: u64,
+    /// Previews published (counted by the transport through [`Advisor::preview_published`]).
+    pub preview_published: u64,
+}
+
+/// What a 3DOF preview needs: the inputs of one advice.
+#[derive(Clone, Debug)]
+pub struct PreviewRequest {
+    /// `seq` of the advice.
+    pub advice_seq: u64,
+    /// Site name.
+    pub site: String,
+    /// Pad name.
+    pub pad: String,
+    /// The rocket.
+    pub rocket: Arc<Rocket>,
+    /// The motor.
+    pub motor: Motor,
+    /// The conditions of the advice.
+    pub conditions: Conditions,
+    /// The limits.
+    pub limits: Limits,
+    /// The estimate (tilt, azimuth and the rest).
+    pub estimate: Estimate,
+}
+
+/// What to publish after an event.
+#[derive(Clone, Debug, Default)]
+pub struct Update {
+    /// Advice to publish now.
+    pub advice: Option<LaunchAdvice>,
+    /// Status to publish now (on errors and state changes, and with each heartbeat).
+    pub status: Option<NodeStatus>,
+    /// A preview to compute.
+    pub preview: Option<PreviewRequest>,
+}
+
+#[derive(Clone, Debug)]
+struct ReceivedWind {
+    at: Time,
+    sample: WindSample,
+}
+
+#[derive(Clone, Debug)]
+struct ActiveMotor {
+    motor: Motor,
+    /// When the selection arrived; none for the configured default.
+    selected_at: Option<Time>,
+}
+
+#[derive(Clone, Debug)]
+struct Current {
+    advice: LaunchAdvice,
+    estimate: Estimate,
+    computed_at: Time,
+    stale: bool,
+}
+
+/// The advisor state machine. See the module docs.
+#[derive(Debug)]
+pub struct Advisor {
+    settings: AdvisorSettings,
+    rocket: Arc<Rocket>,
+    catalog: Catalog,
+    motor: Option<ActiveMotor>,
+    window: VecDeque<ReceivedWind>,
+    current: Option<Current>,
+    seq: u64,
+    started: Time,
+    last_error: Option<(Time, String)>,
+    input_bad: bool,
+    counters: Counters,
+}
+
+impl Advisor {
+    /// A new advisor at `now`; `motor` is the configured default (none: wait for a selection).
+    pub fn new(
+        settings: AdvisorSettings,
+        rocket: Rocket,
+        catalog: Catalog,
+        motor: Option<Motor>,
+        now: Time,
+    ) -> Self {
+        Self {
+            settings,
+            rocket: Arc::new(rocket),
+            catalog,
+            motor: motor.map(|motor| ActiveMotor {
+                motor,
+                selected_at: None,
+            }),
+            window: VecDeque::new(),
+            current: None,
+            seq: 0,
+            started: now,
+            last_error: None,
+            input_bad: false,
+            counters: Counters::default(),
+        }
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &AdvisorSettings {
+        &self.settings
+    }
+
+    /// The counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// The last error, if any.
+    pub fn last_error(&self) -> Option<&str> {
+        self.last_error.as_ref().map(|(_, e)| e.as_str())
+    }
+
+    /// A wind sample arrived (already decoded; validated here).
+    pub fn on_wind(&mut self, now: Time, sample: WindSample) -> Update {
+        self.counters.wind_received += 1;
+        if let Err(e) = sample.validate() {
+            return self.bad_input(now, Topic::Wind, &e.to_string());
+        }
+        self.window.push_back(ReceivedWind { at: now, sample });
+        self.prune(now);
+        self.input_bad = false;
+        self.recompute(now)
+    }
+
+    /// A motor selection arrived (already decoded; validated and looked up here).
+    pub fn on_motor(&mut self, now: Time, selection: MotorSelection) -> Update {
+        self.counters.motor_received += 1;
+        if let Err(e) = selection.validate() {
+            return self.bad_input(now, Topic::Motor, &e.to_string());
+        }
+        if selection.count != 1 {
+            let msg = format!(
+                "count must be 1 (clusters are not supported), got {}",
+                selection.count
+            );
+            return self.bad_input(now, Topic::Motor, &msg);
+        }
+        let found = self
+            .catalog
+            .find(&selection.motor, selection.manufacturer.as_deref())
+            .cloned();
+        match found {
+            Ok(motor) => {
+                self.motor = Some(ActiveMotor {
+                    motor,
+                    selected_at: Some(now),
+                });
+                self.input_bad = false;
+                self.recompute(now)
+            }
+            Err(e) => self.bad_input(now, Topic::Motor, &e.to_string()),
+        }
+    }
+
+    /// A payload on `topic` could not be decoded.
+    pub fn on_undecodable(&mut self, now: Time, topic: Topic, error: &str) -> Update {
+        match topic {
+            Topic::Wind => self.counters.wind_received += 1,
+            Topic::Motor => self.counters.motor_received += 1,
+            _ => {}
+        }
+        self.bad_input(now, topic, error)
+    }
+
+    /// The heartbeat: prune the window, turn stale advice NO-GO, and repeat advice and status.
+    pub fn tick(&mut self, now: Time) -> Update {
+        self.prune(now);
+        let mut update = Update::default();
+        if self.current.as_ref().is_some_and(|c| !c.stale) && self.wind_stale(now) {
+            update.advice = self.mark_stale(now);
+        }
+        if update.advice.is_none() {
+            update.advice = self.advice(now);
+            if update.advice.is_some() {
+                self.counters.advice_published += 1;
+            }
+        }
+        update.status = Some(self.status(now));
+        update
+    }
+
+    /// The current advice with its age at `now` (what a `get` returns); none before the first.
+    pub fn advice(&self, now: Time) -> Option<LaunchAdvice> {
+        self.current.as_ref().map(|c| {
+            let mut a = c.advice.clone();
+            a.age_s = now.seconds_since(c.computed_at).max(0.0);
+            a
+        })
+    }
+
+    /// The status at `now`.
+    pub fn status(&self, now: Time) -> NodeStatus {
+        let state = match &self.current {
+            _ if self.input_bad => NodeState::Error,
+            None => NodeState::Waiting,
+            Some(c) if c.stale => NodeState::Stale,
+            Some(_) => NodeState::Ok,
+        };
+        let (last_error_stamp, last_error) = self.last_error.clone().unwrap_or_default();
+        NodeStatus {
+            stamp: now,
+            site: self.settings.site.clone(),
+            pad: self.settings.pad.clone(),
+            state,
+            last_error,
+            last_error_stamp,
+            uptime_s: now.seconds_since(self.started).max(0.0),
+            advice_age_s: self
+                .current
+                .as_ref()
+                .map_or(-1.0, |c| now.seconds_since(c.computed_at).max(0.0)),
+            wind_age_s: self.wind_age_s(now).unwrap_or(-1.0),
+            motor: self
+                .motor
+                .as_ref()
+                .map(|m| m.motor.designation.clone())
+                .unwrap_or_default(),
+            wind_received: self.counters.wind_received,
+            motor_received: self.counters.motor_received,
+            bad_inputs: self.counters.bad_inputs,
+            estimate_errors: self.counters.estimate_errors,
+            advice_published: self.counters.advice_published,
+            preview_published: self.counters.preview_published,
+        }
+    }
+
+    /// The transport published a preview.
+    pub fn preview_published(&mut self) {
+        self.counters.preview_published += 1;
+    }
+
+    /// The previewer failed: kept as the last error; the advice and the state are not touched.
+    pub fn preview_failed(&mut self, now: Time, error: &str) {
+        self.last_error = Some((now, format!("preview: {error}")));
+    }
+
+    fn bad_input(&mut self, now: Time, topic: Topic, error: &str) -> Update {
+        self.counters.bad_inputs += 1;
+        self.input_bad = true;
+        self.last_error = Some((now, format!("{topic}: {error}")));
+        Update {
+            status: Some(self.status(now)),
+            ..Update::default()
+        }
+    }
+
+    fn wind_age_s(&self, now: Time) -> Option<f64> {
+        self.window.back().map(|w| now.seconds_since(w.at).max(0.0))
+    }
+
+    fn wind_stale(&self, now: Time) -> bool {
+        self.wind_age_s(now)
+            .is_none_or(|age| age > self.settings.staleness_s)
+    }
+
+    /// Drops samples received more than `span_s` ago, always keeping the newest.
+    fn prune(&mut self, now: Time) {
+        while self.window.len() > 1
+            && self
+                .window
+                .front()
+                .is_some_and(|w| now.seconds_since(w.at) > self.settings.span_s)
+        {
+            self.window.pop_front();
+        }
+    }
+
+    /// Mean speed, mean-vector direction (from, deg) and max gust of the window.
+    fn wind_summary(&self) -> Option<(f64, f64, f64)> {
+        let newest = self.window.back()?;
+        let n = self.window.len() as f64;
+        let (mut speed, mut east, mut north, mut gust) = (0.0, 0.0, 0.0, 0.0_f64);
+        for w in &self.window {
+            let s = &w.sample;
+            speed += s.speed_mps;
+            let d = s.direction_from_deg.to_radians();
+            east += s.speed_mps * d.sin();
+            north += s.speed_mps * d.cos();
+            gust = gust.max(s.peak_mps());
+        }
+        let direction = if east.hypot(north) > 1e-9 {
+            east.atan2(north).to_degrees().rem_euclid(360.0)
+        } else {
+            newest.sample.direction_from_deg.rem_euclid(360.0)
+        };
+        Some((speed / n, direction, gust))
+    }
+
+    fn recompute(&mut self, now: Time) -> Update {
+        let mut update = Update::default();
+        let (Some(active), Some((speed, from_deg, gust))) =
+            (self.motor.clone(), self.wind_summary())
+        else {
+            update.status = Some(self.status(now));
+            return update;
+        };
+        let conditions = Conditions {
+            launcher_m: self.settings.launcher_m,
+            wind_speed_mps: speed,
+            wind_from_deg: from_deg,
+            gust_mps: gust,
+            airframe_error_rad: self.settings.airframe_error_rad,
+            thrust_misalignment_rad: self.settings.thrust_misalignment_rad,
+            site: self.settings.atmosphere,
+            ..Conditions::default()
+        };
+        let stale = self.wind_stale(now);
+        let limits = self.settings.limits;
+        // The estimator returns errors, never panics by contract; a bug must still not take the
+        // pad's advice down with it, so a panic is one more estimate error.
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            estimate(&self.rocket, &active.motor, &conditions, &limits)
+        }));
+        let mut est = match result {
+            Ok(Ok(e)) => e,
+            Ok(Err(e)) => return self.estimate_error(now, &e.to_string()),
+            Err(_) => return self.estimate_error(now, "the estimator panicked on these inputs"),
+        };
+        est.reassess(&limits, stale);
+        let advice = self.to_advice(now, &est, &active);
+        if let Err(e) = tipoff_msgs::Message::validate(&advice) {
+            return self.estimate_error(now, &format!("estimate gave {e}"));
+        }
+        if let Some(c) = &mut self.current
+            && same_content(&c.advice, &advice)
+        {
+            // Same advice: keep its seq, but it is fresh again; the heartbeat repeats it.
+            c.computed_at = now;
+            c.advice.stamp = now;
+            c.advice.wind_age_s = advice.wind_age_s;
+            c.advice.motor_age_s = advice.motor_age_s;
+            c.advice.wind_samples = advice.wind_samples;
+            return update;
+        }
+        let state_before = self.status(now).state;
+        self.seq += 1;
+        let mut advice = advice;
+        advice.seq = self.seq;
+        if self.settings.preview {
+            update.preview = Some(PreviewRequest {
+                advice_seq: self.seq,
+                site: self.settings.site.clone(),
+                pad: self.settings.pad.clone(),
+                rocket: Arc::clone(&self.rocket),
+                motor: active.motor.clone(),
+                conditions: conditions.clone(),
+                limits,
+                estimate: est.clone(),
+            });
+        }
+        self.current = Some(Current {
+            advice: advice.clone(),
+            estimate: est,
+            computed_at: now,
+            stale,
+        });
+        self.counters.advice_published += 1;
+        update.advice = Some(advice);
+        let state_after = self.status(now).state;
+        if state_after != state_before {
+            update.status = Some(self.status(now));
+        }
+        update
+    }
+
+    /// Turns the current advice NO-GO "wind data stale" without calling the estimator: the
+    /// stored estimate is re-assessed, so an estimator failure cannot leave a stale GO standing.
+    fn mark_stale(&mut self, now: Time) -> Option<LaunchAdvice> {
+        let limits = self.settings.limits;
+        let cur = self.current.as_mut()?;
+        cur.estimate.reassess(&limits, true);
+        cur.stale = true;
+        cur.computed_at = now;
+        self.seq += 1;
+        let a = &mut cur.advice;
+        a.seq = self.seq;
+        a.stamp = now;
+        a.go = cur.estimate.go;
+        a.reasons.clone_from(&cur.estimate.reasons);
+        let newest = self.window.back().map(|w| w.at);
+        a.wind_age_s = newest.map_or(0.0, |t| now.seconds_since(t).max(0.0));
+        self.counters.advice_published += 1;
+        Some(a.clone())
+    }
+
+    fn estimate_error(&mut self, now: Time, error: &str) -> Update {
+        self.counters.estimate_errors += 1;
+        self.input_bad = true;
+        self.last_error = Some((now, format!("estimate: {error}")));
+        Update {
+            status: Some(self.status(now)),
+            ..Update::default()
+        }
+    }
+
+    fn to_advice(&self, now: Time, e: &Estimate, active: &ActiveMotor) -> LaunchAdvice {
+        LaunchAdvice {
+            stamp: now,
+            site: self.settings.site.clone(),
+            pad: self.settings.pad.clone(),
+            seq: 0,
+            age_s: 0.0,
+            rocket: self.rocket.name.clone(),
+            motor: active.motor.designation.clone(),
+            motor_manufacturer: active.motor.manufacturer.clone(),
+            launcher_m: e.launcher_m,
+            wind_speed_mps: e.wind_speed_mps,
+            wind_from_deg: e.wind_from_deg,
+            gust_mps: e.gust_mps,
+            wind_samples: u32::try_from(self.window.len()).unwrap_or(u32::MAX),
+            wind_span_s: self.settings.span_s,
+            wind_age_s: self.wind_age_s(now).unwrap_or(0.0),
+            motor_age_s: active
+                .selected_at
+                .map_or(-1.0, |t| now.seconds_since(t).max(0.0)),
+            v_tip_mps: e.v_tip_mps,
+            v_burnout_mps: e.v_burnout_mps,
+            apogee_m: e.apogee_m,
+            time_to_apogee_s: e.time_to_apogee_s,
+            natural_freq_rad_s: e.natural_freq_rad_s,
+            damping_ratio: e.damping_ratio,
+            alpha_wind_rad: e.alpha_wind_rad,
+            alpha_peak_rad: e.alpha_peak_rad,
+            gamma_wind_rad: e.gamma_wind_rad,
+            gamma_rad: e.gamma_rad,
+            turn_loss_m: e.turn_loss_m,
+            ymax_m: e.ymax_m,
+            ymax_tilted_m: e.ymax_tilted_m,
+            tilt_deg: e.tilt_deg,
+            tilt_azimuth_deg: e.tilt_azimuth_deg,
+            critical_wind_mps: e.critical_wind_mps,
+            static_margin_cal: e.static_margin_cal,
+            go: e.go,
+            reasons: e.reasons.clone(),
+        }
+    }
+}
+
+/// Equal advice, ignoring stamp, seq and ages.
+fn same_content(a: &LaunchAdvice, b: &LaunchAdvice) -> bool {
+    let strip = |x: &LaunchAdvice| LaunchAdvice {
+        stamp: Time::ZERO,
+        seq: 0,
+        age_s: 0.0,
+        wind_age_s: 0.0,
+        motor_age_s: 0.0,
+        ..x.clone()
+    };
+    strip(a) == strip(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tipoff_msgs::NodeState;
+
+    const ROCKET: &str = include_str!("../../config/rockets/report-validation.toml");
+
+    fn t(s: f64) -> Time {
+        Time::from_secs_f64(1_000.0 + s)
+    }
+
+    fn settings() -> AdvisorSettings {
+        AdvisorSettings {
+            site: "field".into(),
+            pad: "pad1".into(),
+            span_s: 10.0,
+            staleness_s: 5.0,
+            launcher_m: 1.0,
+            airframe_error_rad: None,
+            thrust_misalignment_rad: None,
+            atmosphere: Site::default(),
+            limits: Limits::default(),
+            preview: true,
+        }
+    }
+
+    fn advisor_with(settings: AdvisorSettings) -> Advisor {
+        let rocket = Rocket::from_toml_str(ROCKET, "report-validation.toml").expect("rocket");
+        let catalog = Catalog::bundled();
+        let motor = rocket
+            .reference_motor(&catalog)
+            .expect("motor")
+            .expect("the file pins a motor");
+        Advisor::new(settings, rocket, catalog, Some(motor), t(0.0))
+    }
+
+    fn advisor() -> Advisor {
+        advisor_with(settings())
+    }
+
+    fn wind(speed: f64, from: f64, gust: Option<f64>) -> WindSample {
+        WindSample {
+            gust_mps: gust,
+            ..WindSample::new(speed, from)
+        }
+    }
+
+    #[test]
+    fn no_wind_no_advice_waiting() {
+        let mut a = advisor();
+        assert!(a.advice(t(1.0)).is_none());
+        let u = a.tick(t(1.0));
+        assert!(u.advice.is_none());
+        assert_eq!(u.status.expect("status").state, NodeState::Waiting);
+    }
+
+    #[test]
+    fn wind_advice_tilts_downwind() {
+        for (from, toward) in [(270.0, 90.0), (350.0, 170.0), (10.0, 190.0), (180.0, 0.0)] {
+            let mut a = advisor();
+            let u = a.on_wind(t(1.0), wind(3.0, from, None));
+            let adv = u.advice.expect("advice on the first sample");
+            assert!(adv.tilt_deg > 0.0, "tilt {}", adv.tilt_deg);
+            assert!(
+                (adv.tilt_azimuth_deg - toward).abs() < 1e-9,
+                "from {from}: toward {}",
+                adv.tilt_azimuth_deg
+            );
+            assert_eq!(adv.seq, 1);
+            assert_eq!((adv.wind_speed_mps, adv.wind_samples), (3.0, 1));
+            assert!(u.preview.is_some());
+            assert_eq!(u.status.expect("state changed").state, NodeState::Ok);
+        }
+    }
+
+    #[test]
+    fn stronger_wind_more_tilt() {
+        let mut a = advisor();
+        let t1 = a
+            .on_wind(t(1.0), wind(1.0, 0.0, None))
+            .advice
+            .expect("a")
+            .tilt_deg;
+        let mut b = advisor();
+        let t3 = b
+            .on_wind(t(1.0), wind(3.0, 0.0, None))
+            .advice
+            .expect("a")
+            .tilt_deg;
+        assert!(t3 > t1, "{t3} > {t1}");
+    }
+
+    #[test]
+    fn window_mean_speed_vector_direction_max_gust() {
+        let mut a = advisor();
+        a.on_wind(t(1.0), wind(2.0, 350.0, Some(5.0)));
+        let adv = a
+            .on_wind(t(2.0), wind(4.0, 10.0, None))
+            .advice
+            .expect("advice");
+        assert!((adv.wind_speed_mps - 3.0).abs() < 1e-12);
+        // speed-weighted mean of 350° (2 m/s) and 10° (4 m/s): a little east of north
+        let expect = (4.0 * 10f64.to_radians().sin() + 2.0 * 350f64.to_radians().sin())
+            .atan2(4.0 * 10f64.to_radians().cos() + 2.0 * 350f64.to_radians().cos())
+            .to_degrees();
+        assert!(
+            (adv.wind_from_deg - expect).abs() < 1e-9,
+            "{} vs {expect}",
+            adv.wind_from_deg
+        );
+        assert!(adv.wind_from_deg > 0.0 && adv.wind_from_deg < 10.0);
+        assert_eq!(adv.gust_mps, 5.0);
+        assert_eq!(adv.wind_samples, 2);
+        // at 11.5 s the first sample (10.5 s old) has left the 10 s window, the second has not
+        let adv = a
+            .on_wind(t(11.5), wind(4.0, 10.0, None))
+            .advice
+            .expect("advice");
+        assert_eq!((adv.wind_samples, adv.gust_mps), (2, 4.0));
+    }
+
+    #[test]
+    fn stale_wind_turns_no_go_then_recovers() {
+        let mut a = advisor();
+        let first = a
+            .on_wind(t(0.0), wind(2.0, 90.0, None))
+            .advice
+            .expect("advice");
+        assert!(!first.reasons.iter().any(|r| r == STALE_REASON));
+        let u = a.tick(t(4.0));
+        assert_eq!(u.advice.expect("heartbeat").seq, first.seq, "not stale yet");
+        let u = a.tick(t(6.0));
+        let stale = u.advice.expect("stale advice");
+        assert!(!stale.go);
+        assert!(
+            stale.reasons.iter().any(|r| r == STALE_REASON),
+            "{:?}",
+            stale.reasons
+        );
+        assert_eq!(stale.seq, first.seq + 1);
+        assert_eq!(u.status.expect("status").state, NodeState::Stale);
+        // stays stale, no new seq
+        assert_eq!(a.tick(t(7.0)).advice.expect("hb").seq, stale.seq);
+        // fresh wind: recomputed, the stale reason is gone
+        let fresh = a
+            .on_wind(t(8.0), wind(2.0, 90.0, None))
+            .advice
+            .expect("advice");
+        assert!(!fresh.reasons.iter().any(|r| r == STALE_REASON));
+        assert_eq!(a.status(t(8.0)).state, NodeState::Ok);
+    }
+
+    #[test]
+    fn bad_wind_named_error_advice_kept_with_age() {
+        let mut a = advisor();
+        let good = a
+            .on_wind(t(1.0), wind(2.0, 90.0, None))
+            .advice
+            .expect("advice");
+        for (bad, field) in [
+            (
+                wind(f64::NAN, 90.0, None),
+                "wind: speed_mps must be finite and >= 0, got NaN",
+            ),
+            (
+                wind(-1.0, 90.0, None),
+                "wind: speed_mps must be finite and >= 0, got -1",
+            ),
+            (
+                wind(2.0, 400.0, None),
+                "wind: direction_from_deg must be <= 360 deg, got 400",
+            ),
+            (
+                wind(2.0, 90.0, Some(f64::INFINITY)),
+                "wind: gust_mps must be finite and >= 0, got inf",
+            ),
+        ] {
+            let u = a.on_wind(t(2.0), bad);
+            assert!(u.advice.is_none());
+            let s = u.status.expect("status on error");
+            assert_eq!(s.state, NodeState::Error);
+            assert_eq!(s.last_error, field);
+        }
+        let c = a.counters();
+        assert_eq!((c.wind_received, c.bad_inputs), (5, 4));
+        let kept = a.advice(t(3.5)).expect("kept");
+        assert_eq!(kept.seq, good.seq);
+        assert!((kept.age_s - 2.5).abs() < 1e-6, "age {}", kept.age_s);
+        assert_eq!(kept.wind_speed_mps, good.wind_speed_mps);
+    }
+
+    #[test]
+    fn undecodable_counts_and_names_topic() {
+        let mut a = advisor();
+        let s = a
+            .on_undecodable(t(1.0), Topic::Wind, "cannot decode")
+            .status
+            .expect("status");
+        assert_eq!(s.last_error, "wind: cannot decode");
+        assert_eq!((s.wind_received, s.bad_inputs), (1, 1));
+    }
+
+    #[test]
+    fn motor_change_recomputes_unknown_motor_refused() {
+        let mut a = advisor();
+        let first = a
+            .on_wind(t(1.0), wind(2.0, 90.0, None))
+            .advice
+            .expect("advice");
+        let u = a.on_motor(t(2.0), MotorSelection::new("A8"));
+        let second = u
+            .advice
+            .unwrap_or_else(|| panic!("recompute: {:?}", a.last_error()));
+        assert_eq!(second.seq, first.seq + 1);
+        assert_ne!(second.motor, first.motor);
+        assert!(second.motor.starts_with("A8"), "{}", second.motor);
+        assert!((second.motor_age_s - 0.0).abs() < 1e-9);
+        assert!(second.v_tip_mps != first.v_tip_mps);
+        let u = a.on_motor(t(3.0), MotorSelection::new("Z999"));
+        assert!(u.advice.is_none());
+        let s = u.status.expect("status");
+        assert!(s.last_error.starts_with("motor: "), "{}", s.last_error);
+        assert!(s.last_error.contains("Z999"), "{}", s.last_error);
+        let u = a.on_motor(
+            t(3.0),
+            MotorSelection {
+                count: 3,
+                ..MotorSelection::new("A8")
+            },
+        );
+        assert_eq!(
+            u.status.expect("status").last_error,
+            "motor: count must be 1 (clusters are not supported), got 3"
+        );
+        assert_eq!(a.advice(t(4.0)).expect("kept").seq, second.seq);
+        assert_eq!(a.counters().bad_inputs, 2);
+    }
+
+    #[test]
+    fn estimator_error_is_a_status_error_not_a_panic() {
+        let mut s = settings();
+        s.limits.alpha_max_deg = 120.0; // the estimator refuses it
+        let mut a = advisor_with(s);
+        let u = a.on_wind(t(1.0), wind(2.0, 90.0, None));
+        assert!(u.advice.is_none());
+        let st = u.status.expect("status");
+        assert_eq!(st.state, NodeState::Error);
+        assert!(st.last_error.starts_with("estimate: "), "{}", st.last_error);
+        assert!(st.last_error.contains("alpha_max_deg"), "{}", st.last_error);
+        assert_eq!(a.counters().estimate_errors, 1);
+    }
+
+    #[test]
+    fn same_wind_again_no_new_advice() {
+        let mut a = advisor_with(AdvisorSettings {
+            span_s: 0.5,
+            ..settings()
+        });
+        let first = a
+            .on_wind(t(1.0), wind(2.0, 90.0, None))
+            .advice
+            .expect("advice");
+        let u = a.on_wind(t(2.0), wind(2.0, 90.0, None));
+        assert!(
+            u.advice.is_none(),
+            "unchanged advice is left to the heartbeat"
+        );
+        assert_eq!(a.advice(t(2.0)).expect("a").seq, first.seq);
+        assert_eq!(a.advice(t(2.0)).expect("a").age_s, 0.0, "but it is fresh");
+    }
+
+    #[test]
+    fn strong_gust_no_go_with_reason() {
+        let mut a = advisor();
+        let adv = a
+            .on_wind(t(1.0), wind(3.0, 90.0, Some(12.0)))
+            .advice
+            .expect("advice");
+        assert!(!adv.go);
+        assert!(
+            adv.reasons.iter().any(|r| r.contains("gust")),
+            "{:?}",
+            adv.reasons
+        );
+    }
+}

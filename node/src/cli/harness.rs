@@ -1,0 +1,465 @@
+//! Harness commands: `tipoff pub wind|motor`, `tipoff echo advice|status|preview`,
+//! `tipoff get advice|preview`. Each opens its own Zenoh session (peer, connecting to
+//! `tcp/127.0.0.1:7447` unless told, multicast scouting off) and closes it when done.
+
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{Args, Subcommand, ValueEnum};
+use tipoff_msgs::{
+    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic, TrajectoryPreview,
+    WindSample, keys,
+};
+use zenoh::Session;
+use zenoh::sample::Sample;
+
+use super::common::ZenohArgs;
+use crate::transport::zenoh::{self as zt, Role};
+
+fn parse_encoding(s: &str) -> Result<Encoding, String> {
+    match s {
+        "json" => Ok(Encoding::Json),
+        "cdr" => Ok(Encoding::Cdr),
+        _ => Err(format!("encoding must be json or cdr, got {s:?}")),
+    }
+}
+
+/// `tipoff pub …`.
+#[derive(Subcommand, Debug)]
+pub enum PubCommand {
+    /// Publish a wind sample (direction is where the wind blows FROM).
+    Wind(PubWindArgs),
+    /// Publish a motor selection.
+    Motor(PubMotorArgs),
+}
+
+/// Arguments of `tipoff pub wind`.
+#[derive(Args, Debug)]
+pub struct PubWindArgs {
+    /// Mean wind speed (m/s).
+    #[arg(long, value_name = "MPS", allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Wind direction, where it blows FROM, degrees clockwise from north.
+    #[arg(long = "from", value_name = "DEG", allow_hyphen_values = true)]
+    pub from_deg: f64,
+    /// Gust speed (m/s).
+    #[arg(long, value_name = "MPS", allow_hyphen_values = true)]
+    pub gust: Option<f64>,
+    /// Source name carried in the sample.
+    #[arg(long, default_value = "tipoff-cli")]
+    pub source: String,
+    /// Payload encoding: json or cdr.
+    #[arg(long, default_value = "json", value_parser = parse_encoding)]
+    pub encoding: Encoding,
+    /// Publish this many samples.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: u32,
+    /// Rate of repeated samples (Hz).
+    #[arg(long, default_value_t = 10.0)]
+    pub rate_hz: f64,
+    /// How long to wait for the node's subscriber (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub wait_s: f64,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// Arguments of `tipoff pub motor`.
+#[derive(Args, Debug)]
+pub struct PubMotorArgs {
+    /// Motor common name or designation, e.g. C6 or C6-5.
+    pub name: String,
+    /// Manufacturer, when the name is ambiguous.
+    #[arg(long)]
+    pub manufacturer: Option<String>,
+    /// Motors in the cluster.
+    #[arg(long, default_value_t = 1)]
+    pub count: u8,
+    /// Payload encoding: json or cdr.
+    #[arg(long, default_value = "json", value_parser = parse_encoding)]
+    pub encoding: Encoding,
+    /// How long to wait for the node's subscriber (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub wait_s: f64,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// What `echo` prints.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EchoTopic {
+    /// Launch advice.
+    Advice,
+    /// Node status.
+    Status,
+    /// 3DOF previews.
+    Preview,
+}
+
+/// Arguments of `tipoff echo`.
+#[derive(Args, Debug)]
+pub struct EchoArgs {
+    /// The topic.
+    #[arg(value_enum)]
+    pub topic: EchoTopic,
+    /// Print each message as one line of JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Every pad of the site (`tipoff/<site>/*/<topic>`).
+    #[arg(long)]
+    pub all_pads: bool,
+    /// Exit after this many messages.
+    #[arg(long, value_name = "N")]
+    pub count: Option<u64>,
+    /// Give up after this many seconds (an error when --count was not reached).
+    #[arg(long, value_name = "SECONDS")]
+    pub timeout_s: Option<f64>,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// What `get` asks for.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GetTopic {
+    /// The latest launch advice.
+    Advice,
+    /// The latest 3DOF preview.
+    Preview,
+}
+
+/// Arguments of `tipoff get`.
+#[derive(Args, Debug)]
+pub struct GetArgs {
+    /// The topic.
+    #[arg(value_enum)]
+    pub topic: GetTopic,
+    /// Print each reply as one line of JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Every pad of the site.
+    #[arg(long)]
+    pub all_pads: bool,
+    /// How long to wait for replies (s).
+    #[arg(long, default_value_t = 3.0)]
+    pub timeout_s: f64,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+fn seconds(flag: &str, v: f64) -> anyhow::Result<Duration> {
+    if v.is_finite() && v > 0.0 {
+        Ok(Duration::from_secs_f64(v))
+    } else {
+        anyhow::bail!("{flag} must be > 0 s, got {v}")
+    }
+}
+
+async fn open_client(z: &ZenohArgs) -> anyhow::Result<Session> {
+    Ok(zt::open(&z.settings(), Role::Client).await?)
+}
+
+async fn close(session: Session) -> anyhow::Result<()> {
+    session
+        .close()
+        .await
+        .map_err(|e| anyhow::anyhow!("closing the session: {e}"))
+}
+
+/// Publishes `msgs` on `key`, after waiting for a subscriber.
+async fn publish<T: Message>(
+    z: &ZenohArgs,
+    topic: Topic,
+    encoding: Encoding,
+    wait_s: f64,
+    msgs: Vec<T>,
+    period: Duration,
+) -> anyhow::Result<()> {
+    let key = keys::key(&z.site()?, &z.pad()?, topic);
+    let wait = seconds("--wait-s", wait_s)?;
+    let session = open_client(z).await?;
+    let publisher = zt::declare_publisher::<T>(&session, key.clone(), encoding).await?;
+    if !zt::wait_for_subscriber(&publisher, wait).await {
+        drop(publisher);
+        close(session).await?;
+        anyhow::bail!(
+            "no subscriber on {key} within {wait_s} s: is a node running, and reachable with --connect?"
+        );
+    }
+    let n = msgs.len();
+    for (i, m) in msgs.into_iter().enumerate() {
+        let bytes = encoding.encode(&m)?;
+        publisher
+            .put(bytes)
+            .await
+            .map_err(|e| anyhow::anyhow!("publishing on {key}: {e}"))?;
+        if i + 1 < n {
+            tokio::time::sleep(period).await;
+        }
+    }
+    eprintln!("published {n} {} on {key} as {encoding}", T::NAME);
+    drop(publisher);
+    close(session).await
+}
+
+/// Runs `tipoff pub …`.
+pub fn run_pub(cmd: PubCommand) -> anyhow::Result<ExitCode> {
+    super::runtime()?.block_on(async move {
+        match cmd {
+            PubCommand::Wind(a) => {
+                let period =
+                    Duration::from_secs_f64(1.0 / seconds("--rate-hz", a.rate_hz)?.as_secs_f64());
+                let msgs = (0..a.repeat.max(1))
+                    .map(|_| WindSample {
+                        stamp: zt::now(),
+                        speed_mps: a.speed,
+                        direction_from_deg: a.from_deg,
+                        gust_mps: a.gust,
+                        source: a.source.clone(),
+                    })
+                    .collect();
+                publish(&a.zenoh, Topic::Wind, a.encoding, a.wait_s, msgs, period).await
+            }
+            PubCommand::Motor(a) => {
+                let m = MotorSelection {
+                    stamp: zt::now(),
+                    motor: a.name,
+                    manufacturer: a.manufacturer,
+                    count: a.count,
+                };
+                publish(
+                    &a.zenoh,
+                    Topic::Motor,
+                    a.encoding,
+                    a.wait_s,
+                    vec![m],
+                    Duration::ZERO,
+                )
+                .await
+            }
+        }
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A one-line summary of an advice.
+pub fn advice_line(a: &LaunchAdvice) -> String {
+    format!(
+        "{}/{} #{} {} tilt {:.2} deg toward {:.1} deg | wind {:.2} m/s from {:.1} deg, gust {:.2} m/s ({} samples, {:.1} s old) | critical {:.2} m/s | motor {} | age {:.1} s{}",
+        a.site,
+        a.pad,
+        a.seq,
+        if a.go { "GO" } else { "NO-GO" },
+        a.tilt_deg,
+        a.tilt_azimuth_deg,
+        a.wind_speed_mps,
+        a.wind_from_deg,
+        a.gust_mps,
+        a.wind_samples,
+        a.wind_age_s,
+        a.critical_wind_mps,
+        a.motor,
+        a.age_s,
+        if a.reasons.is_empty() {
+            String::new()
+        } else {
+            format!(" | {}", a.reasons.join("; "))
+        }
+    )
+}
+
+/// A one-line summary of a status.
+pub fn status_line(s: &NodeStatus) -> String {
+    format!(
+        "{}/{} {} | motor {} | wind age {:.1} s | advice age {:.1} s | wind {} motor {} bad {} estimate errors {} advice {} preview {}{}",
+        s.site,
+        s.pad,
+        s.state,
+        s.motor,
+        s.wind_age_s,
+        s.advice_age_s,
+        s.wind_received,
+        s.motor_received,
+        s.bad_inputs,
+        s.estimate_errors,
+        s.advice_published,
+        s.preview_published,
+        if s.last_error.is_empty() {
+            String::new()
+        } else {
+            format!(" | last error: {}", s.last_error)
+        }
+    )
+}
+
+/// A one-line summary of a preview.
+pub fn preview_line(p: &TrajectoryPreview) -> String {
+    let s = &p.summary;
+    format!(
+        "{}/{} preview of #{} | tilt {:.2} deg toward {:.1} deg | apogee {:.1} m at {:.2} s, {:.1} m downrange | tip-off {:.2} m/s | peak alpha {:.2} deg | {} samples, {}",
+        p.site,
+        p.pad,
+        p.advice_seq,
+        p.tilt_deg,
+        p.tilt_azimuth_deg,
+        s.apogee_m,
+        s.time_to_apogee_s,
+        s.downrange_m,
+        s.v_tip_mps,
+        s.alpha_peak_rad.to_degrees(),
+        p.samples.len(),
+        s.outcome
+    )
+}
+
+/// Decodes a sample as `T` and renders it as a line (JSON or summary).
+fn render<T: Message>(
+    sample: &Sample,
+    json: bool,
+    line: fn(&T) -> String,
+) -> Result<String, String> {
+    let msg: T = zt::decode_valid_sample(sample, Encoding::Json).map_err(|e| e.to_string())?;
+    if json {
+        serde_json::to_string(&msg).map_err(|e| e.to_string())
+    } else {
+        Ok(line(&msg))
+    }
+}
+
+fn render_topic(topic: EchoTopic, sample: &Sample, json: bool) -> Result<String, String> {
+    match topic {
+        EchoTopic::Advice => render::<LaunchAdvice>(sample, json, advice_line),
+        EchoTopic::Status => render::<NodeStatus>(sample, json, status_line),
+        EchoTopic::Preview => render::<TrajectoryPreview>(sample, json, preview_line),
+    }
+}
+
+fn topic_key(z: &ZenohArgs, all_pads: bool, topic: Topic) -> anyhow::Result<String> {
+    let site = z.site()?;
+    Ok(if all_pads {
+        keys::all_pads(&site, topic)
+    } else {
+        keys::key(&site, &z.pad()?, topic)
+    })
+}
+
+/// Runs `tipoff echo …`.
+pub fn run_echo(a: EchoArgs) -> anyhow::Result<ExitCode> {
+    let topic = match a.topic {
+        EchoTopic::Advice => Topic::Advice,
+        EchoTopic::Status => Topic::Status,
+        EchoTopic::Preview => Topic::Preview,
+    };
+    let key = topic_key(&a.zenoh, a.all_pads, topic)?;
+    let timeout = a.timeout_s.map(|t| seconds("--timeout-s", t)).transpose()?;
+    super::runtime()?.block_on(async move {
+        let session = open_client(&a.zenoh).await?;
+        let sub = session
+            .declare_subscriber(key.clone())
+            .await
+            .map_err(|e| anyhow::anyhow!("subscribing to {key}: {e}"))?;
+        eprintln!("listening on {key}");
+        let deadline = timeout.map(|t| tokio::time::Instant::now() + t);
+        let mut seen = 0u64;
+        let stop = super::run::shutdown_signal(None);
+        tokio::pin!(stop);
+        let outcome = loop {
+            if a.count.is_some_and(|n| seen >= n) {
+                break Ok(());
+            }
+            let sleep = async {
+                match deadline {
+                    Some(d) => tokio::time::sleep_until(d).await,
+                    None => std::future::pending().await,
+                }
+            };
+            tokio::select! {
+                _ = &mut stop => break Ok(()),
+                _ = sleep => break match a.count {
+                    Some(n) => Err(anyhow::anyhow!("timed out after {seen} of {n} messages on {key}")),
+                    None => Ok(()),
+                },
+                s = sub.recv_async() => {
+                    let Ok(s) = s else { break Ok(()) };
+                    seen += 1;
+                    match render_topic(a.topic, &s, a.json) {
+                        Ok(line) => println!("{line}"),
+                        Err(e) => eprintln!("{}: {e}", s.key_expr()),
+                    }
+                }
+            }
+        };
+        drop(sub);
+        close(session).await?;
+        outcome
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `tipoff get …`: prints every reply; fails when none is a message.
+pub fn run_get(a: GetArgs) -> anyhow::Result<ExitCode> {
+    let topic = match a.topic {
+        GetTopic::Advice => Topic::Advice,
+        GetTopic::Preview => Topic::Preview,
+    };
+    let echo_topic = match a.topic {
+        GetTopic::Advice => EchoTopic::Advice,
+        GetTopic::Preview => EchoTopic::Preview,
+    };
+    let key = topic_key(&a.zenoh, a.all_pads, topic)?;
+    let timeout = seconds("--timeout-s", a.timeout_s)?;
+    let query_key = key.clone();
+    let ok = super::runtime()?.block_on(async move {
+        let key = query_key;
+        let session = open_client(&a.zenoh).await?;
+        // Wait until a route to the key exists (the session has just connected).
+        let deadline = tokio::time::Instant::now() + timeout;
+        let mut ok = 0;
+        let mut errors = Vec::new();
+        while ok == 0 && tokio::time::Instant::now() < deadline {
+            let replies = session
+                .get(key.clone())
+                .timeout(deadline.saturating_duration_since(tokio::time::Instant::now()))
+                .await
+                .map_err(|e| anyhow::anyhow!("querying {key}: {e}"))?;
+            let mut any = false;
+            while let Ok(reply) = replies.recv_async().await {
+                any = true;
+                match reply.result() {
+                    Ok(sample) => match render_topic(echo_topic, sample, a.json) {
+                        Ok(line) => {
+                            println!("{line}");
+                            ok += 1;
+                        }
+                        Err(e) => errors.push(format!("{}: {e}", sample.key_expr())),
+                    },
+                    Err(e) => {
+                        errors.push(String::from_utf8_lossy(&e.payload().to_bytes()).into_owned())
+                    }
+                }
+            }
+            if any {
+                break;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        for e in &errors {
+            eprintln!("{key}: {e}");
+        }
+        close(session).await?;
+        anyhow::Ok(ok)
+    })?;
+    if ok == 0 {
+        anyhow::bail!(
+            "no {} from {key}",
+            match a.topic {
+                GetTopic::Advice => "advice",
+                GetTopic::Preview => "preview",
+            }
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,171 @@
+//! `tipoff run`: the pad node, until SIGINT or SIGTERM; `--demo` adds a synthetic anemometer.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Args;
+use tipoff_msgs::{LaunchAdvice, Topic, WindSample, keys};
+use tracing::info;
+
+use super::common::ZenohArgs;
+use crate::config::{NodeConfig, ZenohMode, ZenohSettings};
+use crate::daemon;
+use crate::demo::{SyntheticAnemometer, table_header, table_row};
+use crate::transport::zenoh::{self as zt, Role};
+
+/// Where `run` looks for its config unless told.
+pub const DEFAULT_CONFIG_PATH: &str = "config/node.toml";
+/// Period of the demo anemometer (s).
+pub const DEMO_WIND_PERIOD_S: f64 = 0.5;
+
+/// Arguments of `tipoff run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Node config file (TOML); every key is documented in config/node.toml.
+    #[arg(long, value_name = "FILE", default_value = DEFAULT_CONFIG_PATH)]
+    pub config: PathBuf,
+    /// Also run a synthetic gusty anemometer over Zenoh in this process, and print the advice
+    /// live as a table.
+    #[arg(long)]
+    pub demo: bool,
+    /// Stop after this many seconds (default: run until SIGINT or SIGTERM).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration_s: Option<f64>,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// Runs `tipoff run`.
+pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let mut config = NodeConfig::from_file(&args.config)
+        .with_context(|| format!("reading the node config {}", args.config.display()))?;
+    if args.zenoh.site.is_some() {
+        config.site = args.zenoh.site()?;
+    }
+    if args.zenoh.pad.is_some() {
+        config.pad = args.zenoh.pad()?;
+    }
+    config.zenoh.apply(&args.zenoh.settings());
+    if args.demo && args.zenoh.listen.is_empty() && config.zenoh.config_file.is_none() {
+        // The demo must not collide with a node already on the default port.
+        config.zenoh.listen = vec!["tcp/127.0.0.1:0".into()];
+    }
+    if let Some(d) = args.duration_s
+        && !(d.is_finite() && d > 0.0)
+    {
+        anyhow::bail!("--duration-s must be > 0 s, got {d}");
+    }
+    let duration = args.duration_s.map(Duration::from_secs_f64);
+    super::runtime()?.block_on(async move {
+        if args.demo {
+            demo(config, shutdown_signal(duration)).await
+        } else {
+            Ok(daemon::run(config, shutdown_signal(duration)).await?)
+        }
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Resolves on SIGINT, SIGTERM, or after `duration`.
+pub async fn shutdown_signal(duration: Option<Duration>) {
+    let ctrl_c = async {
+        if tokio::signal::ctrl_c().await.is_err() {
+            std::future::pending::<()>().await;
+        }
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    let timer = async {
+        match duration {
+            Some(d) => tokio::time::sleep(d).await,
+            None => std::future::pending::<()>().await,
+        }
+    };
+    tokio::select! {
+        _ = ctrl_c => info!("SIGINT received"),
+        _ = term => info!("SIGTERM received"),
+        _ = timer => info!("duration elapsed"),
+    }
+}
+
+/// The node plus, in the same process, a synthetic anemometer on its own Zenoh session that
+/// publishes wind to the node over loopback and prints the advice it receives.
+async fn demo(
+    config: NodeConfig,
+    shutdown: impl std::future::Future<Output = ()>,
+) -> anyhow::Result<()> {
+    let node = daemon::start(&config, daemon::default_options(&config)).await?;
+    let client_settings = ZenohSettings {
+        mode: Some(ZenohMode::Peer),
+        listen: vec![],
+        connect: node
+            .locators()
+            .iter()
+            .filter(|l| l.starts_with("tcp/"))
+            .cloned()
+            .collect(),
+        config_file: None,
+        scouting: false,
+    };
+    let client = zt::open(&client_settings, Role::Client).await?;
+    let wind_key = keys::key(&config.site, &config.pad, Topic::Wind);
+    let wind_pub =
+        zt::declare_publisher::<WindSample>(&client, wind_key.clone(), config.encoding.wind)
+            .await?;
+    let advice_sub = client
+        .declare_subscriber(keys::key(&config.site, &config.pad, Topic::Advice))
+        .await
+        .map_err(|e| anyhow::anyhow!("declaring the demo's advice subscriber: {e}"))?;
+    if !zt::wait_for_subscriber(&wind_pub, Duration::from_secs(5)).await {
+        anyhow::bail!("the demo anemometer found no subscriber on {wind_key} within 5 s");
+    }
+    println!(
+        "tipoff demo: pad {}/{}, synthetic gusty wind every {DEMO_WIND_PERIOD_S} s (Ctrl-C to stop)",
+        config.site, config.pad
+    );
+    println!("{}", table_header());
+    let mut anemometer = SyntheticAnemometer::new(4.0, 270.0);
+    let started = tokio::time::Instant::now();
+    let mut tick = tokio::time::interval(Duration::from_secs_f64(DEMO_WIND_PERIOD_S));
+    let mut last_seq = 0;
+    tokio::pin!(shutdown);
+    loop {
+        tokio::select! {
+            _ = &mut shutdown => break,
+            _ = tick.tick() => {
+                let sample = anemometer.sample(started.elapsed().as_secs_f64(), zt::now());
+                zt::put(&wind_pub, config.encoding.wind, &sample).await;
+            }
+            s = advice_sub.recv_async() => {
+                let Ok(s) = s else { break };
+                match zt::decode_valid_sample::<LaunchAdvice>(&s, config.encoding.advice) {
+                    Ok(a) if a.seq != last_seq => {
+                        last_seq = a.seq;
+                        println!("{}", table_row(&a));
+                    }
+                    Ok(_) => {}
+                    Err(e) => eprintln!("undecodable advice: {e}"),
+                }
+            }
+        }
+    }
+    drop((wind_pub, advice_sub));
+    client
+        .close()
+        .await
+        .map_err(|e| anyhow::anyhow!("closing the demo session: {e}"))?;
+    node.stop().await?;
+    Ok(())
+}

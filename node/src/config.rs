@@ -1,0 +1,537 @@
+//! The node's configuration: `config/node.toml`, every key documented there.
+//!
+//! Raw TOML ([`RawConfig`], `deny_unknown_fields`, a `DEFAULT_*` constant beside each default) →
+//! validated [`NodeConfig`] in one step that reports every bad key at once. Precedence: defaults <
+//! file < command-line flags (applied by the CLI on the validated config through
+//! [`ZenohSettings::apply`] and the `site`/`pad` fields).
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+use tipoff_estimator::advice::Limits;
+use tipoff_estimator::atmosphere::Site;
+use tipoff_msgs::{Encoding, keys};
+
+use crate::error::{Error, Result};
+
+/// Default site name (first key chunk after `tipoff`).
+pub const DEFAULT_SITE: &str = "field";
+/// Default pad name.
+pub const DEFAULT_PAD: &str = "pad1";
+/// Default launcher (rail or rod) length (m).
+pub const DEFAULT_LAUNCHER_M: f64 = 1.0;
+/// Default wind window span (s): tilt uses the mean, gust the max, over this span.
+pub const DEFAULT_WIND_SPAN_S: f64 = 10.0;
+/// Default age (s) of the newest wind sample after which the advice is NO-GO "wind data stale".
+pub const DEFAULT_STALENESS_S: f64 = 10.0;
+/// Default heartbeat period (s): advice and status are republished this often.
+pub const DEFAULT_HEARTBEAT_S: f64 = 1.0;
+/// Default for the 3DOF preview.
+pub const DEFAULT_PREVIEW_ENABLED: bool = true;
+/// Default highest preview rate (Hz).
+pub const DEFAULT_PREVIEW_MAX_RATE_HZ: f64 = 1.0;
+/// Default zenoh mode.
+pub const DEFAULT_ZENOH_MODE: ZenohMode = ZenohMode::Peer;
+/// Default endpoint the node listens on.
+pub const DEFAULT_NODE_LISTEN: &str = "tcp/127.0.0.1:7447";
+
+/// Zenoh session mode.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ZenohMode {
+    /// Peer: talks to peers and routers it connects to or that connect to it.
+    Peer,
+    /// Client: talks through one router.
+    Client,
+    /// Router: routes for clients and peers.
+    Router,
+}
+
+impl ZenohMode {
+    /// `"peer"`, `"client"` or `"router"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ZenohMode::Peer => "peer",
+            ZenohMode::Client => "client",
+            ZenohMode::Router => "router",
+        }
+    }
+}
+
+/// The `[zenoh]` section, also filled by the zenoh flags (`--mode`, `--listen`, …).
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ZenohSettings {
+    /// Session mode; default peer (or the json5 file's).
+    #[serde(default)]
+    pub mode: Option<ZenohMode>,
+    /// Endpoints to listen on, e.g. `tcp/127.0.0.1:7447`.
+    #[serde(default)]
+    pub listen: Vec<String>,
+    /// Endpoints to connect to, e.g. a router's `tcp/127.0.0.1:7447`.
+    #[serde(default)]
+    pub connect: Vec<String>,
+    /// A zenoh json5 config file; the keys above override it.
+    #[serde(default)]
+    pub config_file: Option<PathBuf>,
+    /// Multicast scouting (off unless asked).
+    #[serde(default)]
+    pub scouting: bool,
+}
+
+impl ZenohSettings {
+    /// Applies command-line flags over these settings: a flag given replaces the key. A json5
+    /// file given by flag replaces the whole section (its mode and endpoints rule unless other
+    /// flags are given too).
+    pub fn apply(&mut self, flags: &ZenohSettings) {
+        if flags.config_file.is_some() {
+            *self = ZenohSettings {
+                scouting: self.scouting,
+                ..ZenohSettings::default()
+            };
+        }
+        if flags.mode.is_some() {
+            self.mode = flags.mode;
+        }
+        if !flags.listen.is_empty() {
+            self.listen.clone_from(&flags.listen);
+        }
+        if !flags.connect.is_empty() {
+            self.connect.clone_from(&flags.connect);
+        }
+        if flags.config_file.is_some() {
+            self.config_file.clone_from(&flags.config_file);
+        }
+        self.scouting |= flags.scouting;
+    }
+}
+
+/// The `[launch]` section.
+#[derive(Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchSection {
+    /// Launcher length (m).
+    #[serde(default = "default_launcher_m")]
+    pub launcher_m: f64,
+    /// Airframe (fin) misalignment (deg); none: the estimator's default.
+    #[serde(default)]
+    pub airframe_error_deg: Option<f64>,
+    /// Thrust misalignment (deg); none: the estimator's default.
+    #[serde(default)]
+    pub thrust_misalignment_deg: Option<f64>,
+}
+
+impl Default for LaunchSection {
+    fn default() -> Self {
+        Self {
+            launcher_m: DEFAULT_LAUNCHER_M,
+            airframe_error_deg: None,
+            thrust_misalignment_deg: None,
+        }
+    }
+}
+
+fn default_launcher_m() -> f64 {
+    DEFAULT_LAUNCHER_M
+}
+
+/// The `[wind]` section.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WindSection {
+    /// Window span (s).
+    #[serde(default = "default_span_s")]
+    pub span_s: f64,
+    /// Staleness limit (s).
+    #[serde(default = "default_staleness_s")]
+    pub staleness_s: f64,
+}
+
+impl Default for WindSection {
+    fn default() -> Self {
+        Self {
+            span_s: DEFAULT_WIND_SPAN_S,
+            staleness_s: DEFAULT_STALENESS_S,
+        }
+    }
+}
+
+fn default_span_s() -> f64 {
+    DEFAULT_WIND_SPAN_S
+}
+fn default_staleness_s() -> f64 {
+    DEFAULT_STALENESS_S
+}
+
+/// The `[publish]` section.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PublishSection {
+    /// Heartbeat period (s).
+    #[serde(default = "default_heartbeat_s")]
+    pub heartbeat_s: f64,
+}
+
+impl Default for PublishSection {
+    fn default() -> Self {
+        Self {
+            heartbeat_s: DEFAULT_HEARTBEAT_S,
+        }
+    }
+}
+
+fn default_heartbeat_s() -> f64 {
+    DEFAULT_HEARTBEAT_S
+}
+
+/// The `[encoding]` section: the encoding of each topic (`"json"` or `"cdr"`). Inputs are
+/// decoded by the encoding their sample carries; the configured one is used when a sample
+/// carries none.
+#[derive(Deserialize, Clone, Copy, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EncodingSection {
+    /// Wind samples in.
+    #[serde(default)]
+    pub wind: Encoding,
+    /// Motor selections in.
+    #[serde(default)]
+    pub motor: Encoding,
+    /// Advice out.
+    #[serde(default)]
+    pub advice: Encoding,
+    /// Preview out.
+    #[serde(default)]
+    pub preview: Encoding,
+    /// Status out.
+    #[serde(default)]
+    pub status: Encoding,
+}
+
+/// The `[preview]` section.
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PreviewSection {
+    /// Compute and publish 3DOF previews.
+    #[serde(default = "default_preview_enabled")]
+    pub enabled: bool,
+    /// Highest preview rate (Hz).
+    #[serde(default = "default_preview_rate")]
+    pub max_rate_hz: f64,
+}
+
+impl Default for PreviewSection {
+    fn default() -> Self {
+        Self {
+            enabled: DEFAULT_PREVIEW_ENABLED,
+            max_rate_hz: DEFAULT_PREVIEW_MAX_RATE_HZ,
+        }
+    }
+}
+
+fn default_preview_enabled() -> bool {
+    DEFAULT_PREVIEW_ENABLED
+}
+fn default_preview_rate() -> f64 {
+    DEFAULT_PREVIEW_MAX_RATE_HZ
+}
+
+fn default_site() -> String {
+    DEFAULT_SITE.into()
+}
+fn default_pad() -> String {
+    DEFAULT_PAD.into()
+}
+
+/// `config/node.toml` as written.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct RawConfig {
+    /// Site name.
+    #[serde(default = "default_site")]
+    pub site: String,
+    /// Pad name.
+    #[serde(default = "default_pad")]
+    pub pad: String,
+    /// Rocket file, relative to the config file's folder.
+    pub rocket: PathBuf,
+    /// Default motor (catalog name) until a selection arrives; none: the rocket's own.
+    #[serde(default)]
+    pub motor: Option<String>,
+    /// Manufacturer of the default motor.
+    #[serde(default)]
+    pub motor_manufacturer: Option<String>,
+    /// Extra thrust curves (`.eng`, `.rse`), relative to the config file's folder.
+    #[serde(default)]
+    pub motors_dir: Option<PathBuf>,
+    /// Launcher and misalignments.
+    #[serde(default)]
+    pub launch: LaunchSection,
+    /// Pad atmosphere (elevation, measured temperature and pressure).
+    #[serde(default)]
+    pub atmosphere: Site,
+    /// GO/NO-GO limits.
+    #[serde(default)]
+    pub limits: Limits,
+    /// Wind window.
+    #[serde(default)]
+    pub wind: WindSection,
+    /// Heartbeat.
+    #[serde(default)]
+    pub publish: PublishSection,
+    /// Encodings per topic.
+    #[serde(default)]
+    pub encoding: EncodingSection,
+    /// 3DOF preview.
+    #[serde(default)]
+    pub preview: PreviewSection,
+    /// Zenoh session.
+    #[serde(default)]
+    pub zenoh: ZenohSettings,
+}
+
+/// A validated node configuration. Paths are resolved (relative to the config file's folder).
+#[derive(Clone, Debug)]
+pub struct NodeConfig {
+    /// Site name (a valid key chunk).
+    pub site: String,
+    /// Pad name (a valid key chunk).
+    pub pad: String,
+    /// Rocket file.
+    pub rocket: PathBuf,
+    /// Default motor name.
+    pub motor: Option<String>,
+    /// Manufacturer of the default motor.
+    pub motor_manufacturer: Option<String>,
+    /// Extra thrust curves.
+    pub motors_dir: Option<PathBuf>,
+    /// Launcher and misalignments.
+    pub launch: LaunchSection,
+    /// Pad atmosphere.
+    pub atmosphere: Site,
+    /// GO/NO-GO limits.
+    pub limits: Limits,
+    /// Wind window.
+    pub wind: WindSection,
+    /// Heartbeat.
+    pub publish: PublishSection,
+    /// Encodings per topic.
+    pub encoding: EncodingSection,
+    /// 3DOF preview.
+    pub preview: PreviewSection,
+    /// Zenoh session.
+    pub zenoh: ZenohSettings,
+}
+
+fn check_positive(errors: &mut Vec<String>, key: &str, v: f64, unit: &str) {
+    if !(v.is_finite() && v > 0.0) {
+        errors.push(format!("{key} must be > 0 {unit}, got {v}"));
+    }
+}
+
+impl NodeConfig {
+    /// Reads, parses and validates a config file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml_str(&text, &path.display().to_string(), base)
+    }
+
+    /// Parses and validates a config text; relative paths are resolved against `base_dir`.
+    pub fn from_toml_str(text: &str, file_name: &str, base_dir: &Path) -> Result<Self> {
+        let raw: RawConfig = toml::from_str(text).map_err(|e| Error::Config {
+            file: file_name.into(),
+            message: e.message().trim().into(),
+        })?;
+        Self::from_raw(raw, base_dir).map_err(|errs| Error::Config {
+            file: file_name.into(),
+            message: errs.join("; "),
+        })
+    }
+
+    /// Validates a raw config, reporting every bad key at once.
+    pub fn from_raw(raw: RawConfig, base_dir: &Path) -> std::result::Result<Self, Vec<String>> {
+        let mut errors = Vec::new();
+        if let Err(e) = keys::validate_name("site", &raw.site) {
+            errors.push(e.to_string());
+        }
+        if let Err(e) = keys::validate_name("pad", &raw.pad) {
+            errors.push(e.to_string());
+        }
+        check_positive(&mut errors, "launch.launcher_m", raw.launch.launcher_m, "m");
+        for (key, v) in [
+            ("launch.airframe_error_deg", raw.launch.airframe_error_deg),
+            (
+                "launch.thrust_misalignment_deg",
+                raw.launch.thrust_misalignment_deg,
+            ),
+        ] {
+            if let Some(v) = v
+                && !(v.is_finite() && v.abs() <= 10.0)
+            {
+                errors.push(format!("{key} must be finite and within ±10 deg, got {v}"));
+            }
+        }
+        if let Err(e) = raw.atmosphere.validate() {
+            errors.push(format!("atmosphere: {e}"));
+        }
+        check_positive(&mut errors, "wind.span_s", raw.wind.span_s, "s");
+        check_positive(&mut errors, "wind.staleness_s", raw.wind.staleness_s, "s");
+        check_positive(
+            &mut errors,
+            "publish.heartbeat_s",
+            raw.publish.heartbeat_s,
+            "s",
+        );
+        check_positive(
+            &mut errors,
+            "preview.max_rate_hz",
+            raw.preview.max_rate_hz,
+            "Hz",
+        );
+        if let Some(m) = &raw.motor
+            && m.trim().is_empty()
+        {
+            errors.push("motor must not be empty when given".into());
+        }
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let resolve = |p: PathBuf| if p.is_absolute() { p } else { base_dir.join(p) };
+        let mut zenoh = raw.zenoh;
+        zenoh.config_file = zenoh.config_file.map(resolve);
+        Ok(NodeConfig {
+            site: raw.site,
+            pad: raw.pad,
+            rocket: resolve(raw.rocket),
+            motor: raw.motor,
+            motor_manufacturer: raw.motor_manufacturer,
+            motors_dir: raw.motors_dir.map(resolve),
+            launch: raw.launch,
+            atmosphere: raw.atmosphere,
+            limits: raw.limits,
+            wind: raw.wind,
+            publish: raw.publish,
+            encoding: raw.encoding,
+            preview: raw.preview,
+            zenoh,
+        })
+    }
+
+    /// A config with every default, for `rocket` (tests and embedding).
+    pub fn with_rocket(rocket: impl Into<PathBuf>) -> Self {
+        NodeConfig {
+            site: DEFAULT_SITE.into(),
+            pad: DEFAULT_PAD.into(),
+            rocket: rocket.into(),
+            motor: None,
+            motor_manufacturer: None,
+            motors_dir: None,
+            launch: LaunchSection::default(),
+            atmosphere: Site::default(),
+            limits: Limits::default(),
+            wind: WindSection::default(),
+            publish: PublishSection::default(),
+            encoding: EncodingSection::default(),
+            preview: PreviewSection::default(),
+            zenoh: ZenohSettings::default(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn repo_root() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    #[test]
+    fn node_toml_parses_with_documented_values() {
+        let path = repo_root().join("config/node.toml");
+        let c = NodeConfig::from_file(&path).expect("config/node.toml is valid");
+        assert_eq!(
+            (c.site.as_str(), c.pad.as_str()),
+            (DEFAULT_SITE, DEFAULT_PAD)
+        );
+        assert!(
+            c.rocket.exists(),
+            "rocket file {} exists",
+            c.rocket.display()
+        );
+        assert_eq!(c.wind, WindSection::default());
+        assert_eq!(c.publish, PublishSection::default());
+        assert_eq!(c.preview, PreviewSection::default());
+        assert_eq!(c.zenoh.listen, vec![DEFAULT_NODE_LISTEN.to_string()]);
+        assert_eq!(c.zenoh.mode, Some(DEFAULT_ZENOH_MODE));
+        assert!(!c.zenoh.scouting);
+    }
+
+    #[test]
+    fn zenoh_json5_examples_parse() {
+        for entry in std::fs::read_dir(repo_root().join("config/zenoh")).expect("config/zenoh") {
+            let path = entry.expect("entry").path();
+            zenoh::Config::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+    }
+
+    #[test]
+    fn bad_keys_all_reported_at_once() {
+        let text = r#"
+            site = "my site"
+            rocket = "r.toml"
+            [wind]
+            span_s = -1
+            staleness_s = 0
+            [publish]
+            heartbeat_s = nan
+        "#;
+        let e = NodeConfig::from_toml_str(text, "t.toml", Path::new("."))
+            .expect_err("bad")
+            .to_string();
+        for part in [
+            "site \"my site\"",
+            "wind.span_s must be > 0 s, got -1",
+            "wind.staleness_s",
+            "publish.heartbeat_s",
+        ] {
+            assert!(e.contains(part), "{part} missing in {e}");
+        }
+    }
+
+    #[test]
+    fn unknown_key_refused() {
+        let e = NodeConfig::from_toml_str(
+            "rocket = \"r.toml\"\n[wind]\nspan = 3\n",
+            "t.toml",
+            Path::new("."),
+        )
+        .expect_err("unknown key")
+        .to_string();
+        assert!(e.contains("span"), "{e}");
+    }
+
+    #[test]
+    fn flags_override_file() {
+        let mut z = ZenohSettings {
+            listen: vec!["tcp/127.0.0.1:7447".into()],
+            ..Default::default()
+        };
+        z.apply(&ZenohSettings {
+            mode: Some(ZenohMode::Client),
+            connect: vec!["tcp/127.0.0.1:9".into()],
+            ..Default::default()
+        });
+        assert_eq!(z.mode, Some(ZenohMode::Client));
+        assert_eq!(z.listen, vec!["tcp/127.0.0.1:7447".to_string()]);
+        assert_eq!(z.connect, vec!["tcp/127.0.0.1:9".to_string()]);
+        z.apply(&ZenohSettings {
+            config_file: Some("c.json5".into()),
+            ..Default::default()
+        });
+        assert_eq!((z.mode, z.listen.len(), z.connect.len()), (None, 0, 0));
+    }
+}

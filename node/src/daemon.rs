@@ -1,0 +1,111 @@
+//! The node daemon: loads the rocket and the motors named by the config, builds the advisor and
+//! runs it over Zenoh until a shutdown future resolves (mini-redis's `run(config, shutdown)`).
+
+use std::future::Future;
+use std::path::Path;
+
+use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::rocket::Rocket;
+use tipoff_msgs::Time;
+use tracing::info;
+
+use crate::advisor::{Advisor, AdvisorSettings};
+use crate::config::NodeConfig;
+use crate::error::{Error, Result};
+use crate::preview::default_previewer;
+use crate::transport::zenoh::{self as zt, NodeHandle, NodeOptions};
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// The bundled catalog merged with the `.eng`/`.rse` files of `dir`, if given.
+pub fn load_catalog(dir: Option<&Path>) -> Result<Catalog> {
+    let mut catalog = Catalog::bundled();
+    if let Some(dir) = dir {
+        let entries = std::fs::read_dir(dir).map_err(|e| Error::Io {
+            path: dir.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let mut sources = Vec::new();
+        for entry in entries {
+            let path = entry
+                .map_err(|e| Error::Io {
+                    path: dir.to_path_buf(),
+                    message: e.to_string(),
+                })?
+                .path();
+            let ext = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            if matches!(ext.as_deref(), Some("eng" | "rse")) {
+                sources.push((path.display().to_string(), read(&path)?));
+            }
+        }
+        catalog.merge(Catalog::from_sources(sources)?);
+    }
+    Ok(catalog)
+}
+
+/// The advisor for `config`: its rocket, its catalog and its default motor (the config's, else
+/// the rocket file's own, else none until a selection arrives).
+pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
+    let rocket =
+        Rocket::from_toml_str(&read(&config.rocket)?, &config.rocket.display().to_string())?;
+    let catalog = load_catalog(config.motors_dir.as_deref())?;
+    let motor: Option<Motor> = match &config.motor {
+        Some(name) => Some(
+            catalog
+                .find(name, config.motor_manufacturer.as_deref())?
+                .clone(),
+        ),
+        None => rocket.reference_motor(&catalog)?,
+    };
+    info!(
+        rocket = %rocket.name,
+        motor = motor.as_ref().map_or("none (waiting for a selection)", |m| m.designation.as_str()),
+        "advisor loaded"
+    );
+    let settings = AdvisorSettings {
+        site: config.site.clone(),
+        pad: config.pad.clone(),
+        span_s: config.wind.span_s,
+        staleness_s: config.wind.staleness_s,
+        launcher_m: config.launch.launcher_m,
+        airframe_error_rad: config.launch.airframe_error_deg.map(f64::to_radians),
+        thrust_misalignment_rad: config.launch.thrust_misalignment_deg.map(f64::to_radians),
+        atmosphere: config.atmosphere,
+        limits: config.limits,
+        preview: config.preview.enabled,
+    };
+    Ok(Advisor::new(settings, rocket, catalog, motor, now))
+}
+
+/// The options of the `tipoff` binary: its previewer when previews are enabled.
+pub fn default_options(config: &NodeConfig) -> NodeOptions {
+    NodeOptions {
+        previewer: if config.preview.enabled {
+            default_previewer()
+        } else {
+            None
+        },
+    }
+}
+
+/// Starts a node for `config` (for tests and the demo, which need its locators).
+pub async fn start(config: &NodeConfig, options: NodeOptions) -> Result<NodeHandle> {
+    let advisor = load_advisor(config, zt::now())?;
+    zt::start_node(config, advisor, options).await
+}
+
+/// Runs the node for `config` until `shutdown` resolves; then every task is awaited and the
+/// session closed.
+pub async fn run(config: NodeConfig, shutdown: impl Future<Output = ()>) -> Result<()> {
+    let options = default_options(&config);
+    let advisor = load_advisor(&config, zt::now())?;
+    zt::run_until(&config, advisor, options, shutdown).await
+}

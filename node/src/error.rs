@@ -1,0 +1,43 @@
+//! The node library's one error type.
+
+use std::path::PathBuf;
+
+/// Errors of the node: config, files, transport, and the estimator's and messages' own.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A config file that does not parse or validate.
+    #[error("{file}: {message}")]
+    Config {
+        /// The config file.
+        file: String,
+        /// Every problem found, `; `-separated.
+        message: String,
+    },
+    /// A file that cannot be read.
+    #[error("cannot read {}: {message}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the OS said.
+        message: String,
+    },
+    /// Zenoh refused something (open, declare, put).
+    #[error("zenoh: {0}")]
+    Zenoh(String),
+    /// The estimator refused an input.
+    #[error(transparent)]
+    Estimator(#[from] tipoff_estimator::Error),
+    /// A message failed to encode, decode or validate.
+    #[error(transparent)]
+    Msg(#[from] tipoff_msgs::Error),
+}
+
+/// Result alias of the node library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// Wraps a zenoh error with what was being done.
+    pub fn zenoh(doing: &str, e: impl std::fmt::Display) -> Self {
+        Error::Zenoh(format!("{doing}: {e}"))
+    }
+}

@@ -1,0 +1,570 @@
+//! The node over Zenoh, and the client side the harness commands, the demo and the tests use.
+//!
+//! One session per node. Inputs: subscribers on `wind` and `motor`, decoded by the encoding each
+//! sample carries (the configured one when it carries none). Outputs: publishers on `advice`,
+//! `status` and `preview`, with the configured encoding told in the Zenoh encoding field (with
+//! the ROS type name as schema, e.g. `application/cdr;tipoff_msgs/msg/LaunchAdvice`); queryables
+//! on `advice` and `preview` answer a `get` with the latest at once. A heartbeat republishes
+//! advice and status every `publish.heartbeat_s`, so a late subscriber has the advice within one
+//! heartbeat. Multicast scouting is off unless asked.
+
+use std::future::Future;
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::{Duration, SystemTime};
+
+use tokio::sync::watch;
+use tokio::task::JoinHandle;
+use tracing::{debug, info, warn};
+use zenoh::Session;
+use zenoh::bytes::Encoding as ZEncoding;
+use zenoh::pubsub::Publisher;
+use zenoh::qos::CongestionControl;
+use zenoh::sample::Sample;
+
+use tipoff_msgs::{
+    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic, TrajectoryPreview,
+    WindSample, keys,
+};
+
+use crate::advisor::{Advisor, PreviewRequest, Update};
+use crate::config::{DEFAULT_NODE_LISTEN, NodeConfig, ZenohMode, ZenohSettings};
+use crate::error::{Error, Result};
+use crate::preview::{Previewer, preview_message};
+
+/// Which defaults fill what neither the settings nor a json5 file say.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A node: listens on [`DEFAULT_NODE_LISTEN`].
+    Node,
+    /// A client of a node (harness commands): connects to [`DEFAULT_NODE_LISTEN`], listens nowhere.
+    Client,
+}
+
+fn json_list(items: &[String]) -> String {
+    serde_json::to_string(items).expect("a list of strings serializes")
+}
+
+/// The zenoh `Config` for `settings`: a json5 file if given, then the keys given over it, then the
+/// role's defaults for what neither says. Multicast scouting is off unless `settings.scouting`
+/// (or the json5 file turns it on).
+pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Config> {
+    let cfg_err = |e: zenoh::Error| Error::zenoh("config", e);
+    let file = settings.config_file.is_some();
+    let mut c = match &settings.config_file {
+        Some(path) => zenoh::Config::from_file(path)
+            .map_err(|e| Error::zenoh(&format!("reading {}", path.display()), e))?,
+        None => zenoh::Config::default(),
+    };
+    let mode = settings
+        .mode
+        .or(if file { None } else { Some(ZenohMode::Peer) });
+    if let Some(m) = mode {
+        c.insert_json5("mode", &format!("\"{}\"", m.as_str()))
+            .map_err(cfg_err)?;
+    }
+    if !settings.listen.is_empty() {
+        c.insert_json5("listen/endpoints", &json_list(&settings.listen))
+            .map_err(cfg_err)?;
+    } else if !file && mode != Some(ZenohMode::Client) {
+        let default = match role {
+            Role::Node => vec![DEFAULT_NODE_LISTEN.to_string()],
+            Role::Client => vec![],
+        };
+        c.insert_json5("listen/endpoints", &json_list(&default))
+            .map_err(cfg_err)?;
+    }
+    if !settings.connect.is_empty() {
+        c.insert_json5("connect/endpoints", &json_list(&settings.connect))
+            .map_err(cfg_err)?;
+    } else if !file && role == Role::Client {
+        c.insert_json5(
+            "connect/endpoints",
+            &json_list(&[DEFAULT_NODE_LISTEN.to_string()]),
+        )
+        .map_err(cfg_err)?;
+    }
+    if settings.scouting {
+        c.insert_json5("scouting/multicast/enabled", "true")
+            .map_err(cfg_err)?;
+    } else if !file {
+        c.insert_json5("scouting/multicast/enabled", "false")
+            .map_err(cfg_err)?;
+    }
+    Ok(c)
+}
+
+/// Opens a session.
+pub async fn open(settings: &ZenohSettings, role: Role) -> Result<Session> {
+    let config = zenoh_config(settings, role)?;
+    zenoh::open(config)
+        .await
+        .map_err(|e| Error::zenoh("opening the session", e))
+}
+
+/// Settings for an in-process peer listening on `tcp/127.0.0.1:0` and connecting to `connect`.
+pub fn loopback_peer(connect: &[String]) -> ZenohSettings {
+    ZenohSettings {
+        mode: Some(ZenohMode::Peer),
+        listen: vec!["tcp/127.0.0.1:0".into()],
+        connect: connect.to_vec(),
+        config_file: None,
+        scouting: false,
+    }
+}
+
+/// `listen` with every `tcp/HOST:0` replaced by `tcp/HOST:PORT`, a port the OS has just handed
+/// out, so the caller knows where it listens. (Zenoh's `SessionInfo::locators` that would read
+/// the bound port back is unstable and leaves out loopback addresses; the short window between
+/// freeing the port and zenoh binding it is the usual price of this idiom.)
+pub fn resolve_ephemeral_ports(listen: &[String]) -> Result<Vec<String>> {
+    listen
+        .iter()
+        .map(|ep| {
+            let (addr, suffix) = match ep.find(['#', '?']) {
+                Some(i) => (&ep[..i], &ep[i..]),
+                None => (ep.as_str(), ""),
+            };
+            let Some(host_port) = addr.strip_prefix("tcp/") else {
+                return Ok(ep.clone());
+            };
+            let Some(host) = host_port.strip_suffix(":0") else {
+                return Ok(ep.clone());
+            };
+            let listener = std::net::TcpListener::bind((host.trim_matches(['[', ']']), 0))
+                .map_err(|e| Error::zenoh(&format!("finding a free port for {ep}"), e))?;
+            let port = listener
+                .local_addr()
+                .map_err(|e| Error::zenoh(&format!("finding a free port for {ep}"), e))?
+                .port();
+            Ok(format!("tcp/{host}:{port}{suffix}"))
+        })
+        .collect()
+}
+
+/// The wall clock as a stamp.
+pub fn now() -> Time {
+    Time::from_system(SystemTime::now())
+}
+
+/// The Zenoh encoding of a message type in `encoding`, the ROS type name as schema.
+pub fn zenoh_encoding<T: Message>(encoding: Encoding) -> ZEncoding {
+    let base = match encoding {
+        Encoding::Json => ZEncoding::APPLICATION_JSON,
+        Encoding::Cdr => ZEncoding::APPLICATION_CDR,
+    };
+    base.with_schema(T::TYPE_NAME)
+}
+
+/// The tipoff encoding a Zenoh encoding names; `fallback` when it names none (`zenoh/bytes`,
+/// the default of a publisher that sets none, `zenoh/string`, `text/plain`).
+pub fn payload_encoding(z: &ZEncoding, fallback: Encoding) -> tipoff_msgs::Result<Encoding> {
+    let text = z.to_string();
+    let base = text.split(';').next().unwrap_or("");
+    match base {
+        "" | "zenoh/bytes" | "zenoh/string" | "text/plain" => Ok(fallback),
+        _ => Encoding::from_mime(&text),
+    }
+}
+
+/// Decodes a sample's payload as `T` (no validation).
+pub fn decode_sample<T: Message>(sample: &Sample, fallback: Encoding) -> tipoff_msgs::Result<T> {
+    let enc = payload_encoding(sample.encoding(), fallback)?;
+    enc.decode(&sample.payload().to_bytes())
+}
+
+/// Decodes a reply's or sample's payload as `T`, validated.
+pub fn decode_valid_sample<T: Message>(
+    sample: &Sample,
+    fallback: Encoding,
+) -> tipoff_msgs::Result<T> {
+    let msg: T = decode_sample(sample, fallback)?;
+    msg.validate()?;
+    Ok(msg)
+}
+
+/// Encodes and puts one message on a publisher, logging failures (a publish error must not stop
+/// the node).
+pub async fn put<T: Message>(publisher: &Publisher<'_>, encoding: Encoding, msg: &T) -> bool {
+    match encoding.encode(msg) {
+        Ok(bytes) => match publisher.put(bytes).await {
+            Ok(()) => true,
+            Err(e) => {
+                warn!(key = %publisher.key_expr(), error = %e, "publish failed");
+                false
+            }
+        },
+        Err(e) => {
+            warn!(error = %e, "encode failed");
+            false
+        }
+    }
+}
+
+/// Declares a publisher for `T` on `key` with its encoding, reliable (blocking on congestion) and
+/// express (not batched: latency over throughput, a pad sends a few messages per second).
+pub async fn declare_publisher<T: Message>(
+    session: &Session,
+    key: String,
+    encoding: Encoding,
+) -> Result<Publisher<'static>> {
+    session
+        .declare_publisher(key.clone())
+        .encoding(zenoh_encoding::<T>(encoding))
+        .congestion_control(CongestionControl::Block)
+        .express(true)
+        .await
+        .map_err(|e| Error::zenoh(&format!("declaring publisher {key}"), e))
+}
+
+fn lock(advisor: &Mutex<Advisor>) -> MutexGuard<'_, Advisor> {
+    // The advisor is pure and never panics while locked; a poisoned lock still holds valid state.
+    advisor.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Options of a running node besides its config.
+#[derive(Clone, Debug, Default)]
+pub struct NodeOptions {
+    /// The 3DOF previewer; none: previews are not computed and a `get` on `preview` is answered
+    /// with an error.
+    pub previewer: Option<Arc<dyn Previewer>>,
+}
+
+/// A running node: its session, tasks and advisor.
+#[derive(Debug)]
+pub struct NodeHandle {
+    session: Session,
+    stop: watch::Sender<bool>,
+    tasks: Vec<JoinHandle<()>>,
+    locators: Vec<String>,
+    advisor: Arc<Mutex<Advisor>>,
+}
+
+impl NodeHandle {
+    /// The endpoints the node listens on (with the port chosen when `:0` was asked); empty when
+    /// only a json5 file says.
+    pub fn locators(&self) -> &[String] {
+        &self.locators
+    }
+
+    /// The node's session.
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    /// The advisor (for inspection).
+    pub fn advisor(&self) -> Arc<Mutex<Advisor>> {
+        Arc::clone(&self.advisor)
+    }
+
+    /// Stops every task, awaits them, and closes the session.
+    pub async fn stop(self) -> Result<()> {
+        let _ = self.stop.send(true);
+        for task in self.tasks {
+            if let Err(e) = task.await {
+                warn!(error = %e, "a node task failed");
+            }
+        }
+        self.session
+            .close()
+            .await
+            .map_err(|e| Error::zenoh("closing the session", e))?;
+        info!("node stopped");
+        Ok(())
+    }
+}
+
+/// Starts a node with `advisor` on a new session; returns once every declaration is made.
+pub async fn start_node(
+    config: &NodeConfig,
+    advisor: Advisor,
+    options: NodeOptions,
+) -> Result<NodeHandle> {
+    let mut settings = config.zenoh.clone();
+    if settings.listen.is_empty()
+        && settings.config_file.is_none()
+        && settings.mode != Some(ZenohMode::Client)
+    {
+        settings.listen = vec![DEFAULT_NODE_LISTEN.to_string()];
+    }
+    settings.listen = resolve_ephemeral_ports(&settings.listen)?;
+    let session = open(&settings, Role::Node).await?;
+    let (site, pad) = (config.site.as_str(), config.pad.as_str());
+    let enc = config.encoding;
+    let key = |t| keys::key(site, pad, t);
+    let declare_err = |what: &str, e: zenoh::Error| Error::zenoh(&format!("declaring {what}"), e);
+
+    let wind = session
+        .declare_subscriber(key(Topic::Wind))
+        .await
+        .map_err(|e| declare_err("wind", e))?;
+    let motor = session
+        .declare_subscriber(key(Topic::Motor))
+        .await
+        .map_err(|e| declare_err("motor", e))?;
+    let advice_pub =
+        declare_publisher::<LaunchAdvice>(&session, key(Topic::Advice), enc.advice).await?;
+    let status_pub =
+        declare_publisher::<NodeStatus>(&session, key(Topic::Status), enc.status).await?;
+    let preview_pub =
+        declare_publisher::<TrajectoryPreview>(&session, key(Topic::Preview), enc.preview).await?;
+    let advice_q = session
+        .declare_queryable(key(Topic::Advice))
+        .await
+        .map_err(|e| declare_err("advice queryable", e))?;
+    let preview_q = session
+        .declare_queryable(key(Topic::Preview))
+        .await
+        .map_err(|e| declare_err("preview queryable", e))?;
+
+    let advisor = Arc::new(Mutex::new(advisor));
+    let latest_preview: Arc<Mutex<Option<TrajectoryPreview>>> = Arc::new(Mutex::new(None));
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let (preview_tx, preview_rx) = watch::channel::<Option<PreviewRequest>>(None);
+    let heartbeat = Duration::from_secs_f64(config.publish.heartbeat_s);
+    let mut tasks = Vec::new();
+
+    // Inputs and heartbeat: one task, so the advisor sees events in order.
+    {
+        let advisor = Arc::clone(&advisor);
+        let mut stop = stop_rx.clone();
+        let previews_on = options.previewer.is_some();
+        tasks.push(tokio::spawn(async move {
+            let mut tick = tokio::time::interval(heartbeat);
+            tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+            loop {
+                let update = tokio::select! {
+                    _ = stop.changed() => break,
+                    s = wind.recv_async() => match s {
+                        Ok(s) => on_sample::<WindSample>(&advisor, &s, enc.wind, Topic::Wind),
+                        Err(_) => break,
+                    },
+                    s = motor.recv_async() => match s {
+                        Ok(s) => on_sample::<MotorSelection>(&advisor, &s, enc.motor, Topic::Motor),
+                        Err(_) => break,
+                    },
+                    _ = tick.tick() => lock(&advisor).tick(now()),
+                };
+                if let Some(a) = &update.advice {
+                    debug!(
+                        seq = a.seq,
+                        tilt_deg = a.tilt_deg,
+                        azimuth_deg = a.tilt_azimuth_deg,
+                        go = a.go,
+                        "advice"
+                    );
+                    put(&advice_pub, enc.advice, a).await;
+                }
+                if let Some(s) = &update.status {
+                    put(&status_pub, enc.status, s).await;
+                }
+                if previews_on && let Some(p) = update.preview {
+                    let _ = preview_tx.send(Some(p));
+                }
+            }
+            drop((wind, motor, advice_pub, status_pub));
+        }));
+    }
+
+    // get on advice: the latest at once.
+    {
+        let advisor = Arc::clone(&advisor);
+        let mut stop = stop_rx.clone();
+        let key = key(Topic::Advice);
+        tasks.push(tokio::spawn(async move {
+            loop {
+                let query = tokio::select! {
+                    _ = stop.changed() => break,
+                    q = advice_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
+                };
+                let advice = lock(&advisor).advice(now());
+                let result = match advice.map(|a| enc.advice.encode(&a)) {
+                    Some(Ok(bytes)) => {
+                        query
+                            .reply(key.clone(), bytes)
+                            .encoding(zenoh_encoding::<LaunchAdvice>(enc.advice))
+                            .await
+                    }
+                    Some(Err(e)) => query.reply_err(e.to_string()).await,
+                    None => {
+                        query
+                            .reply_err("no advice yet: waiting for wind (and a motor)")
+                            .await
+                    }
+                };
+                if let Err(e) = result {
+                    warn!(error = %e, "advice reply failed");
+                }
+            }
+        }));
+    }
+
+    // get on preview: the latest preview.
+    {
+        let latest = Arc::clone(&latest_preview);
+        let mut stop = stop_rx.clone();
+        let key = key(Topic::Preview);
+        let available = options.previewer.is_some();
+        tasks.push(tokio::spawn(async move {
+            loop {
+                let query = tokio::select! {
+                    _ = stop.changed() => break,
+                    q = preview_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
+                };
+                let preview = latest.lock().unwrap_or_else(|p| p.into_inner()).clone();
+                let result = match preview.map(|p| enc.preview.encode(&p)) {
+                    Some(Ok(bytes)) => {
+                        query
+                            .reply(key.clone(), bytes)
+                            .encoding(zenoh_encoding::<TrajectoryPreview>(enc.preview))
+                            .await
+                    }
+                    Some(Err(e)) => query.reply_err(e.to_string()).await,
+                    None if !available => {
+                        query
+                            .reply_err("preview not available: this node runs without a 3DOF")
+                            .await
+                    }
+                    None => {
+                        query
+                            .reply_err("no preview yet: waiting for the first advice")
+                            .await
+                    }
+                };
+                if let Err(e) = result {
+                    warn!(error = %e, "preview reply failed");
+                }
+            }
+        }));
+    }
+
+    // Previews: latest request wins, at most max_rate_hz, computed on a blocking thread.
+    if let Some(previewer) = options.previewer.clone() {
+        let advisor = Arc::clone(&advisor);
+        let latest = Arc::clone(&latest_preview);
+        let mut stop = stop_rx.clone();
+        let mut requests = preview_rx;
+        let period = Duration::from_secs_f64(1.0 / config.preview.max_rate_hz);
+        tasks.push(tokio::spawn(async move {
+            loop {
+                tokio::select! {
+                    _ = stop.changed() => break,
+                    r = requests.changed() => if r.is_err() { break },
+                }
+                let Some(request) = requests.borrow_and_update().clone() else {
+                    continue;
+                };
+                let started = tokio::time::Instant::now();
+                let p = Arc::clone(&previewer);
+                let result = tokio::task::spawn_blocking(move || {
+                    let out = p.preview(&request);
+                    (request, out)
+                })
+                .await;
+                match result {
+                    Ok((request, Ok((summary, samples)))) => {
+                        let msg = preview_message(&request, now(), summary, samples);
+                        *latest.lock().unwrap_or_else(|p| p.into_inner()) = Some(msg.clone());
+                        if put(&preview_pub, enc.preview, &msg).await {
+                            lock(&advisor).preview_published();
+                        }
+                    }
+                    Ok((_, Err(e))) => {
+                        warn!(error = %e, "preview failed");
+                        lock(&advisor).preview_failed(now(), &e);
+                    }
+                    Err(e) => warn!(error = %e, "preview task failed"),
+                }
+                tokio::select! {
+                    _ = stop.changed() => break,
+                    _ = tokio::time::sleep_until(started + period) => {}
+                }
+            }
+        }));
+    }
+
+    let locators = settings.listen.clone();
+    info!(site, pad, ?locators, "node running");
+    Ok(NodeHandle {
+        session,
+        stop: stop_tx,
+        tasks,
+        locators,
+        advisor,
+    })
+}
+
+fn on_sample<T: Message + Input>(
+    advisor: &Mutex<Advisor>,
+    sample: &Sample,
+    fallback: Encoding,
+    topic: Topic,
+) -> Update {
+    let now = now();
+    match decode_sample::<T>(sample, fallback) {
+        Ok(msg) => {
+            let mut a = lock(advisor);
+            let update = msg.apply(&mut a, now);
+            if update
+                .status
+                .as_ref()
+                .is_some_and(|s| s.state == tipoff_msgs::NodeState::Error)
+            {
+                warn!(topic = %topic, error = a.last_error().unwrap_or(""), "bad input");
+            }
+            update
+        }
+        Err(e) => {
+            warn!(topic = %topic, error = %e, "undecodable input");
+            lock(advisor).on_undecodable(now, topic, &e.to_string())
+        }
+    }
+}
+
+/// An input message: which advisor event it is.
+trait Input {
+    fn apply(self, advisor: &mut Advisor, now: Time) -> Update;
+}
+
+impl Input for WindSample {
+    fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
+        advisor.on_wind(now, self)
+    }
+}
+
+impl Input for MotorSelection {
+    fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
+        advisor.on_motor(now, self)
+    }
+}
+
+/// Runs a node until `shutdown` resolves, then stops it cleanly.
+pub async fn run_until(
+    config: &NodeConfig,
+    advisor: Advisor,
+    options: NodeOptions,
+    shutdown: impl Future<Output = ()>,
+) -> Result<()> {
+    let node = start_node(config, advisor, options).await?;
+    shutdown.await;
+    info!("shutting down");
+    node.stop().await
+}
+
+/// Waits until `publisher` has a matching subscriber, at most `timeout`; `true` when it has.
+pub async fn wait_for_subscriber(publisher: &Publisher<'_>, timeout: Duration) -> bool {
+    let deadline = tokio::time::Instant::now() + timeout;
+    loop {
+        if publisher
+            .matching_status()
+            .await
+            .map(|s| s.matching())
+            .unwrap_or(false)
+        {
+            return true;
+        }
+        if tokio::time::Instant::now() >= deadline {
+            return false;
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
