@@ -37,7 +37,7 @@ impl SyntheticAnemometer {
         let drift = 0.35 * self.mean_mps * (TAU * t_s / 40.0).sin();
         let turbulence = 0.6 * (self.uniform() - 0.5);
         let speed = (self.mean_mps + drift + turbulence).max(0.0);
-        let burst = if self.uniform() < 0.15 {
+        let burst = if self.uniform() < 0.06 {
             1.5 + 2.0 * self.uniform()
         } else {
             0.5 * self.uniform()

@@ -1,6 +1,8 @@
 //! Logging: `tracing` to stderr, `RUST_LOG` respected, `info` for tipoff by default (zenoh at
 //! `warn`), the `log` records of dependencies bridged (tracing-subscriber's `tracing-log`).
 
+use std::io::IsTerminal;
+
 use tracing_subscriber::EnvFilter;
 
 /// The filter when `RUST_LOG` is unset.

@@ -136,7 +136,7 @@ async fn demo(
         config.site, config.pad
     );
     println!("{}", table_header());
-    let mut anemometer = SyntheticAnemometer::new(4.0, 270.0);
+    let mut anemometer = SyntheticAnemometer::new(3.5, 270.0);
     let started = tokio::time::Instant::now();
     let mut tick = tokio::time::interval(Duration::from_secs_f64(DEMO_WIND_PERIOD_S));
     let mut last_seq = 0;
