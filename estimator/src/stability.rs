@@ -292,6 +292,37 @@ mod tests {
         );
     }
 
+    mod properties {
+        use super::*;
+        use crate::motor::Motor;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(128))]
+
+            #[test]
+            fn margin_grows_and_cp_moves_aft_with_fin_span(s in 0.005f64..0.06, ds in 0.0005f64..0.02) {
+                let r = validation();
+                let a = r.with_fin_span(s).expect("span");
+                let b = r.with_fin_span(s + ds).expect("span");
+                let sa = stability_at_cg(&a, 0.0832);
+                let sb = stability_at_cg(&b, 0.0832);
+                prop_assert!(sb.static_margin_cal > sa.static_margin_cal);
+                prop_assert!(sb.cp_m > sa.cp_m);
+            }
+
+            #[test]
+            fn loaded_cg_moves_aft_with_a_heavier_motor(m in 0.003f64..0.05, dm in 0.0005f64..0.03) {
+                let r = validation();
+                let light = Motor::constant("light", 10.0, 1.0, m, m / 3.0, 0.013, 0.045).expect("motor");
+                let heavy = Motor::constant("heavy", 10.0, 1.0, m + dm, (m + dm) / 3.0, 0.013, 0.045).expect("motor");
+                let a = r.liftoff(&light).expect("mass");
+                let b = r.liftoff(&heavy).expect("mass");
+                prop_assert!(b.cg_m > a.cg_m);
+            }
+        }
+    }
+
     #[test]
     fn translational_axis_raises_damping() {
         let r = validation();
