@@ -952,8 +952,13 @@ pub fn design_procedure(
     spec: &DesignSpec,
 ) -> Result<DesignOutcome> {
     spec.validate()?;
-    let mut notes = Vec::new();
-    let mut note = |step: u8, text: String| notes.push(StepNote { step, text });
+    let mut notes: Vec<StepNote> = Vec::new();
+    // A later pass repeats what did not change: keep each finding once.
+    let mut note = |step: u8, text: String| {
+        if !notes.iter().any(|n| n.step == step && n.text == text) {
+            notes.push(StepNote { step, text });
+        }
+    };
 
     // Step 1.
     let nominal_cg = rocket.liftoff(motor)?.cg_m;
@@ -1066,7 +1071,7 @@ pub fn design_procedure(
         note(
             4,
             format!(
-                "pass {passes}: on a {launcher:.2} m launcher Ymax peaks at {:.1} m for a {:.2} mm span: {why}",
+                "on a {launcher:.2} m launcher Ymax peaks at {:.1} m for a {:.2} mm span: {why}",
                 fin_opt.ymax_m,
                 span * 1e3
             ),
@@ -1135,7 +1140,9 @@ pub fn design_procedure(
                         match o.kind {
                             OptimumKind::Interior => "",
                             OptimumKind::Constraint => " (the shortest within the α limit)",
-                            OptimumKind::RangeEnd => " (an end of the range tried)",
+                            OptimumKind::RangeEnd => {
+                                " (an end of the range tried: the estimate's turn loss Mt·Vtip²·Cdo/CNα grows with the launcher, so with little wind it favours the shortest one given)"
+                            }
                         }
                     ),
                 );
@@ -1257,6 +1264,19 @@ pub fn design_procedure(
             fe.stability.static_margin_cal, worst_margin, required_margin, mach
         ),
     );
+    note(
+        5,
+        format!(
+            "{} after {passes} pass{} of steps 4 and 5",
+            if meets {
+                "settled"
+            } else {
+                "the specification is not met"
+            },
+            if passes == 1 { "" } else { "es" }
+        ),
+    );
+    notes.sort_by_key(|n| n.step);
     Ok(DesignOutcome {
         fin_span_m: span,
         launcher_m: launcher,
