@@ -42,13 +42,24 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
     /// A value outside its range.
-    pub fn out_of_range(field: impl Into<String>, requirement: impl Into<String>, value: f64) -> Self {
-        Self::OutOfRange { field: field.into(), requirement: requirement.into(), value }
+    pub fn out_of_range(
+        field: impl Into<String>,
+        requirement: impl Into<String>,
+        value: f64,
+    ) -> Self {
+        Self::OutOfRange {
+            field: field.into(),
+            requirement: requirement.into(),
+            value,
+        }
     }
 
     /// An invalid choice.
     pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self::Invalid { field: field.into(), message: message.into() }
+        Self::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -57,7 +68,11 @@ pub fn require_positive(field: &str, unit: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::out_of_range(field, format!("must be > 0 {unit}").trim_end().to_string(), value))
+        Err(Error::out_of_range(
+            field,
+            format!("must be > 0 {unit}").trim_end().to_string(),
+            value,
+        ))
     }
 }
 
@@ -66,7 +81,11 @@ pub fn require_non_negative(field: &str, unit: &str, value: f64) -> Result<f64> 
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(Error::out_of_range(field, format!("must be >= 0 {unit}").trim_end().to_string(), value))
+        Err(Error::out_of_range(
+            field,
+            format!("must be >= 0 {unit}").trim_end().to_string(),
+            value,
+        ))
     }
 }
 

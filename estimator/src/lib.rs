@@ -42,7 +42,9 @@ pub mod sim;
 pub mod stability;
 
 pub use atmosphere::{AtmosphereState, Site, standard_atmosphere};
-pub use motor::{Catalog, LauncherExit, Motor, PropellantKind, ThrustCurve, report_validation_motor};
+pub use motor::{
+    Catalog, LauncherExit, Motor, PropellantKind, ThrustCurve, report_validation_motor,
+};
 
 pub use error::{Error, Result};
 

@@ -20,7 +20,7 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-use tipoff_estimator::advice::{Conditions, Estimate, Limits, estimate};
+use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel};
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
@@ -83,7 +83,7 @@ pub struct PreviewRequest {
     /// The rocket.
     pub rocket: Arc<Rocket>,
     /// The motor.
-    pub motor: Motor,
+    pub motor: Arc<Motor>,
     /// The conditions of the advice.
     pub conditions: Conditions,
     /// The limits.
@@ -111,7 +111,9 @@ struct ReceivedWind {
 
 #[derive(Clone, Debug)]
 struct ActiveMotor {
-    motor: Motor,
+    motor: Arc<Motor>,
+    /// The estimator's wind-independent part for this rocket and motor.
+    model: Arc<PadModel>,
     /// When the selection arrived; none for the configured default.
     selected_at: Option<Time>,
 }
@@ -142,21 +144,19 @@ pub struct Advisor {
 
 impl Advisor {
     /// A new advisor at `now`; `motor` is the configured default (none: wait for a selection).
+    /// Fails when the estimator refuses the configuration (limits, launcher, site) with it.
     pub fn new(
         settings: AdvisorSettings,
         rocket: Rocket,
         catalog: Catalog,
         motor: Option<Motor>,
         now: Time,
-    ) -> Self {
-        Self {
+    ) -> tipoff_estimator::Result<Self> {
+        let mut advisor = Self {
             settings,
             rocket: Arc::new(rocket),
             catalog,
-            motor: motor.map(|motor| ActiveMotor {
-                motor,
-                selected_at: None,
-            }),
+            motor: None,
             window: VecDeque::new(),
             current: None,
             seq: 0,
@@ -164,7 +164,47 @@ impl Advisor {
             last_error: None,
             input_bad: false,
             counters: Counters::default(),
+        };
+        if let Some(m) = motor {
+            advisor.motor = Some(advisor.activate(m, None)?);
         }
+        Ok(advisor)
+    }
+
+    /// The conditions of the pad without wind.
+    fn calm_conditions(&self) -> Conditions {
+        Conditions {
+            launcher_m: self.settings.launcher_m,
+            airframe_error_rad: self.settings.airframe_error_rad,
+            thrust_misalignment_rad: self.settings.thrust_misalignment_rad,
+            site: self.settings.atmosphere,
+            ..Conditions::default()
+        }
+    }
+
+    /// Prepares the estimator's model for `motor`: the wind-independent part of the advice,
+    /// computed once per motor, so each wind sample costs only the wind's share.
+    fn activate(
+        &self,
+        motor: Motor,
+        selected_at: Option<Time>,
+    ) -> tipoff_estimator::Result<ActiveMotor> {
+        let cond = self.calm_conditions();
+        let limits = self.settings.limits;
+        let model = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            PadModel::new(&self.rocket, &motor, &cond, &limits)
+        }))
+        .unwrap_or_else(|_| {
+            Err(tipoff_estimator::Error::invalid(
+                "motor",
+                "the estimator panicked on this motor",
+            ))
+        })?;
+        Ok(ActiveMotor {
+            motor: Arc::new(motor),
+            model: Arc::new(model),
+            selected_at,
+        })
     }
 
     /// The settings.
@@ -211,12 +251,18 @@ impl Advisor {
             .catalog
             .find(&selection.motor, selection.manufacturer.as_deref())
             .cloned();
-        match found {
-            Ok(motor) => {
-                self.motor = Some(ActiveMotor {
-                    motor,
-                    selected_at: Some(now),
-                });
+        let active = found.and_then(|motor| {
+            let name = motor.designation.clone();
+            self.activate(motor, Some(now)).map_err(|e| {
+                tipoff_estimator::Error::invalid(
+                    "motor",
+                    format!("{name} does not fit this rocket: {e}"),
+                )
+            })
+        });
+        match active {
+            Ok(active) => {
+                self.motor = Some(active);
                 self.input_bad = false;
                 self.recompute(now)
             }
@@ -367,21 +413,17 @@ impl Advisor {
             return update;
         };
         let conditions = Conditions {
-            launcher_m: self.settings.launcher_m,
             wind_speed_mps: speed,
             wind_from_deg: from_deg,
             gust_mps: gust,
-            airframe_error_rad: self.settings.airframe_error_rad,
-            thrust_misalignment_rad: self.settings.thrust_misalignment_rad,
-            site: self.settings.atmosphere,
-            ..Conditions::default()
+            ..self.calm_conditions()
         };
         let stale = self.wind_stale(now);
         let limits = self.settings.limits;
         // The estimator returns errors, never panics by contract; a bug must still not take the
         // pad's advice down with it, so a panic is one more estimate error.
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            estimate(&self.rocket, &active.motor, &conditions, &limits)
+            active.model.advise(speed, from_deg, gust)
         }));
         let mut est = match result {
             Ok(Ok(e)) => e,
@@ -414,7 +456,7 @@ impl Advisor {
                 site: self.settings.site.clone(),
                 pad: self.settings.pad.clone(),
                 rocket: Arc::clone(&self.rocket),
-                motor: active.motor.clone(),
+                motor: Arc::clone(&active.motor),
                 conditions: conditions.clone(),
                 limits,
                 estimate: est.clone(),
@@ -554,7 +596,7 @@ mod tests {
             .reference_motor(&catalog)
             .expect("motor")
             .expect("the file pins a motor");
-        Advisor::new(settings, rocket, catalog, Some(motor), t(0.0))
+        Advisor::new(settings, rocket, catalog, Some(motor), t(0.0)).expect("advisor")
     }
 
     fn advisor() -> Advisor {
@@ -760,17 +802,14 @@ mod tests {
     }
 
     #[test]
-    fn estimator_error_is_a_status_error_not_a_panic() {
+    fn estimator_refusing_the_config_is_a_named_error() {
         let mut s = settings();
         s.limits.alpha_max_deg = 120.0; // the estimator refuses it
-        let mut a = advisor_with(s);
-        let u = a.on_wind(t(1.0), wind(2.0, 90.0, None));
-        assert!(u.advice.is_none());
-        let st = u.status.expect("status");
-        assert_eq!(st.state, NodeState::Error);
-        assert!(st.last_error.starts_with("estimate: "), "{}", st.last_error);
-        assert!(st.last_error.contains("alpha_max_deg"), "{}", st.last_error);
-        assert_eq!(a.counters().estimate_errors, 1);
+        let rocket = Rocket::from_toml_str(ROCKET, "r.toml").expect("rocket");
+        let catalog = Catalog::bundled();
+        let motor = rocket.reference_motor(&catalog).expect("motor");
+        let e = Advisor::new(s, rocket, catalog, motor, t(0.0)).expect_err("refused");
+        assert!(e.to_string().contains("alpha_max_deg"), "{e}");
     }
 
     #[test]

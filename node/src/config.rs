@@ -13,6 +13,7 @@ use tipoff_estimator::atmosphere::Site;
 use tipoff_msgs::{Encoding, keys};
 
 use crate::error::{Error, Result};
+pub use crate::transport::ros2::settings::{Ros2Settings, TransportKind};
 
 /// Default site name (first key chunk after `tipoff`).
 pub const DEFAULT_SITE: &str = "field";
@@ -287,6 +288,12 @@ pub struct RawConfig {
     /// Zenoh session.
     #[serde(default)]
     pub zenoh: ZenohSettings,
+    /// Transports served: "zenoh" (default), "ros2" or "both".
+    #[serde(default)]
+    pub transport: TransportKind,
+    /// ROS 2 node (used when `transport` is "ros2" or "both", or `rmw_zenoh` is on).
+    #[serde(default)]
+    pub ros2: Ros2Settings,
 }
 
 /// A validated node configuration. Paths are resolved (relative to the config file's folder).
@@ -320,6 +327,10 @@ pub struct NodeConfig {
     pub preview: PreviewSection,
     /// Zenoh session.
     pub zenoh: ZenohSettings,
+    /// Transports served.
+    pub transport: TransportKind,
+    /// ROS 2 node.
+    pub ros2: Ros2Settings,
 }
 
 fn check_positive(errors: &mut Vec<String>, key: &str, v: f64, unit: &str) {
@@ -396,6 +407,7 @@ impl NodeConfig {
         {
             errors.push("motor must not be empty when given".into());
         }
+        raw.ros2.validate(&mut errors);
         if !errors.is_empty() {
             return Err(errors);
         }
@@ -417,6 +429,8 @@ impl NodeConfig {
             encoding: raw.encoding,
             preview: raw.preview,
             zenoh,
+            transport: raw.transport,
+            ros2: raw.ros2,
         })
     }
 
@@ -437,6 +451,8 @@ impl NodeConfig {
             encoding: EncodingSection::default(),
             preview: PreviewSection::default(),
             zenoh: ZenohSettings::default(),
+            transport: TransportKind::default(),
+            ros2: Ros2Settings::default(),
         }
     }
 }

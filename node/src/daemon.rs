@@ -82,7 +82,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
         limits: config.limits,
         preview: config.preview.enabled,
     };
-    Ok(Advisor::new(settings, rocket, catalog, motor, now))
+    Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
 }
 
 /// The options of the `tipoff` binary: its previewer when previews are enabled.
@@ -106,6 +106,10 @@ pub async fn start(config: &NodeConfig, options: NodeOptions) -> Result<NodeHand
 /// session closed.
 pub async fn run(config: NodeConfig, shutdown: impl Future<Output = ()>) -> Result<()> {
     let options = default_options(&config);
+    if config.transport != crate::config::TransportKind::Zenoh || config.ros2.rmw_zenoh {
+        // ROS 2 and/or rmw_zenoh around the same node (issue 7).
+        return crate::transport::stack::run(&config, options, shutdown).await;
+    }
     let advisor = load_advisor(&config, zt::now())?;
     zt::run_until(&config, advisor, options, shutdown).await
 }

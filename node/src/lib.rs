@@ -11,6 +11,7 @@
 //! - [`demo`]: the synthetic anemometer and table of `run --demo`.
 //! - [`cli`]: the command line; `main.rs` only calls [`cli::main`].
 //! - [`logging`]: tracing setup.
+//! - [`plot`]: the report's figures and the design plots, SVG and PNG (plotters).
 //!
 //! # Conventions
 //! Wind direction is where the wind blows **from**, degrees clockwise from north; tilt is from
@@ -23,6 +24,7 @@ pub mod daemon;
 pub mod demo;
 pub mod error;
 pub mod logging;
+pub mod plot;
 pub mod preview;
 pub mod transport;
 

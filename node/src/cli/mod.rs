@@ -12,15 +12,15 @@ use clap::{Parser, Subcommand};
 pub mod common;
 pub mod harness;
 pub mod run;
-// Design-procedure commands (the lead adds their modules here):
-// pub mod stability;
-// pub mod estimate;
-// pub mod motors;
-// Later commands (other helpers):
-// pub mod simulate;
-// pub mod montecarlo;
-// pub mod design;
-// pub mod plot;
+// Design-procedure commands.
+pub mod design;
+pub mod estimate;
+pub mod montecarlo;
+pub mod motors;
+pub mod plot;
+pub mod scenario;
+pub mod simulate;
+pub mod stability;
 
 /// Launch-pad advice for model rocketeers: tilt, azimuth and GO/NO-GO from the wind.
 #[derive(Parser, Debug)]
@@ -43,9 +43,24 @@ pub enum Command {
     Echo(harness::EchoArgs),
     /// Ask a node for its latest advice or preview.
     Get(harness::GetArgs),
-    // Design-procedure commands (the lead): Stability(stability::Args), Estimate(estimate::Args),
-    // Motors(motors::Args), Motor(motors::MotorArgs).
-    // Later (other helpers): Simulate(..), Montecarlo(..), Design(..), Plot(..).
+    /// Barrowman static stability, margin and α_crit of a rocket with a motor.
+    Stability(stability::StabilityArgs),
+    /// The report's closed-form estimates and the pad advice (tilt, critical wind, GO/NO-GO).
+    Estimate(estimate::EstimateArgs),
+    /// List the motor catalog.
+    Motors(motors::MotorsArgs),
+    /// One motor of the catalog.
+    #[command(subcommand)]
+    Motor(motors::MotorCommand),
+    /// The 3DOF flight (Appendix A) under the estimate's flags, from a tilted launcher.
+    Simulate(simulate::SimulateArgs),
+    /// Monte Carlo of the estimates against the 3DOF (Table 3) and the refit of Table 2.
+    Montecarlo(montecarlo::MontecarloArgs),
+    /// The report's design procedure: fin, launcher and mass sweeps, and the design report.
+    #[command(subcommand)]
+    Design(design::DesignCommand),
+    /// The report's figures (1, 3–7, B1) for a rocket, as SVG or PNG.
+    Plot(plot::PlotArgs),
 }
 
 /// The binary's `main`: runs and maps errors to a failure exit code.
@@ -68,8 +83,14 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Pub(cmd) => harness::run_pub(cmd),
         Command::Echo(args) => harness::run_echo(args),
         Command::Get(args) => harness::run_get(args),
-        // Command::Stability(args) => stability::run(&args).map(|()| ExitCode::SUCCESS),
-        // Command::Estimate(args) => …, Command::Motors(args) => …, Command::Motor(cmd) => …,
+        Command::Stability(args) => stability::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Estimate(args) => estimate::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Motors(args) => motors::run_list(&args).map(|()| ExitCode::SUCCESS),
+        Command::Motor(cmd) => motors::run_motor(&cmd).map(|()| ExitCode::SUCCESS),
+        Command::Simulate(args) => simulate::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Montecarlo(args) => montecarlo::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Design(cmd) => design::run(&cmd).map(|()| ExitCode::SUCCESS),
+        Command::Plot(args) => plot::run(&args).map(|()| ExitCode::SUCCESS),
     }
 }
 

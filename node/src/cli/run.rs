@@ -36,6 +36,10 @@ pub struct RunArgs {
     /// Zenoh flags.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
+    /// ROS 2 arguments, as `ros2 launch` passes them: `--ros-args -r __ns:=/pad2
+    /// -r __node:=tipoff_pad2 -r /tipoff/pad1/wind:=/pad1/wind` (last on the command line).
+    #[arg(long = "ros-args", num_args = 0.., allow_hyphen_values = true, value_name = "ARGS")]
+    pub ros_args: Option<Vec<String>>,
 }
 
 /// Runs `tipoff run`.
@@ -49,6 +53,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         config.pad = args.zenoh.pad()?;
     }
     config.zenoh.apply(&args.zenoh.settings());
+    if let Some(ros_args) = &args.ros_args {
+        config.ros2.apply_ros_args(ros_args, &config.pad)?;
+    }
     if args.demo && args.zenoh.listen.is_empty() && config.zenoh.config_file.is_none() {
         // The demo must not collide with a node already on the default port.
         config.zenoh.listen = vec!["tcp/127.0.0.1:0".into()];

@@ -1,3 +1,5 @@
 //! Integration tests: one binary, a module per area.
+mod cli;
 mod plots;
+mod ros2_node;
 mod zenoh_node;

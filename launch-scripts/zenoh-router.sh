@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Starts the launch field's Zenoh router: a tipoff pad node in Zenoh router mode, which the other
+# pads' nodes (peers or clients) and the dashboards connect to.
+#
+#   launch-scripts/zenoh-router.sh                       # listens on tcp/127.0.0.1:7447
+#   TIPOFF_ROUTER_LISTEN=tcp/192.168.1.10:7447 launch-scripts/zenoh-router.sh --pad pad1
+#
+# Environment: TIPOFF (the binary, default: tipoff on PATH, else target/release or target/debug),
+# TIPOFF_CONFIG (default config/node.toml), TIPOFF_ROUTER_LISTEN (the endpoint to listen on;
+# loopback unless told: give the field network's address to serve other machines).
+# Extra arguments go to `tipoff run` (e.g. --pad pad1, --site field, --duration-s 60).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+repo="$(dirname "$here")"
+
+tipoff="${TIPOFF:-}"
+if [ -z "$tipoff" ]; then
+  if command -v tipoff >/dev/null 2>&1; then
+    tipoff=tipoff
+  elif [ -x "$repo/target/release/tipoff" ]; then
+    tipoff="$repo/target/release/tipoff"
+  elif [ -x "$repo/target/debug/tipoff" ]; then
+    tipoff="$repo/target/debug/tipoff"
+  else
+    echo "zenoh-router.sh: no tipoff binary (set TIPOFF, or cargo build --release)" >&2
+    exit 1
+  fi
+fi
+config="${TIPOFF_CONFIG:-$repo/config/node.toml}"
+listen="${TIPOFF_ROUTER_LISTEN:-tcp/127.0.0.1:7447}"
+
+echo "tipoff router: $tipoff run --config $config --mode router --listen $listen $*" >&2
+exec "$tipoff" run --config "$config" --mode router --listen "$listen" "$@"

@@ -1,0 +1,279 @@
+//! The design-procedure CLI as a user runs it: the `tipoff` binary as its own process, its
+//! `--json` contracts and its errors on bad input (non-zero exit, the flag or field and the
+//! value named, never a panic).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+const VALIDATION: &str = "config/rockets/report-validation.toml";
+
+/// The repo root (the tests crate's parent).
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ has a parent")
+        .to_path_buf()
+}
+
+/// The `tipoff` binary cargo built beside this test binary (target/<profile>/tipoff).
+fn tipoff_bin() -> PathBuf {
+    let exe = std::env::current_exe().expect("test binary path");
+    let dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/deps/<test>");
+    dir.join(format!("tipoff{}", std::env::consts::EXE_SUFFIX))
+}
+
+fn tipoff(args: &[&str]) -> Output {
+    let bin = tipoff_bin();
+    assert!(bin.exists(), "build the binary first: {}", bin.display());
+    Command::new(bin)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("tipoff runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = tipoff(args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON value")
+}
+
+/// Runs a command that must fail and returns its stderr.
+fn fails(args: &[&str]) -> String {
+    let out = tipoff(args);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert_ne!(out.status.code(), Some(101), "{args:?} panicked: {stderr}");
+    assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    stderr
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tipoff-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+#[test]
+fn stability_json_has_the_contract_fields() {
+    let v = json(&["stability", "--rocket", VALIDATION, "--json"]);
+    for key in [
+        "cna_per_rad",
+        "cp_m",
+        "cg_m",
+        "static_margin_cal",
+        "zs_m",
+        "alpha_crit_deg",
+        "dmc",
+        "components",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let margin = v["static_margin_cal"].as_f64().expect("number");
+    assert!((margin - 0.361).abs() < 0.005, "margin {margin}");
+    assert!(v["zs_m"].as_f64().expect("number") < 0.0);
+    let components = v["components"].as_array().expect("array");
+    assert_eq!(components.len(), 2);
+    for c in components {
+        assert!(c["name"].is_string() && c["cna_per_rad"].is_number() && c["cp_m"].is_number());
+    }
+}
+
+#[test]
+fn stability_with_a_catalog_motor_recomputes_the_cg() {
+    let reference = json(&["stability", "--rocket", VALIDATION, "--json"]);
+    // The catalog ½A3T weighs and measures what the reference motor does: same CG.
+    let same = json(&[
+        "stability",
+        "--rocket",
+        VALIDATION,
+        "--motor",
+        "1/2A3T",
+        "--json",
+    ]);
+    let (a, b) = (reference["cg_m"].as_f64(), same["cg_m"].as_f64());
+    assert!((a.expect("cg") - b.expect("cg")).abs() < 1e-9);
+    // An A8 (16.4 g, 70 mm) ending at the same nozzle station: heavier, and its own CG sits
+    // at 0.1132 − 0.035 = 0.0782 m, ahead of the loaded CG, so the CG moves forward.
+    let a8 = json(&[
+        "stability",
+        "--rocket",
+        VALIDATION,
+        "--motor",
+        "A8",
+        "--json",
+    ]);
+    assert!(a8["mass_kg"].as_f64() > reference["mass_kg"].as_f64());
+    assert!(a8["cg_m"].as_f64() < reference["cg_m"].as_f64());
+    let wider = json(&[
+        "stability",
+        "--rocket",
+        VALIDATION,
+        "--fin-span",
+        "0.03",
+        "--json",
+    ]);
+    assert!(wider["static_margin_cal"].as_f64() > reference["static_margin_cal"].as_f64());
+}
+
+#[test]
+fn estimate_json_has_the_contract_fields() {
+    let v = json(&[
+        "estimate",
+        "--rocket",
+        VALIDATION,
+        "--wind",
+        "5",
+        "--wind-from",
+        "270",
+        "--gust",
+        "6",
+        "--json",
+    ]);
+    for key in [
+        "v_tip_mps",
+        "v_burnout_mps",
+        "y_burnout_m",
+        "y_coast_m",
+        "apogee_m",
+        "time_to_apogee_s",
+        "natural_freq_rad_s",
+        "damping_ratio",
+        "damping_ratio_mandell",
+        "alpha_wind_rad",
+        "alpha_airframe_rad",
+        "alpha_thrust_rad",
+        "alpha_peak_rad",
+        "vx_wind_mps",
+        "vx_airframe_mps",
+        "vx_thrust_mps",
+        "gamma_wind_rad",
+        "gamma_rad",
+        "turn_loss_m",
+        "ymax_m",
+        "ymax_tilted_m",
+        "tilt_deg",
+        "tilt_azimuth_deg",
+        "critical_wind_mps",
+        "go",
+        "reasons",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["tilt_azimuth_deg"].as_f64(), Some(90.0));
+    assert!(v["go"].is_boolean() && v["reasons"].is_array());
+}
+
+#[test]
+fn estimate_bad_flags_name_the_flag_and_value() {
+    for (args, needle) in [
+        (vec!["--wind", "-3"], "--wind must be >= 0 m/s, got -3"),
+        (vec!["--wind", "NaN"], "--wind must be >= 0 m/s, got NaN"),
+        (
+            vec!["--wind-from", "400"],
+            "--wind-from must be within 0–360 deg, got 400",
+        ),
+        (vec!["--launcher", "0"], "--launcher must be > 0 m, got 0"),
+        (vec!["--motor", "Z9000"], "unknown motor"),
+        (
+            vec!["--fin-span", "-0.02"],
+            "--fin-span must be > 0 m, got -0.02",
+        ),
+    ] {
+        let mut all = vec!["estimate", "--rocket", VALIDATION];
+        all.extend(args.iter());
+        let err = fails(&all);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bad_rocket_files_name_the_field() {
+    let dir = scratch("rockets");
+    let text = std::fs::read_to_string(root().join(VALIDATION)).expect("validation rocket");
+    for (name, edit, needle) in [
+        (
+            "neg.toml",
+            ("length_m = 0.080", "length_m = -0.08"),
+            "body.length_m must be > 0 m, got -0.08",
+        ),
+        (
+            "fit.toml",
+            ("position_m = 0.094", "position_m = 0.105"),
+            "fins.position_m",
+        ),
+        ("shape.toml", ("\"parabolic\"", "\"bullet\""), "bullet"),
+        (
+            "key.toml",
+            ("[fins]", "[fins]\nwingspan_m = 1"),
+            "wingspan_m",
+        ),
+        (
+            "cg.toml",
+            ("loaded_cg_m = 0.0832", "loaded_cg_m = 0.5"),
+            "mass.loaded_cg_m must lie inside the body",
+        ),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text.replace(edit.0, edit.1)).expect("write");
+        let err = fails(&["stability", "--rocket", path.to_str().expect("utf-8")]);
+        assert!(err.contains(needle), "{name}: {err}");
+        assert!(
+            err.contains(name) || !needle.contains("bullet"),
+            "{name}: {err}"
+        );
+    }
+    let err = fails(&["stability", "--rocket", VALIDATION, "--cg", "0.3"]);
+    assert!(err.contains("--cg must lie inside the body"), "{err}");
+}
+
+#[test]
+fn malformed_motor_file_names_file_and_line() {
+    let dir = scratch("motors");
+    std::fs::write(
+        dir.join("broken.eng"),
+        "; a broken file\nX9 13 45 0 0.002 0.0066 Test\n0.1 1.0\n0.2 oops\n",
+    )
+    .expect("write");
+    let err = fails(&["motors", "--motor-dir", dir.to_str().expect("utf-8")]);
+    assert!(err.contains("broken.eng:4"), "{err}");
+    assert!(err.contains("oops"), "{err}");
+}
+
+#[test]
+fn motors_json_lists_the_catalog() {
+    let v = json(&["motors", "--json"]);
+    let list = v.as_array().expect("array");
+    assert!(list.len() >= 10);
+    let c6 = list
+        .iter()
+        .find(|m| m["designation"] == "C6")
+        .expect("C6 in the catalog");
+    for key in [
+        "manufacturer",
+        "diameter_m",
+        "total_impulse_ns",
+        "average_thrust_n",
+        "burn_time_s",
+        "total_mass_kg",
+        "propellant_mass_kg",
+    ] {
+        assert!(c6.get(key).is_some(), "missing {key}");
+    }
+    let shown = json(&["motor", "show", "H128W", "--json"]);
+    assert!(shown["thrust_curve"].as_array().expect("curve").len() > 3);
+    let err = fails(&["motor", "show", "G80"]);
+    assert!(
+        err.contains("AeroTech") && err.contains("Cesaroni"),
+        "{err}"
+    );
+}
