@@ -374,3 +374,36 @@ fn procedure_with_step_2_targets_lengthens_the_launcher() {
     assert!(out.launcher_m >= shortest - 1e-9);
     assert!(out.launcher_m > 0.914, "{}", out.launcher_m);
 }
+
+#[test]
+fn cg_forward_reproduces_figure_6() {
+    // READING-NOTES: the report's fin-span figures fit a Cg ≈ 3.5 mm forward of the printed
+    // 83.2 mm. There the report's own numbers come back: the optimum at 17 mm (we accept
+    // 16.5–19 mm), 0.36 cal at 17 mm, "about .6" at 20 mm, 20 mm costing about 1 % (0.3–1.5 %)
+    // and about 250 m at 30 mm (5 %).
+    let (r, m) = validation();
+    let p = Problem {
+        rocket: r.with_cg(0.0832 - 0.0035).expect("cg"),
+        motor: m,
+        scenario: scenario(0.914, 0.0, 0.0, -0.011),
+        variable: Variable::FinSpan,
+        alpha_max_rad: DEFAULT_ALPHA_MAX_DEG.to_radians(),
+    };
+    let o = sweep(&p, &spans(), None, &mut |_, _| {})
+        .expect("sweep")
+        .optimum
+        .expect("optimum");
+    assert_eq!(o.kind, OptimumKind::Interior);
+    assert!(o.value > 0.0165 && o.value < 0.019, "{}", o.value);
+    let at17 = p.point(0.017).expect("17 mm");
+    assert_abs_diff_eq!(at17.static_margin_cal, 0.36, epsilon = 0.03);
+    let at20 = p.point(0.020).expect("20 mm");
+    assert_abs_diff_eq!(at20.static_margin_cal, 0.6, epsilon = 0.05);
+    let loss = 1.0 - at20.ymax_m / o.ymax_m;
+    assert!(loss > 0.003 && loss < 0.015, "loss {loss}");
+    approx::assert_relative_eq!(
+        p.point(0.030).expect("30 mm").ymax_m,
+        250.0,
+        max_relative = 0.05
+    );
+}
