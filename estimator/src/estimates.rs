@@ -767,6 +767,10 @@ mod tests {
     #[test]
     fn report_horizontal_velocity_airframe() {
         // Report: ≈ 14 → 12 m/s for ψ = 0.08 rad, α_peak unchanged. Loose estimate: 20 %.
+        // Ours: 12.0 → 13.0. (B16) grows with the launcher through its burn-time correction
+        // (a longer launcher raises Veff and Fn, so more of the burn counts); the report's
+        // decrease is what its 3DOF shows (ours: 12.7 → 11.1, docs/validation.md), not what its
+        // own estimate gives. So each value is held to 20 %, not the direction.
         let (r, m) = validation();
         let short = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.08, 0.0)).expect("est");
         let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.08, 0.0)).expect("est");
