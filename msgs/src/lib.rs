@@ -104,6 +104,7 @@ message!(
         ("motor", "string"),
         ("manufacturer", "string[<=1]"),
         ("count", "uint8"),
+        ("source", "string"),
     ],
     |s| s.validate()
 );

@@ -7,6 +7,8 @@ use crate::error::{Error, Result, check_len};
 
 /// Longest motor or manufacturer name accepted (bytes).
 pub const MAX_NAME_LEN: usize = 64;
+/// Longest `source` accepted (bytes), as for wind.
+pub const MAX_SOURCE_LEN: usize = crate::wind::MAX_SOURCE_LEN;
 
 fn one() -> u8 {
     1
@@ -30,6 +32,10 @@ pub struct MotorSelection {
     /// Motors in the cluster, `>= 1`.
     #[serde(default = "one")]
     pub count: u8,
+    /// Who selected it, e.g. `range-safety`; a node with `[motor_selection] allowed_sources`
+    /// accepts a selection only from one of those (empty: unnamed).
+    #[serde(default)]
+    pub source: String,
 }
 
 impl MotorSelection {
@@ -40,6 +46,15 @@ impl MotorSelection {
             motor: motor.into(),
             manufacturer: None,
             count: 1,
+            source: String::new(),
+        }
+    }
+
+    /// The same selection, signed by `source`.
+    pub fn from_source(self, source: impl Into<String>) -> Self {
+        Self {
+            source: source.into(),
+            ..self
         }
     }
 
@@ -67,6 +82,6 @@ impl MotorSelection {
         if self.count == 0 {
             return Err(Error::invalid("count", "must be >= 1", self.count));
         }
-        Ok(())
+        check_len("source", &self.source, MAX_SOURCE_LEN)
     }
 }

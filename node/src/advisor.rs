@@ -52,6 +52,8 @@ pub struct AdvisorSettings {
     pub limits: Limits,
     /// Whether to ask for previews.
     pub preview: bool,
+    /// `source` names a motor selection must carry to be accepted; empty: any.
+    pub allowed_motor_sources: Vec<String>,
 }
 
 /// Counters reported in [`NodeStatus`].
@@ -239,6 +241,15 @@ impl Advisor {
         self.counters.motor_received += 1;
         if let Err(e) = selection.validate() {
             return self.bad_input(now, Topic::Motor, &e.to_string());
+        }
+        let allowed = &self.settings.allowed_motor_sources;
+        if !allowed.is_empty() && !allowed.contains(&selection.source) {
+            let msg = format!(
+                "source {:?} may not select the motor (allowed: {})",
+                selection.source,
+                allowed.join(", ")
+            );
+            return self.bad_input(now, Topic::Motor, &msg);
         }
         if selection.count != 1 {
             let msg = format!(
@@ -586,6 +597,7 @@ mod tests {
             atmosphere: Site::default(),
             limits: Limits::default(),
             preview: true,
+            allowed_motor_sources: Vec::new(),
         }
     }
 

@@ -236,6 +236,27 @@ fn default_preview_rate() -> f64 {
     DEFAULT_PREVIEW_MAX_RATE_HZ
 }
 
+/// The `[motor_selection]` section: who may change the motor. (Not `[motor]`: the top-level
+/// `motor` key already names the default motor, and TOML cannot have both.)
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSelectionSection {
+    /// `source` names a selection must carry to be accepted, e.g. `["range-safety"]`; empty
+    /// (the default): any source. A refused selection is a status error; the advice is unchanged.
+    #[serde(default)]
+    pub allowed_sources: Vec<String>,
+}
+
+/// The `[record]` section: the flight-line record (MCAP, see `crate::record`).
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RecordSection {
+    /// Folder for one MCAP file per run (relative to the config file's folder); none: no record.
+    /// `tipoff run --record-dir DIR` overrides it.
+    #[serde(default)]
+    pub dir: Option<PathBuf>,
+}
+
 fn default_site() -> String {
     DEFAULT_SITE.into()
 }
@@ -294,6 +315,12 @@ pub struct RawConfig {
     /// ROS 2 node (used when `transport` is "ros2" or "both", or `rmw_zenoh` is on).
     #[serde(default)]
     pub ros2: Ros2Settings,
+    /// Who may select the motor.
+    #[serde(default)]
+    pub motor_selection: MotorSelectionSection,
+    /// Flight-line record.
+    #[serde(default)]
+    pub record: RecordSection,
 }
 
 /// A validated node configuration. Paths are resolved (relative to the config file's folder).
@@ -331,6 +358,10 @@ pub struct NodeConfig {
     pub transport: TransportKind,
     /// ROS 2 node.
     pub ros2: Ros2Settings,
+    /// Who may select the motor.
+    pub motor_selection: MotorSelectionSection,
+    /// Flight-line record (the folder resolved).
+    pub record: RecordSection,
 }
 
 fn check_positive(errors: &mut Vec<String>, key: &str, v: f64, unit: &str) {
@@ -408,6 +439,14 @@ impl NodeConfig {
             errors.push("motor must not be empty when given".into());
         }
         raw.ros2.validate(&mut errors);
+        for s in &raw.motor_selection.allowed_sources {
+            if s.trim().is_empty() || s.len() > tipoff_msgs::motor::MAX_SOURCE_LEN {
+                errors.push(format!(
+                    "motor_selection.allowed_sources entries must be 1 to {} bytes and not blank, got {s:?}",
+                    tipoff_msgs::motor::MAX_SOURCE_LEN
+                ));
+            }
+        }
         if !errors.is_empty() {
             return Err(errors);
         }
@@ -431,6 +470,10 @@ impl NodeConfig {
             zenoh,
             transport: raw.transport,
             ros2: raw.ros2,
+            motor_selection: raw.motor_selection,
+            record: RecordSection {
+                dir: raw.record.dir.map(resolve),
+            },
         })
     }
 
@@ -453,6 +496,8 @@ impl NodeConfig {
             zenoh: ZenohSettings::default(),
             transport: TransportKind::default(),
             ros2: Ros2Settings::default(),
+            motor_selection: MotorSelectionSection::default(),
+            record: RecordSection::default(),
         }
     }
 }

@@ -81,6 +81,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
         atmosphere: config.atmosphere,
         limits: config.limits,
         preview: config.preview.enabled,
+        allowed_motor_sources: config.motor_selection.allowed_sources.clone(),
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
 }

@@ -12,6 +12,8 @@
 //! - [`cli`]: the command line; `main.rs` only calls [`cli::main`].
 //! - [`logging`]: tracing setup.
 //! - [`plot`]: the report's figures and the design plots, SVG and PNG (plotters).
+//! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
+//!   of the fuzz and property tests, and of `tipoff replay`).
 //!
 //! # Conventions
 //! Wind direction is where the wind blows **from**, degrees clockwise from north; tilt is from
@@ -26,6 +28,7 @@ pub mod error;
 pub mod logging;
 pub mod plot;
 pub mod preview;
+pub mod safety;
 pub mod transport;
 
 pub use error::{Error, Result};

@@ -76,6 +76,9 @@ pub struct PubMotorArgs {
     /// Motors in the cluster.
     #[arg(long, default_value_t = 1)]
     pub count: u8,
+    /// Source name carried in the selection (a node may accept only some, `allowed_sources`).
+    #[arg(long, default_value = "tipoff-cli")]
+    pub source: String,
     /// Payload encoding: json or cdr.
     #[arg(long, default_value = "json", value_parser = parse_encoding)]
     pub encoding: Encoding,
@@ -229,6 +232,7 @@ pub fn run_pub(cmd: PubCommand) -> anyhow::Result<ExitCode> {
                     motor: a.name,
                     manufacturer: a.manufacturer,
                     count: a.count,
+                    source: a.source,
                 };
                 publish(
                     &a.zenoh,
