@@ -5,7 +5,8 @@
 #      unless TIPOFF_ROS2_NETNS=1 and lo is the only interface;
 #   2. the launch file's command line, run for a moment;
 #   3. interop with Cyclone DDS and rosbags (tests/python/cyclone_interop.py) against the tipoff
-#      binary as its own process.
+#      binary as its own process;
+#   4. 1 and 3 again with multicast off on lo, as on a real host (unicast discovery only).
 # Needs root (or user namespaces) for `unshare -n`, and iproute2 for `ip`. Builds nothing over
 # the network: run `cargo build --workspace --all-targets` and make .venv first (.ci/run does).
 set -euo pipefail
@@ -39,3 +40,11 @@ echo "== ros2: the launch file's command line"
 
 echo "== ros2: interop with Cyclone DDS and rosbags"
 .venv/bin/python tests/python/cyclone_interop.py --tipoff "$tipoff" --config config/ros2.toml
+
+# A real host's lo has no multicast: discovery must then work by unicast alone (RustDDS's
+# same-host loopback peers, Cyclone's 127.0.0.1 peer list). Run the DDS tests again that way.
+ip route del 224.0.0.0/4 dev lo 2>/dev/null || true
+ip link set lo multicast off
+echo "== ros2: again with multicast off on lo (unicast discovery only)"
+cargo test --offline --locked -p tipoff-tests --test integration ros2_node
+.venv/bin/python tests/python/cyclone_interop.py --tipoff "$tipoff" --config config/ros2.toml --unicast

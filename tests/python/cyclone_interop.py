@@ -27,11 +27,13 @@ from pathlib import Path
 
 from msgdefs import MSG_DIR, PACKAGE, REPO, definitions, parse_msg
 
-CYCLONE_LOOPBACK = (
-    '<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo"/></Interfaces>'
-    "<AllowMulticast>true</AllowMulticast></General>"
-    '<Discovery><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
-)
+def cyclone_config(multicast: bool) -> str:
+    """CYCLONEDDS_URI: loopback only; multicast discovery on it, or unicast to 127.0.0.1 peers."""
+    return (
+        '<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo"/></Interfaces>'
+        f"<AllowMulticast>{'true' if multicast else 'false'}</AllowMulticast></General>"
+        '<Discovery><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
+    )
 
 RESULTS: list[tuple[str, bool, str]] = []
 
@@ -109,13 +111,15 @@ def main() -> int:
     ap.add_argument("--pad", default="pad1")
     ap.add_argument("--domain", type=int, default=42)
     ap.add_argument("--timeout", type=float, default=30.0, help="longest wait for any one step (s)")
+    ap.add_argument("--unicast", action="store_true",
+                    help="Cyclone without multicast (as on a host whose lo has none)")
     args = ap.parse_args()
 
     if not only_loopback():
         print("refusing to open DDS: network interfaces other than lo exist "
               f"({interfaces()}); run through tests/ros2.sh", file=sys.stderr)
         return 2
-    os.environ["CYCLONEDDS_URI"] = CYCLONE_LOOPBACK
+    os.environ["CYCLONEDDS_URI"] = cyclone_config(multicast=not args.unicast)
 
     # rosbags parses every .msg of the package.
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
