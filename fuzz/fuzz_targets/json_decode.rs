@@ -1,0 +1,9 @@
+//! Fuzz target: see `fuzz/harness.rs` (`check_json`).
+#![no_main]
+
+#[path = "../harness.rs"]
+mod harness;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    harness::check_json(data);
+});
