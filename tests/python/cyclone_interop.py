@@ -175,8 +175,8 @@ def main() -> int:
         if not matched:
             return finish(node)
 
-        def wait_advice(pred):
-            end = time.monotonic() + args.timeout
+        def wait_advice(pred, within: float):
+            end = time.monotonic() + within
             while time.monotonic() < end:
                 for s in reader.take(N=10):
                     if isinstance(s, LaunchAdvice) and pred(s):
@@ -191,10 +191,12 @@ def main() -> int:
             a = None
             end = time.monotonic() + args.timeout
             while a is None and time.monotonic() < end:
+                # The node reads wind best effort (sensor data): a sample sent before its reader
+                # has matched our writer is not repaired, so send again until the advice comes.
                 writer.write(w)
                 # The node averages over its wind window: the n-th sample makes an advice of n.
                 a = wait_advice(lambda s, n=len(got) + 1: s.wind_samples >= n
-                                and s.seq > (got[-1].seq if got else 0))
+                                and s.seq > (got[-1].seq if got else 0), within=0.5)
             check(f"advice for wind {speed} m/s from {frm} deg received by cyclonedds", a is not None,
                   "" if a is None else
                   f"seq={a.seq} wind_from_deg={a.wind_from_deg:.1f} tilt_deg={a.tilt_deg:.2f} "

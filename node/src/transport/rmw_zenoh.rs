@@ -257,6 +257,9 @@ pub async fn start(config: &NodeConfig, session: &Session) -> Result<RmwZenohBri
     })
 }
 
+/// The latest CDR payload of an output and its attachment, for the queryable.
+type Latest = Arc<Mutex<Option<(Vec<u8>, Vec<u8>)>>>;
+
 /// The node's output on `from` (its own key) → CDR with attachment on the rmw_zenoh key `to`, and
 /// a queryable on `to` answering with the latest.
 async fn spawn_output<T: Message>(
@@ -280,7 +283,7 @@ async fn spawn_output<T: Message>(
         .complete(false)
         .await
         .map_err(|e| Error::zenoh(&format!("declaring the rmw_zenoh queryable on {to}"), e))?;
-    let latest: Arc<Mutex<Option<(Vec<u8>, Vec<u8>)>>> = Arc::new(Mutex::new(None));
+    let latest: Latest = Arc::new(Mutex::new(None));
     Ok(tokio::spawn(async move {
         let mut seq: i64 = 0;
         loop {

@@ -335,7 +335,8 @@ async fn ros2_bad_input_status_error_advice_unchanged() {
     let good = publish_until(&speed, &Float64 { data: 2.0 }, &advice, "advice", |_| true).await;
     assert!((good.wind_from_deg - 90.0).abs() < 1e-9 && (good.wind_speed_mps - 2.0).abs() < 1e-9);
 
-    let cases: Vec<(&str, Box<dyn Fn()>)> = vec![
+    type Sender<'a> = Box<dyn Fn() + 'a>;
+    let cases: Vec<(&str, Sender)> = vec![
         ("wind: speed_mps must be finite and >= 0, got NaN", {
             let p = &wind;
             Box::new(move || p.publish(WindSample::new(f64::NAN, 90.0)).expect("publish"))
@@ -367,7 +368,8 @@ async fn ros2_bad_input_status_error_advice_unchanged() {
                 let got = tokio::time::timeout(Duration::from_millis(300), async {
                     loop {
                         let (s, _) = status.async_take().await.expect("status");
-                        if s.bad_inputs > bad_before {
+                        // A repeat of the previous case may still arrive: wait for this one's error.
+                        if s.bad_inputs > bad_before && s.last_error.starts_with(expect) {
                             return s;
                         }
                     }
