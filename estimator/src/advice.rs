@@ -365,7 +365,13 @@ pub fn prepare(rocket: &Rocket, motor: &Motor, cond: &Conditions) -> Result<(Roc
     if let Some(cg) = cond.cg_m {
         r = r.with_cg(cg)?;
     }
-    let scenario = Scenario {
+    let scenario = scenario_for(motor, cond);
+    Ok((r, scenario))
+}
+
+/// The scenario of `cond`, with the defaults for ψ and β filled in.
+fn scenario_for(motor: &Motor, cond: &Conditions) -> Scenario {
+    Scenario {
         launcher_m: cond.launcher_m,
         wind_mps: cond.wind_speed_mps,
         airframe_error_rad: cond
@@ -376,8 +382,7 @@ pub fn prepare(rocket: &Rocket, motor: &Motor, cond: &Conditions) -> Result<(Roc
             .unwrap_or_else(|| default_thrust_misalignment_rad(motor)),
         site: cond.site,
         constants: cond.constants,
-    };
-    Ok((r, scenario))
+    }
 }
 
 /// Advice from an already computed flight estimate (no recomputation of the physics).
@@ -526,12 +531,20 @@ pub fn estimate(
     cond: &Conditions,
     limits: &Limits,
 ) -> Result<Estimate> {
-    validate_wind(cond)?;
-    PadModel::new(rocket, motor, cond, limits)?.advise(
-        cond.wind_speed_mps,
-        cond.wind_from_deg,
-        cond.gust_mps,
-    )
+    limits.validate()?;
+    let fe;
+    let scenario;
+    if cond.fin_span_m.is_none() && cond.cg_m.is_none() {
+        // No overrides: no copy of the rocket.
+        cond.validate()?;
+        scenario = scenario_for(motor, cond);
+        fe = estimate_flight(rocket, motor, &scenario)?;
+    } else {
+        let (r, s) = prepare(rocket, motor, cond)?;
+        scenario = s;
+        fe = estimate_flight(&r, motor, &scenario)?;
+    }
+    Ok(advise(&fe, motor, cond, &scenario, limits))
 }
 
 #[cfg(test)]

@@ -546,15 +546,18 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
     let mut rho_b = s.site.at(0.0).density_kg_m3;
     let mut rho_c = rho_b;
     let (mut vb, mut yb, mut yc, mut tc) = (0.0, 0.0, 0.0, 0.0);
-    for _ in 0..2 {
+    // Pass 1 with the ground density gives the bands; pass 2 with the band means is kept.
+    for pass in 0..2 {
         let kd_b = drag_constant(rho_b, cd0, sref);
         vb = burnout_velocity(fb, mb, kd_b, tb);
         yb = burnout_altitude(fb, mb, kd_b, tb);
         let kd_c = drag_constant(rho_c, cd0, sref);
         yc = coast_altitude(mc, kd_c, vb);
         tc = coast_time(mc, kd_c, vb);
-        rho_b = band_density(&s.site, 0.0, yb);
-        rho_c = band_density(&s.site, yb, yb + yc);
+        if pass == 0 {
+            rho_b = band_density(&s.site, 0.0, yb);
+            rho_c = band_density(&s.site, yb, yb + yc);
+        }
     }
     let apogee = yb + yc;
 

@@ -49,9 +49,64 @@ where
     }
 }
 
-/// The previewer of the `tipoff` binary: none until the estimator's 3DOF is wired in here.
+/// Samples in a published preview: enough for a smooth plot, small on the wire (~13 kB CDR).
+pub const PREVIEW_SAMPLES: usize = 200;
+
+/// The estimator's 3DOF (Appendix A; accurate integrator), launched from the advised tilt toward
+/// the advised azimuth in the advice's mean wind.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SimPreviewer;
+
+impl Previewer for SimPreviewer {
+    fn preview(
+        &self,
+        request: &PreviewRequest,
+    ) -> Result<(TrajectorySummary, Vec<TrajectorySample>), String> {
+        let e = &request.estimate;
+        let result = tipoff_estimator::sim::preview(
+            &request.rocket,
+            &request.motor,
+            &request.conditions,
+            e.tilt_deg,
+            e.tilt_azimuth_deg,
+            PREVIEW_SAMPLES,
+        )
+        .map_err(|err| format!("preview: {err}"))?;
+        let s = &result.summary;
+        let summary = TrajectorySummary {
+            apogee_m: s.apogee_m,
+            time_to_apogee_s: s.time_to_apogee_s,
+            downrange_m: s.downrange_m,
+            v_tip_mps: s.v_tip_mps,
+            t_tip_s: s.t_tip_s,
+            alpha_peak_rad: s.alpha_peak_rad,
+            t_alpha_peak_s: s.t_alpha_peak_s,
+            // 0 when the flight ended before burnout; `outcome` says so.
+            vx_burnout_mps: s.vx_burnout_mps.unwrap_or(0.0),
+            gamma_burnout_rad: s.gamma_burnout_rad.unwrap_or(0.0),
+            outcome: s.outcome.label().to_string(),
+        };
+        let samples = result
+            .samples
+            .iter()
+            .map(|p| TrajectorySample {
+                t_s: p.t_s,
+                x_m: p.x_m,
+                y_m: p.y_m,
+                vx_mps: p.vx_mps,
+                vy_mps: p.vy_mps,
+                theta_rad: p.theta_rad,
+                alpha_rad: p.alpha_rad,
+                gamma_rad: p.gamma_rad,
+            })
+            .collect();
+        Ok((summary, samples))
+    }
+}
+
+/// The previewer of the `tipoff` binary: the estimator's 3DOF.
 pub fn default_previewer() -> Option<Arc<dyn Previewer>> {
-    None
+    Some(Arc::new(SimPreviewer))
 }
 
 /// The message for a computed preview.
@@ -70,5 +125,63 @@ pub fn preview_message(
         tilt_azimuth_deg: request.estimate.tilt_azimuth_deg,
         summary,
         samples,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tipoff_estimator::advice::{Conditions, Limits, estimate};
+    use tipoff_estimator::motor::Catalog;
+    use tipoff_estimator::rocket::Rocket;
+
+    #[test]
+    fn default_previewer_flies_the_3dof_from_the_advised_tilt() {
+        let rocket = Rocket::from_toml_str(
+            include_str!("../../config/rockets/report-validation.toml"),
+            "report-validation.toml",
+        )
+        .expect("rocket");
+        let motor = rocket
+            .reference_motor(&Catalog::new())
+            .expect("motor")
+            .expect("reference motor");
+        let conditions = Conditions {
+            wind_speed_mps: 4.0,
+            gust_mps: 4.0,
+            wind_from_deg: 270.0,
+            airframe_error_rad: Some(0.0),
+            thrust_misalignment_rad: Some(0.0),
+            ..Conditions::default()
+        };
+        let limits = Limits::default();
+        let e = estimate(&rocket, &motor, &conditions, &limits).expect("estimate");
+        let request = PreviewRequest {
+            advice_seq: 7,
+            site: "field".into(),
+            pad: "pad1".into(),
+            rocket: Arc::new(rocket),
+            motor: Arc::new(motor),
+            conditions,
+            limits,
+            estimate: e.clone(),
+        };
+        let previewer = default_previewer().expect("the binary has a 3DOF");
+        let (summary, samples) = previewer.preview(&request).expect("preview");
+        assert_eq!(summary.outcome, "apogee");
+        assert!(samples.len() > 50 && samples.len() <= PREVIEW_SAMPLES + 2);
+        // Tilted downwind by |γ_wind|, the rocket weathercocks and flies close to straight up:
+        // its apogee is near the estimate's tilted Ymax (the estimate is loose: 10 %) and its
+        // flight path at burnout is near vertical.
+        assert!(
+            (summary.apogee_m - e.ymax_tilted_m).abs() / e.ymax_tilted_m < 0.1,
+            "3DOF {} vs estimate {}",
+            summary.apogee_m,
+            e.ymax_tilted_m
+        );
+        assert!(summary.gamma_burnout_rad.abs() < e.gamma_wind_rad.abs());
+        let msg = preview_message(&request, Time::default(), summary, samples);
+        assert_eq!(msg.advice_seq, 7);
+        assert_eq!(msg.tilt_azimuth_deg, 90.0);
     }
 }
