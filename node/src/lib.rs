@@ -12,6 +12,7 @@
 //! - [`cli`]: the command line; `main.rs` only calls [`cli::main`].
 //! - [`logging`]: tracing setup.
 //! - [`plot`]: the report's figures and the design plots, SVG and PNG (plotters).
+//! - [`record`]: the flight-line record (MCAP, ROS 2 schemas) and its replay.
 //! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
 //!   of the fuzz and property tests, and of `tipoff replay`).
 //!
@@ -28,6 +29,7 @@ pub mod error;
 pub mod logging;
 pub mod plot;
 pub mod preview;
+pub mod record;
 pub mod safety;
 pub mod transport;
 

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 
 pub mod common;
 pub mod harness;
+pub mod replay;
 pub mod run;
 // Design-procedure commands.
 pub mod design;
@@ -43,6 +44,8 @@ pub enum Command {
     Echo(harness::EchoArgs),
     /// Ask a node for its latest advice or preview.
     Get(harness::GetArgs),
+    /// Re-run the advisor over a flight-line record (MCAP) and report advice that would differ.
+    Replay(replay::ReplayArgs),
     /// Barrowman static stability, margin and α_crit of a rocket with a motor.
     Stability(stability::StabilityArgs),
     /// The report's closed-form estimates and the pad advice (tilt, critical wind, GO/NO-GO).
@@ -83,6 +86,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Pub(cmd) => harness::run_pub(cmd),
         Command::Echo(args) => harness::run_echo(args),
         Command::Get(args) => harness::run_get(args),
+        Command::Replay(args) => replay::run(&args),
         Command::Stability(args) => stability::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Estimate(args) => estimate::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Motors(args) => motors::run_list(&args).map(|()| ExitCode::SUCCESS),

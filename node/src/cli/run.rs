@@ -33,6 +33,10 @@ pub struct RunArgs {
     /// Stop after this many seconds (default: run until SIGINT or SIGTERM).
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
+    /// Record every input and output to one MCAP file per run in this folder (overrides
+    /// `[record] dir`); `tipoff replay FILE` re-runs the advisor over it.
+    #[arg(long, value_name = "DIR")]
+    pub record_dir: Option<PathBuf>,
     /// Zenoh flags.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -53,6 +57,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         config.pad = args.zenoh.pad()?;
     }
     config.zenoh.apply(&args.zenoh.settings());
+    if let Some(dir) = &args.record_dir {
+        config.record.dir = Some(dir.clone());
+    }
     if let Some(ros_args) = &args.ros_args {
         config.ros2.apply_ros_args(ros_args, &config.pad)?;
     }

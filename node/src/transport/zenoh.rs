@@ -30,6 +30,7 @@ use crate::advisor::{Advisor, PreviewRequest, Update};
 use crate::config::{DEFAULT_NODE_LISTEN, NodeConfig, ZenohMode, ZenohSettings};
 use crate::error::{Error, Result};
 use crate::preview::{Previewer, preview_message};
+use crate::record::{Entry, RecordFile, Recorder};
 
 /// Which defaults fill what neither the settings nor a json5 file say.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -237,6 +238,7 @@ pub struct NodeHandle {
     tasks: Vec<JoinHandle<()>>,
     locators: Vec<String>,
     advisor: Arc<Mutex<Advisor>>,
+    record: Option<RecordFile>,
 }
 
 impl NodeHandle {
@@ -256,12 +258,23 @@ impl NodeHandle {
         Arc::clone(&self.advisor)
     }
 
-    /// Stops every task, awaits them, and closes the session.
+    /// The flight-line record being written, if any.
+    pub fn record_path(&self) -> Option<&std::path::Path> {
+        self.record.as_ref().map(RecordFile::path)
+    }
+
+    /// Stops every task, awaits them, closes the record, and closes the session.
     pub async fn stop(self) -> Result<()> {
         let _ = self.stop.send(true);
         for task in self.tasks {
             if let Err(e) = task.await {
                 warn!(error = %e, "a node task failed");
+            }
+        }
+        if let Some(record) = self.record {
+            match tokio::task::spawn_blocking(move || record.finish()).await {
+                Ok(s) => info!(path = %s.path.display(), messages = ?s.messages, "record finished"),
+                Err(e) => warn!(error = %e, "finishing the record failed"),
             }
         }
         self.session
@@ -316,6 +329,11 @@ pub async fn start_node(
         .await
         .map_err(|e| declare_err("preview queryable", e))?;
 
+    let record = match &config.record.dir {
+        Some(dir) => Some(RecordFile::create(dir, config, advisor.settings(), now())?),
+        None => None,
+    };
+    let recorder = record.as_ref().map(RecordFile::recorder);
     let advisor = Arc::new(Mutex::new(advisor));
     let latest_preview: Arc<Mutex<Option<TrajectoryPreview>>> = Arc::new(Mutex::new(None));
     let (stop_tx, stop_rx) = watch::channel(false);
@@ -328,6 +346,7 @@ pub async fn start_node(
         let advisor = Arc::clone(&advisor);
         let mut stop = stop_rx.clone();
         let previews_on = options.previewer.is_some();
+        let rec = recorder.clone();
         tasks.push(tokio::spawn(async move {
             let mut tick = tokio::time::interval(heartbeat);
             tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
@@ -335,15 +354,18 @@ pub async fn start_node(
                 let update = tokio::select! {
                     _ = stop.changed() => break,
                     s = wind.recv_async() => match s {
-                        Ok(s) => on_sample::<WindSample>(&advisor, &s, enc.wind, Topic::Wind),
+                        Ok(s) => on_sample::<WindSample>(&advisor, &s, enc.wind, Topic::Wind, rec.as_ref()),
                         Err(_) => break,
                     },
                     s = motor.recv_async() => match s {
-                        Ok(s) => on_sample::<MotorSelection>(&advisor, &s, enc.motor, Topic::Motor),
+                        Ok(s) => on_sample::<MotorSelection>(&advisor, &s, enc.motor, Topic::Motor, rec.as_ref()),
                         Err(_) => break,
                     },
                     _ = tick.tick() => lock(&advisor).tick(now()),
                 };
+                if let Some(r) = &rec {
+                    r.update(now(), &update);
+                }
                 if let Some(a) = &update.advice {
                     debug!(
                         seq = a.seq,
@@ -444,6 +466,7 @@ pub async fn start_node(
         let mut stop = stop_rx.clone();
         let mut requests = preview_rx;
         let period = Duration::from_secs_f64(1.0 / config.preview.max_rate_hz);
+        let rec = recorder.clone();
         tasks.push(tokio::spawn(async move {
             loop {
                 tokio::select! {
@@ -464,6 +487,9 @@ pub async fn start_node(
                     Ok((request, Ok((summary, samples)))) => {
                         let msg = preview_message(&request, now(), summary, samples);
                         *latest.lock().unwrap_or_else(|p| p.into_inner()) = Some(msg.clone());
+                        if let Some(r) = &rec {
+                            r.record(now(), Entry::Preview(msg.clone()));
+                        }
                         if put(&preview_pub, enc.preview, &msg).await {
                             lock(&advisor).preview_published();
                         }
@@ -490,6 +516,7 @@ pub async fn start_node(
         tasks,
         locators,
         advisor,
+        record,
     })
 }
 
@@ -498,9 +525,18 @@ fn on_sample<T: Message + Input>(
     sample: &Sample,
     fallback: Encoding,
     topic: Topic,
+    rec: Option<&Recorder>,
 ) -> Update {
     let now = now();
-    match decode_sample::<T>(sample, fallback) {
+    let decoded = decode_sample::<T>(sample, fallback);
+    if let Some(r) = rec {
+        let entry = match &decoded {
+            Ok(msg) => msg.entry(),
+            Err(_) => Entry::Undecodable(topic, sample.payload().to_bytes().into_owned()),
+        };
+        r.record(now, entry);
+    }
+    match decoded {
         Ok(msg) => {
             let mut a = lock(advisor);
             let update = msg.apply(&mut a, now);
@@ -523,17 +559,25 @@ fn on_sample<T: Message + Input>(
 /// An input message: which advisor event it is.
 trait Input {
     fn apply(self, advisor: &mut Advisor, now: Time) -> Update;
+    /// The input as a record entry.
+    fn entry(&self) -> Entry;
 }
 
 impl Input for WindSample {
     fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
         advisor.on_wind(now, self)
     }
+    fn entry(&self) -> Entry {
+        Entry::Wind(self.clone())
+    }
 }
 
 impl Input for MotorSelection {
     fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
         advisor.on_motor(now, self)
+    }
+    fn entry(&self) -> Entry {
+        Entry::Motor(self.clone())
     }
 }
 
