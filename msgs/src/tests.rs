@@ -409,3 +409,26 @@ fn node_state_as_string_in_both_encodings() {
     let bad = j.replace(r#""state":"error""#, r#""state":"bogus""#);
     assert!(Encoding::Json.decode::<NodeStatus>(bad.as_bytes()).is_err());
 }
+
+#[test]
+fn json_floats_round_trip_to_the_same_bits() {
+    // serde_json's default float parser may land one ulp off (2.5262 did); the workspace turns
+    // on its float_roundtrip feature so a sample's values arrive as they were sent.
+    for i in 0..5000 {
+        let speed = 2.0 + f64::from(i) * 1e-4;
+        let w = WindSample {
+            gust_mps: Some(speed + 0.5),
+            ..WindSample::new(speed, 270.0)
+        };
+        let back: WindSample = Encoding::Json
+            .decode(&Encoding::Json.encode(&w).expect("json"))
+            .expect("decodes");
+        assert_eq!(
+            back.gust_mps.map(f64::to_bits),
+            w.gust_mps.map(f64::to_bits),
+            "{:?}",
+            w.gust_mps
+        );
+        assert_eq!(back.speed_mps.to_bits(), w.speed_mps.to_bits());
+    }
+}

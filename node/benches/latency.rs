@@ -8,9 +8,11 @@
 //! before `put` to the arrival of the advice computed from it. Prints p50, p90, p99 and max, the
 //! samples without advice, and the node's resident memory (VmRSS, VmHWM from /proc) and CPU.
 //!
-//! Each sample has a distinct speed and the bench config's wind window is 1 ms long, so every
-//! advice carries exactly one sample's speed and is matched to it; the window's length does not
-//! change the path measured (a mean over a 10 s window is microseconds).
+//! Each sample has a distinct, increasing gust, so the window's maximum gust that the advice
+//! carries names the newest sample in it, and the bench config's wind window is 1 ms long; the
+//! window's length does not change the path measured (a mean over a 10 s window is
+//! microseconds). The load average is printed: on a busy 2-core machine the tail is the
+//! scheduler's.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -77,6 +79,14 @@ fn cpu_s(pid: u32) -> f64 {
     let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
     // fields 14 and 15 of stat (utime, stime) are 11 and 12 after the ')'; 100 ticks/s on Linux
     (ticks(11) + ticks(12)) / 100.0
+}
+
+/// The 1-minute load average.
+fn loadavg() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "?".into())
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -146,7 +156,7 @@ fn main() {
                 if let Ok(a) = zt::decode_sample::<LaunchAdvice>(&s, Encoding::Json) {
                     rx.lock()
                         .expect("lock")
-                        .entry(a.wind_speed_mps.to_bits())
+                        .entry(a.gust_mps.to_bits())
                         .or_insert(at);
                 }
             })
@@ -183,7 +193,7 @@ fn main() {
             let bytes = Encoding::Json.encode(&sample).expect("encode");
             let t0 = Instant::now();
             wind.put(bytes).await.expect("put");
-            sent.push((speed.to_bits(), t0));
+            sent.push(((speed + 0.5).to_bits(), t0));
         }
         tokio::time::sleep(Duration::from_millis(500)).await;
         let elapsed = started.elapsed().as_secs_f64();
@@ -206,13 +216,25 @@ fn main() {
         .collect();
     lat_us.sort_by(f64::total_cmp);
     let lost = sent.len() - lat_us.len();
+    let lost_at: Vec<usize> = sent
+        .iter()
+        .enumerate()
+        .filter(|(_, (k, _))| !got.contains_key(k))
+        .map(|(i, _)| i)
+        .take(12)
+        .collect();
+    if lost > 0 {
+        println!("first samples without advice: {lost_at:?}");
+    }
     assert!(!lat_us.is_empty(), "no advice received");
     println!(
         "tipoff latency bench: wind sample -> advice received, two processes on loopback (tcp)"
     );
     println!(
-        "samples {} at {rate_hz} Hz over {elapsed:.1} s, {lost} without advice",
-        sent.len()
+        "samples {} at {rate_hz} Hz over {elapsed:.1} s, {lost} without advice; load average {} on {} cores",
+        sent.len(),
+        loadavg(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     println!(
         "latency us: p50 {:.0}  p90 {:.0}  p99 {:.0}  max {:.0}",
