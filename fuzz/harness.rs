@@ -473,7 +473,13 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
                         return Err(format!("{what}: a refused source changed the advice"));
                     }
                     let err = advisor.last_error().unwrap_or("");
-                    if !err.starts_with("motor: source") {
+                    // An invalid selection is refused for that first; either way, named.
+                    let expected = if selection.validate().is_ok() {
+                        "motor: source"
+                    } else {
+                        "motor: "
+                    };
+                    if !err.starts_with(expected) {
                         return Err(format!("{what}: refused without a named error: {err:?}"));
                     }
                 }

@@ -309,10 +309,18 @@ impl Advisor {
     }
 
     /// The current advice with its age at `now` (what a `get` returns); none before the first.
+    /// Between two heartbeats the wind may have gone stale: then the answer is already NO-GO
+    /// "wind data stale", decided by the estimator's verdict like the heartbeat's.
     pub fn advice(&self, now: Time) -> Option<LaunchAdvice> {
         self.current.as_ref().map(|c| {
             let mut a = c.advice.clone();
             a.age_s = now.seconds_since(c.computed_at).max(0.0);
+            if !c.stale && self.wind_stale(now) {
+                let mut e = c.estimate.clone();
+                e.reassess(&self.settings.limits, true);
+                a.go = e.go;
+                a.reasons = e.reasons;
+            }
             a
         })
     }

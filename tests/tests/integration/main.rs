@@ -1,5 +1,7 @@
 //! Integration tests: one binary, a module per area.
 mod cli;
+mod fuzz;
 mod plots;
 mod ros2_node;
+mod safety;
 mod zenoh_node;

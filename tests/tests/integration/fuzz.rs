@@ -1,0 +1,93 @@
+//! The bounded, in-CI equivalent of the cargo-fuzz targets (`fuzz/`): proptest feeds random
+//! bytes to every JSON and CDR decoder and random byte streams (a rocket variant, a motor,
+//! settings and up to 256 operations) to the advisor, through the same checks
+//! (`fuzz/harness.rs`): no panic, a named error for bad input, every advice within the safety
+//! invariants. A few seconds in total.
+
+#[path = "../../../fuzz/harness.rs"]
+mod harness;
+
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+
+fn config(cases: u32) -> Config {
+    Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+/// JSON-looking text: braces, keys of the messages, numbers, strings, garbage.
+fn jsonish() -> impl Strategy<Value = Vec<u8>> {
+    let token = prop_oneof![
+        Just("{".to_string()),
+        Just("}".to_string()),
+        Just(",".to_string()),
+        Just(":".to_string()),
+        Just("null".to_string()),
+        Just("[".to_string()),
+        Just("]".to_string()),
+        Just("\"speed_mps\"".to_string()),
+        Just("\"direction_from_deg\"".to_string()),
+        Just("\"gust_mps\"".to_string()),
+        Just("\"motor\"".to_string()),
+        Just("\"count\"".to_string()),
+        Just("\"source\"".to_string()),
+        Just("\"stamp\"".to_string()),
+        Just("\"sec\"".to_string()),
+        Just("\"nanosec\"".to_string()),
+        Just("1e309".to_string()),
+        Just("-0".to_string()),
+        any::<f64>().prop_map(|f| f.to_string()),
+        any::<u32>().prop_map(|n| n.to_string()),
+        "\"[a-zA-Z0-9 ]{0,12}\"".prop_map(|s| s),
+    ];
+    prop::collection::vec(token, 0..40).prop_map(|t| t.concat().into_bytes())
+}
+
+proptest! {
+    #![proptest_config(config(1500))]
+
+    #[test]
+    fn decoders_random_bytes_named_errors_no_panic(bytes in prop::collection::vec(any::<u8>(), 0..300)) {
+        harness::check_decoders(&bytes);
+    }
+
+    #[test]
+    fn json_decoders_jsonish_text_named_errors_no_panic(bytes in jsonish()) {
+        harness::check_json(&bytes);
+    }
+}
+
+proptest! {
+    #![proptest_config(config(400))]
+
+    #[test]
+    fn advisor_random_operation_streams_keep_invariants(bytes in prop::collection::vec(any::<u8>(), 0..1500)) {
+        harness::fuzz_advisor(&bytes);
+    }
+}
+
+#[test]
+fn decoders_valid_messages_decode_and_survive() {
+    use tipoff_msgs::{Encoding, MotorSelection, WindSample};
+    let wind = br#"{"speed_mps": 3.0, "direction_from_deg": 270, "gust_mps": 5.0}"#;
+    assert_eq!(
+        harness::check_json(wind),
+        1,
+        "a wind sample decodes as WindSample only"
+    );
+    let cdr = Encoding::Cdr
+        .encode(&MotorSelection::new("C6").from_source("range-safety"))
+        .expect("encodes");
+    assert!(harness::check_decoder::<MotorSelection>(
+        Encoding::Cdr,
+        &cdr
+    ));
+    let bad = br#"{"speed_mps": -1, "direction_from_deg": 270}"#;
+    let e = Encoding::Json
+        .decode_valid::<WindSample>(bad)
+        .expect_err("negative speed");
+    assert!(e.to_string().starts_with("speed_mps "), "{e}");
+}

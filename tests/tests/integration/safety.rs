@@ -1,0 +1,304 @@
+//! The safety invariants as properties, over random rockets (each file of `config/rockets/` with
+//! its fin span, CG and mass varied), motors of the bundled catalog, limits and wind histories fed
+//! through the advisor: never GO when the gust reaches the critical wind speed or the site limit,
+//! when the wind is stale, with no motor, with a margin that is not positive, or with a tilt
+//! beyond the site's maximum. Every advice published, repeated or answered to a `get` is judged by
+//! `tipoff_node::safety::WindOracle`, which re-derives these from the wind it saw itself.
+
+#[path = "../../../fuzz/harness.rs"]
+mod harness;
+
+use harness::{Op, RocketVariant, Setup};
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+use tipoff_estimator::advice::Limits;
+use tipoff_estimator::atmosphere::Site;
+use tipoff_msgs::{MotorSelection, Time, WindSample};
+use tipoff_node::advisor::STALE_REASON;
+use tipoff_node::advisor::{Advisor, AdvisorSettings};
+
+fn variant() -> impl Strategy<Value = RocketVariant> {
+    (
+        0..harness::ROCKETS.len(),
+        0.3..2.5f64,
+        prop::option::weighted(0.4, -3.0..1.5f64),
+        prop::option::weighted(0.4, (-0.3..1.0f64, 0.0..1.0f64)),
+    )
+        .prop_map(
+            |(file, fin_span_scale, cg_shift_cal, ballast)| RocketVariant {
+                file,
+                fin_span_scale,
+                cg_shift_cal,
+                ballast,
+            },
+        )
+}
+
+fn limits() -> impl Strategy<Value = Limits> {
+    prop_oneof![
+        Just(Limits::default()),
+        (3.0..30.0f64, 0.0..25.0f64, 2.0..15.0f64, 0.0..20.0f64).prop_map(|(a, t, w, v)| Limits {
+            alpha_max_deg: a,
+            max_tilt_deg: t,
+            site_wind_limit_mps: w,
+            min_tip_off_mps: v,
+        }),
+    ]
+}
+
+fn wind_op() -> impl Strategy<Value = Op> {
+    (
+        0.0..3.0f64,
+        0.0..15.0f64,
+        0.0..360.0f64,
+        prop::option::of(0.0..25.0f64),
+    )
+        .prop_map(|(dt_s, speed, from, gust)| Op::Wind {
+            dt_s,
+            sample: WindSample {
+                gust_mps: gust,
+                ..WindSample::new(speed, from)
+            },
+        })
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    let motors = harness::catalog().motors().len();
+    prop_oneof![
+        6 => wind_op(),
+        1 => (0.0..20.0f64).prop_map(|dt_s| Op::Tick { dt_s }),
+        1 => (0.0..20.0f64).prop_map(|dt_s| Op::Get { dt_s }),
+        1 => (0..motors, prop::bool::ANY).prop_map(|(i, allowed)| {
+            let m = &harness::catalog().motors()[i];
+            Op::Motor {
+                dt_s: 0.1,
+                selection: MotorSelection::new(m.common_name.clone())
+                    .from_source(if allowed { harness::RANGE_SAFETY } else { "intruder" }),
+            }
+        }),
+    ]
+}
+
+fn setup(
+    variant: RocketVariant,
+    motor: Option<usize>,
+    limits: Limits,
+    span_s: f64,
+    staleness_s: f64,
+    restricted: bool,
+) -> Option<Setup> {
+    let rocket = variant.build().ok()?;
+    let motors = harness::catalog().motors();
+    Some(Setup {
+        rocket,
+        motor: motor.map(|i| motors[i % motors.len()].clone()),
+        settings: AdvisorSettings {
+            site: "field".into(),
+            pad: "pad1".into(),
+            span_s,
+            staleness_s,
+            launcher_m: 1.0,
+            airframe_error_rad: None,
+            thrust_misalignment_rad: None,
+            atmosphere: Site::default(),
+            limits,
+            preview: false,
+            allowed_motor_sources: if restricted {
+                vec![harness::RANGE_SAFETY.into()]
+            } else {
+                Vec::new()
+            },
+        },
+    })
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 300, failure_persistence: None, ..Config::default() })]
+
+    #[test]
+    fn random_rockets_motors_winds_never_go_when_unsafe(
+        variant in variant(),
+        motor in prop::option::weighted(0.9, 0..64usize),
+        limits in limits(),
+        span_s in prop_oneof![Just(1.0), Just(5.0), Just(10.0)],
+        staleness_s in prop_oneof![Just(2.0), Just(10.0)],
+        restricted in prop::bool::ANY,
+        ops in prop::collection::vec(op(), 1..60),
+    ) {
+        if let Some(s) = setup(variant, motor, limits, span_s, staleness_s, restricted) {
+            if let Err(e) = harness::run_advisor(&s, &ops) {
+                let setup = format!("{s:?}");
+                panic!("VIOLATION {e}\nsetup: {}", &setup[setup.len().saturating_sub(700)..]);
+            }
+        }
+    }
+}
+
+fn t(s: f64) -> Time {
+    Time::from_secs_f64(1_000.0 + s)
+}
+
+/// The validation rocket as its file has it, with its own motor: GO in a light breeze.
+fn reference() -> (Setup, Advisor) {
+    let s = setup(
+        RocketVariant {
+            file: 0,
+            fin_span_scale: 1.0,
+            cg_shift_cal: None,
+            ballast: None,
+        },
+        None,
+        Limits::default(),
+        10.0,
+        5.0,
+        true,
+    )
+    .expect("the reference rocket builds");
+    let motor = s
+        .rocket
+        .reference_motor(harness::catalog())
+        .expect("motor")
+        .expect("the file names its motor");
+    let a = Advisor::new(
+        s.settings.clone(),
+        s.rocket.clone(),
+        harness::catalog().clone(),
+        Some(motor),
+        t(0.0),
+    )
+    .expect("advisor");
+    (s, a)
+}
+
+#[test]
+fn reference_rocket_light_breeze_go_so_the_properties_are_not_vacuous() {
+    let (_, mut a) = reference();
+    let adv = a
+        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
+        .advice
+        .expect("advice");
+    assert!(adv.go, "{:?}", adv.reasons);
+}
+
+#[test]
+fn gust_at_critical_wind_no_go() {
+    let (_, mut a) = reference();
+    let first = a
+        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
+        .advice
+        .expect("advice");
+    let gust = first.critical_wind_mps.min(8.9);
+    let adv = a
+        .on_wind(
+            t(2.0),
+            WindSample {
+                gust_mps: Some(gust),
+                ..WindSample::new(1.0, 270.0)
+            },
+        )
+        .advice
+        .expect("recomputed");
+    assert!(!adv.go);
+    assert!(
+        adv.reasons.iter().any(|r| r.contains("gust")),
+        "{:?}",
+        adv.reasons
+    );
+}
+
+#[test]
+fn stale_wind_no_go_in_heartbeat_and_in_get() {
+    let (s, mut a) = reference();
+    a.on_wind(t(1.0), WindSample::new(1.0, 270.0));
+    let later = t(1.0 + s.settings.staleness_s + 0.5);
+    let got = a.advice(later).expect("a get answers");
+    assert!(!got.go, "a get after the staleness limit must not say GO");
+    assert!(
+        got.reasons.iter().any(|r| r == STALE_REASON),
+        "{:?}",
+        got.reasons
+    );
+    let hb = a.tick(later).advice.expect("heartbeat");
+    assert!(!hb.go && hb.reasons.iter().any(|r| r == STALE_REASON));
+}
+
+#[test]
+fn no_motor_no_go() {
+    let (s, _) = reference();
+    let mut a = Advisor::new(
+        s.settings.clone(),
+        s.rocket.clone(),
+        harness::catalog().clone(),
+        None,
+        t(0.0),
+    )
+    .expect("advisor");
+    let u = a.on_wind(t(1.0), WindSample::new(1.0, 270.0));
+    assert!(u.advice.is_none_or(|a| !a.go));
+    assert!(a.advice(t(1.0)).is_none_or(|a| !a.go));
+}
+
+#[test]
+fn cg_behind_cp_no_go_static_margin() {
+    let (s, _) = reference();
+    let rocket = RocketVariant {
+        file: 0,
+        fin_span_scale: 1.0,
+        cg_shift_cal: Some(40.0),
+        ballast: None,
+    }
+    .build();
+    let Ok(rocket) = rocket else {
+        return; // refused outright with a named error: also never GO
+    };
+    let motor = rocket
+        .reference_motor(harness::catalog())
+        .expect("m")
+        .expect("m");
+    match Advisor::new(
+        s.settings.clone(),
+        rocket,
+        harness::catalog().clone(),
+        Some(motor),
+        t(0.0),
+    ) {
+        Ok(mut a) => {
+            let u = a.on_wind(t(1.0), WindSample::new(1.0, 270.0));
+            let adv = u.advice.expect("advice");
+            assert!(!adv.go);
+            assert!(
+                adv.reasons.iter().any(|r| r.contains("static margin")),
+                "{:?}",
+                adv.reasons
+            );
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
+}
+
+#[test]
+fn refused_motor_source_named_error_advice_unchanged() {
+    let (_, mut a) = reference();
+    let first = a
+        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
+        .advice
+        .expect("advice");
+    let u = a.on_motor(t(2.0), MotorSelection::new("A8").from_source("intruder"));
+    assert!(u.advice.is_none());
+    let status = u.status.expect("status");
+    assert_eq!(status.state, tipoff_msgs::NodeState::Error);
+    assert!(
+        status
+            .last_error
+            .contains("\"intruder\" may not select the motor"),
+        "{}",
+        status.last_error
+    );
+    let kept = a.advice(t(2.0)).expect("kept");
+    assert_eq!((kept.seq, &kept.motor), (first.seq, &first.motor));
+    let u = a.on_motor(
+        t(3.0),
+        MotorSelection::new("A8").from_source(harness::RANGE_SAFETY),
+    );
+    assert!(u.advice.expect("accepted").motor.starts_with("A8"));
+}
