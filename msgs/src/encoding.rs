@@ -78,6 +78,8 @@ impl Encoding {
                         &bytes[..bytes.len().min(4)]
                     )));
                 }
+                // Lengths checked first: `cdr` would allocate a claimed length before reading it.
+                crate::cdr_check::check::<T>(bytes).map_err(err)?;
                 cdr::deserialize::<T>(bytes).map_err(|e| err(e.to_string()))
             }
         }

@@ -24,6 +24,7 @@
 //! - Validation returns the first bad field by name: `speed_mps must be finite and >= 0, got NaN`.
 
 pub mod advice;
+mod cdr_check;
 pub mod encoding;
 pub mod error;
 pub mod keys;
