@@ -7,6 +7,11 @@
 //!   kept). The estimate's wind is the window's mean speed and the direction of its mean wind
 //!   vector (the speed-weighted mean of the unit vectors, so 350° and 10° average to 0°, not
 //!   180°); its gust is the window's maximum of each sample's gust (or speed when none).
+//!   Memory is bounded: samples received within `span_s / WINDOW_SLOTS` of each other share one
+//!   slot (their sums and their peak gust), so a flood of samples keeps at most about
+//!   [`WINDOW_SLOTS`] entries; a slot leaves the window with its newest sample (a gust is kept up
+//!   to one slot longer, never shorter). [`Advisor::on_wind_batch`] takes a burst at once and
+//!   recomputes once (the transport's latest-value path).
 //! - **Ages** are measured from when the node received a sample, not from the sample's own stamp,
 //!   so an anemometer with a wrong clock cannot make data look fresh or stale.
 //! - **Staleness.** When the newest wind sample is older than `staleness_s`, the advice turns NO-GO
@@ -25,6 +30,9 @@ use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, WindSample};
+
+/// Slots of the wind window per `span_s` (bounds its memory under a flood of samples).
+pub const WINDOW_SLOTS: usize = 1000;
 
 /// Reason the estimator's verdict gives for old wind, as the issue asks.
 pub const STALE_REASON: &str = "wind data stale";
@@ -105,10 +113,51 @@ pub struct Update {
     pub preview: Option<PreviewRequest>,
 }
 
+/// One slot of the wind window: the samples received within `span_s / WINDOW_SLOTS`.
 #[derive(Clone, Debug)]
 struct ReceivedWind {
+    /// When its newest sample was received.
     at: Time,
-    sample: WindSample,
+    /// When its first sample was received.
+    first_at: Time,
+    /// Samples in the slot.
+    count: u32,
+    /// Sums of speed and of the wind vector's east and north parts (m/s).
+    speed_sum: f64,
+    east_sum: f64,
+    north_sum: f64,
+    /// Largest gust (or speed) of its samples (m/s).
+    peak_mps: f64,
+    /// Direction (from) of its newest sample (deg).
+    last_from_deg: f64,
+}
+
+impl ReceivedWind {
+    fn new(at: Time, s: &WindSample) -> Self {
+        let mut w = ReceivedWind {
+            at,
+            first_at: at,
+            count: 0,
+            speed_sum: 0.0,
+            east_sum: 0.0,
+            north_sum: 0.0,
+            peak_mps: 0.0,
+            last_from_deg: 0.0,
+        };
+        w.add(at, s);
+        w
+    }
+
+    fn add(&mut self, at: Time, s: &WindSample) {
+        let d = s.direction_from_deg.to_radians();
+        self.at = at;
+        self.count = self.count.saturating_add(1);
+        self.speed_sum += s.speed_mps;
+        self.east_sum += s.speed_mps * d.sin();
+        self.north_sum += s.speed_mps * d.cos();
+        self.peak_mps = self.peak_mps.max(s.peak_mps());
+        self.last_from_deg = s.direction_from_deg;
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -230,10 +279,62 @@ impl Advisor {
         if let Err(e) = sample.validate() {
             return self.bad_input(now, Topic::Wind, &e.to_string());
         }
-        self.window.push_back(ReceivedWind { at: now, sample });
+        self.push_wind(now, &sample);
         self.prune(now);
         self.input_bad = false;
         self.recompute(now)
+    }
+
+    /// Several wind samples that arrived together (a burst drained at once): each is validated
+    /// and enters the window as [`Advisor::on_wind`] would, then the advice is recomputed once.
+    pub fn on_wind_batch(&mut self, now: Time, samples: Vec<WindSample>) -> Update {
+        let mut status = None;
+        let mut good = false;
+        for sample in samples {
+            self.counters.wind_received += 1;
+            if let Err(e) = sample.validate() {
+                status = self.bad_input(now, Topic::Wind, &e.to_string()).status;
+                continue;
+            }
+            self.push_wind(now, &sample);
+            self.input_bad = false;
+            good = true;
+        }
+        if !good {
+            return Update {
+                status,
+                ..Update::default()
+            };
+        }
+        self.prune(now);
+        let mut update = self.recompute(now);
+        if update.status.is_none() {
+            update.status = status;
+        }
+        update
+    }
+
+    /// Adds a valid sample to the window: into the newest slot when it is younger than one slot,
+    /// else as a new slot (and into the newest anyway when the window is full, e.g. after the
+    /// clock stepped back).
+    fn push_wind(&mut self, now: Time, sample: &WindSample) {
+        let slot_s = self.settings.span_s / WINDOW_SLOTS as f64;
+        let full = self.window.len() >= 2 * WINDOW_SLOTS;
+        if let Some(back) = self.window.back_mut() {
+            let age = now.seconds_since(back.first_at);
+            if (0.0..slot_s).contains(&age) || full {
+                back.add(now, sample);
+                return;
+            }
+        }
+        self.window.push_back(ReceivedWind::new(now, sample));
+    }
+
+    /// Samples in the window.
+    fn wind_count(&self) -> u32 {
+        self.window
+            .iter()
+            .fold(0u32, |n, w| n.saturating_add(w.count))
     }
 
     /// A motor selection arrived (already decoded; validated and looked up here).
@@ -405,20 +506,18 @@ impl Advisor {
     /// Mean speed, mean-vector direction (from, deg) and max gust of the window.
     fn wind_summary(&self) -> Option<(f64, f64, f64)> {
         let newest = self.window.back()?;
-        let n = self.window.len() as f64;
+        let n = f64::from(self.wind_count().max(1));
         let (mut speed, mut east, mut north, mut gust) = (0.0, 0.0, 0.0, 0.0_f64);
         for w in &self.window {
-            let s = &w.sample;
-            speed += s.speed_mps;
-            let d = s.direction_from_deg.to_radians();
-            east += s.speed_mps * d.sin();
-            north += s.speed_mps * d.cos();
-            gust = gust.max(s.peak_mps());
+            speed += w.speed_sum;
+            east += w.east_sum;
+            north += w.north_sum;
+            gust = gust.max(w.peak_mps);
         }
         let direction = if east.hypot(north) > 1e-9 {
             east.atan2(north).to_degrees().rem_euclid(360.0)
         } else {
-            newest.sample.direction_from_deg.rem_euclid(360.0)
+            newest.last_from_deg.rem_euclid(360.0)
         };
         Some((speed / n, direction, gust))
     }
@@ -540,7 +639,7 @@ impl Advisor {
             wind_speed_mps: e.wind_speed_mps,
             wind_from_deg: e.wind_from_deg,
             gust_mps: e.gust_mps,
-            wind_samples: u32::try_from(self.window.len()).unwrap_or(u32::MAX),
+            wind_samples: self.wind_count(),
             wind_span_s: self.settings.span_s,
             wind_age_s: self.wind_age_s(now).unwrap_or(0.0),
             motor_age_s: active

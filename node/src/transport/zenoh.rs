@@ -354,7 +354,7 @@ pub async fn start_node(
                 let update = tokio::select! {
                     _ = stop.changed() => break,
                     s = wind.recv_async() => match s {
-                        Ok(s) => on_sample::<WindSample>(&advisor, &s, enc.wind, Topic::Wind, rec.as_ref()),
+                        Ok(s) => on_wind_burst(&advisor, s, &wind, enc.wind, rec.as_ref()),
                         Err(_) => break,
                     },
                     s = motor.recv_async() => match s {
@@ -554,6 +554,62 @@ fn on_sample<T: Message + Input>(
             lock(advisor).on_undecodable(now, topic, &e.to_string())
         }
     }
+}
+
+/// Most wind samples taken from the subscriber's queue at once.
+pub const MAX_WIND_BURST: usize = 256;
+
+/// A wind sample and whatever else is already queued behind it (up to [`MAX_WIND_BURST`]):
+/// each is recorded and enters the window, the advice is recomputed once. Under a flood the
+/// advice so stays current (latest value) while the queue stays bounded.
+fn on_wind_burst(
+    advisor: &Mutex<Advisor>,
+    first: Sample,
+    queue: &zenoh::pubsub::Subscriber<zenoh::handlers::FifoChannelHandler<Sample>>,
+    fallback: Encoding,
+    rec: Option<&Recorder>,
+) -> Update {
+    let mut burst = vec![first];
+    while burst.len() < MAX_WIND_BURST {
+        match queue.try_recv() {
+            Ok(Some(s)) => burst.push(s),
+            _ => break,
+        }
+    }
+    if burst.len() == 1 {
+        return on_sample::<WindSample>(advisor, &burst[0], fallback, Topic::Wind, rec);
+    }
+    let now = now();
+    let mut good = Vec::with_capacity(burst.len());
+    let mut status = None;
+    for sample in &burst {
+        match decode_sample::<WindSample>(sample, fallback) {
+            Ok(w) => {
+                if let Some(r) = rec {
+                    r.record(now, Entry::Wind(w.clone()));
+                }
+                good.push(w);
+            }
+            Err(e) => {
+                if let Some(r) = rec {
+                    r.record(
+                        now,
+                        Entry::Undecodable(Topic::Wind, sample.payload().to_bytes().into_owned()),
+                    );
+                }
+                warn!(topic = %Topic::Wind, error = %e, "undecodable input");
+                status = lock(advisor)
+                    .on_undecodable(now, Topic::Wind, &e.to_string())
+                    .status;
+            }
+        }
+    }
+    debug!(samples = burst.len(), "wind burst");
+    let mut update = lock(advisor).on_wind_batch(now, good);
+    if update.status.is_none() {
+        update.status = status;
+    }
+    update
 }
 
 /// An input message: which advisor event it is.
