@@ -245,6 +245,8 @@ message!(
         ("estimate_errors", "uint64"),
         ("advice_published", "uint64"),
         ("preview_published", "uint64"),
+        ("heap_live_bytes", "uint64"),
+        ("rss_bytes", "uint64"),
     ],
     |s| s.validate()
 );

@@ -99,6 +99,11 @@ pub struct NodeStatus {
     pub advice_published: u64,
     /// Previews published.
     pub preview_published: u64,
+    /// Heap bytes the node holds (allocated, not yet freed), counted by the `tipoff` binary's
+    /// allocator; 0 when not counted (the node run as a library).
+    pub heap_live_bytes: u64,
+    /// The process's resident set size (bytes); 0 where the platform does not tell.
+    pub rss_bytes: u64,
 }
 
 impl NodeStatus {

@@ -150,7 +150,10 @@ impl ReceivedWind {
 
     fn add(&mut self, at: Time, s: &WindSample) {
         let d = s.direction_from_deg.to_radians();
-        self.at = at;
+        // The newest receive time: a clock stepped back must not age the slot early.
+        if at.seconds_since(self.at) > 0.0 {
+            self.at = at;
+        }
         self.count = self.count.saturating_add(1);
         self.speed_sum += s.speed_mps;
         self.east_sum += s.speed_mps * d.sin();
@@ -459,6 +462,10 @@ impl Advisor {
             estimate_errors: self.counters.estimate_errors,
             advice_published: self.counters.advice_published,
             preview_published: self.counters.preview_published,
+            // Process-wide figures, read here so both transports report them; they never
+            // enter the advice.
+            heap_live_bytes: crate::memory::heap_live_bytes(),
+            rss_bytes: crate::memory::rss_bytes(),
         }
     }
 

@@ -27,6 +27,7 @@ pub mod daemon;
 pub mod demo;
 pub mod error;
 pub mod logging;
+pub mod memory;
 pub mod plot;
 pub mod preview;
 pub mod record;

@@ -278,7 +278,7 @@ pub fn advice_line(a: &LaunchAdvice) -> String {
 /// A one-line summary of a status.
 pub fn status_line(s: &NodeStatus) -> String {
     format!(
-        "{}/{} {} | motor {} | wind age {:.1} s | advice age {:.1} s | wind {} motor {} bad {} estimate errors {} advice {} preview {}{}",
+        "{}/{} {} | motor {} | wind age {:.1} s | advice age {:.1} s | wind {} motor {} bad {} estimate errors {} advice {} preview {} | heap {:.1} MiB rss {:.1} MiB{}",
         s.site,
         s.pad,
         s.state,
@@ -291,6 +291,8 @@ pub fn status_line(s: &NodeStatus) -> String {
         s.estimate_errors,
         s.advice_published,
         s.preview_published,
+        s.heap_live_bytes as f64 / 1_048_576.0,
+        s.rss_bytes as f64 / 1_048_576.0,
         if s.last_error.is_empty() {
             String::new()
         } else {

@@ -16,3 +16,5 @@ uint64 bad_inputs               # undecodable or invalid samples, unknown motors
 uint64 estimate_errors          # inputs the estimator refused
 uint64 advice_published
 uint64 preview_published
+uint64 heap_live_bytes          # heap bytes held (allocated, not freed); 0 when not counted
+uint64 rss_bytes                # resident set size; 0 when unknown
