@@ -454,6 +454,14 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
     let step = |now: Time, dt_s: f64| Time::from_secs_f64((now.as_secs_f64() + dt_s).max(0.0));
     for (i, op) in ops.iter().enumerate() {
         let what = format!("op {i} {op:?}");
+        let dt_s = match op {
+            Op::Wind { dt_s, .. }
+            | Op::Motor { dt_s, .. }
+            | Op::Tick { dt_s }
+            | Op::Get { dt_s }
+            | Op::Undecodable { dt_s, .. } => *dt_s,
+        };
+        oracle.clock(step(now, dt_s));
         match op {
             Op::Wind { dt_s, sample } => {
                 now = step(now, *dt_s);

@@ -935,6 +935,7 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
     };
     for ev in &record.events {
         let now = ev.at;
+        oracle.clock(now);
         match &ev.entry {
             Entry::Wind(w) => {
                 report.inputs += 1;

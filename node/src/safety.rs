@@ -107,6 +107,8 @@ pub struct WindOracle {
     staleness_s: f64,
     samples: VecDeque<(Time, f64)>,
     newest: Option<Time>,
+    /// The latest clock reading seen ([`WindOracle::clock`]).
+    latest: Option<Time>,
 }
 
 impl WindOracle {
@@ -118,6 +120,17 @@ impl WindOracle {
             staleness_s,
             samples: VecDeque::new(),
             newest: None,
+            latest: None,
+        }
+    }
+
+    /// The advisor was called at `now` (any event: the advisor may age its window on each).
+    /// A clock that later steps back does not bring back a sample that had aged out by then:
+    /// a sample counts as received "within the span" only if it is within the span of both
+    /// the current and the latest clock reading.
+    pub fn clock(&mut self, now: Time) {
+        if self.latest.is_none_or(|l| now.seconds_since(l) > 0.0) {
+            self.latest = Some(now);
         }
     }
 
@@ -127,6 +140,7 @@ impl WindOracle {
         if sample.validate().is_err() {
             return;
         }
+        self.clock(now);
         self.samples.push_back((now, sample.peak_mps()));
         self.newest = Some(now);
         while self
@@ -143,7 +157,10 @@ impl WindOracle {
     /// those samples (a gust lost from the window).
     pub fn check(&self, now: Time, advice: &LaunchAdvice) -> Vec<String> {
         let mut out = violations(advice, &self.limits);
-        let fresh = |t: &Time| now.seconds_since(*t) <= self.span_s;
+        let latest = self.latest.unwrap_or(now);
+        let fresh = |t: &Time| {
+            now.seconds_since(*t) <= self.span_s && latest.seconds_since(*t) <= self.span_s
+        };
         let max_peak = self
             .samples
             .iter()
