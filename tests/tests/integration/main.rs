@@ -1,5 +1,6 @@
 //! Integration tests: one binary, a module per area.
 mod cli;
+mod faults;
 mod fuzz;
 mod plots;
 mod ros2_node;
