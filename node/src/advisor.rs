@@ -429,14 +429,19 @@ impl Advisor {
         })
     }
 
-    /// The status at `now`.
-    pub fn status(&self, now: Time) -> NodeStatus {
-        let state = match &self.current {
+    /// The node's state (the status's `state`), without building the whole status.
+    fn state(&self) -> NodeState {
+        match &self.current {
             _ if self.input_bad => NodeState::Error,
             None => NodeState::Waiting,
             Some(c) if c.stale => NodeState::Stale,
             Some(_) => NodeState::Ok,
-        };
+        }
+    }
+
+    /// The status at `now`.
+    pub fn status(&self, now: Time) -> NodeStatus {
+        let state = self.state();
         let (last_error_stamp, last_error) = self.last_error.clone().unwrap_or_default();
         NodeStatus {
             stamp: now,
@@ -571,7 +576,7 @@ impl Advisor {
             c.advice.wind_samples = advice.wind_samples;
             return update;
         }
-        let state_before = self.status(now).state;
+        let state_before = self.state();
         self.seq += 1;
         let mut advice = advice;
         advice.seq = self.seq;
@@ -595,7 +600,7 @@ impl Advisor {
         });
         self.counters.advice_published += 1;
         update.advice = Some(advice);
-        let state_after = self.status(now).state;
+        let state_after = self.state();
         if state_after != state_before {
             update.status = Some(self.status(now));
         }
