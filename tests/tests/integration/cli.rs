@@ -7,25 +7,9 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+use crate::common::{repo as root, tipoff_bin};
+
 const VALIDATION: &str = "config/rockets/report-validation.toml";
-
-/// The repo root (the tests crate's parent).
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("tests/ has a parent")
-        .to_path_buf()
-}
-
-/// The `tipoff` binary cargo built beside this test binary (target/<profile>/tipoff).
-fn tipoff_bin() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let dir = exe
-        .parent()
-        .and_then(|deps| deps.parent())
-        .expect("target/<profile>/deps/<test>");
-    dir.join(format!("tipoff{}", std::env::consts::EXE_SUFFIX))
-}
 
 fn tipoff(args: &[&str]) -> Output {
     let bin = tipoff_bin();

@@ -2,7 +2,6 @@
 //! that the access control refuses. Loopback only, multicast scouting off, every wait bounded.
 //! The flood and the SIGTERM run the `tipoff` binary as its own process (RSS from /proc).
 
-use std::future::IntoFuture;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -17,27 +16,10 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
+use crate::common::{bounded, repo, tipoff_bin};
+
 const WAIT: Duration = Duration::from_secs(10);
 const SITE: &str = "field";
-
-async fn bounded<T>(what: &str, f: impl IntoFuture<Output = T>) -> T {
-    tokio::time::timeout(WAIT, f)
-        .await
-        .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
-
-fn tipoff_bin() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let dir = exe
-        .parent()
-        .and_then(|deps| deps.parent())
-        .expect("target/<profile>/deps/<test>");
-    dir.join(format!("tipoff{}", std::env::consts::EXE_SUFFIX))
-}
 
 fn free_endpoint() -> String {
     zt::resolve_ephemeral_ports(&["tcp/127.0.0.1:0".to_string()])
@@ -121,6 +103,22 @@ async fn sub(session: &Session, pad: &str, topic: Topic) -> Sub {
         .expect("subscriber")
 }
 
+/// Puts `wind` every 300 ms until the first advice arrives (discovery may lose the first puts).
+async fn wind_until_advice(session: &Session, pad: &str, wind: &WindSample, advice: &Sub) {
+    bounded("the first advice", async {
+        loop {
+            put(session, pad, Topic::Wind, wind).await;
+            if tokio::time::timeout(Duration::from_millis(300), advice.recv_async())
+                .await
+                .is_ok()
+            {
+                break;
+            }
+        }
+    })
+    .await;
+}
+
 async fn router(endpoint: &str) -> Session {
     open(&settings(ZenohMode::Router, &[endpoint.to_string()], &[])).await
 }
@@ -134,18 +132,7 @@ async fn client_node_router_restarted_advice_again_within_5s() {
     let node = start(&c).await;
     let dash = open(&settings(ZenohMode::Client, &[], &[ep.clone()])).await;
     let advice = sub(&dash, "rpad", Topic::Advice).await;
-    bounded("wind accepted", async {
-        loop {
-            put(&dash, "rpad", Topic::Wind, &WindSample::new(2.0, 90.0)).await;
-            if tokio::time::timeout(Duration::from_millis(500), advice.recv_async())
-                .await
-                .is_ok()
-            {
-                break;
-            }
-        }
-    })
-    .await;
+    wind_until_advice(&dash, "rpad", &WindSample::new(2.0, 90.0), &advice).await;
     drop(advice);
     bounded("close dashboard", dash.close())
         .await
@@ -198,24 +185,7 @@ async fn wind_publisher_vanishes_advice_no_go_stale() {
     let dash = open(&settings(ZenohMode::Peer, &[], node.locators())).await;
     let advice = sub(&dash, "vpad", Topic::Advice).await;
     let anemometer = open(&settings(ZenohMode::Peer, &[], node.locators())).await;
-    bounded("first advice", async {
-        loop {
-            put(
-                &anemometer,
-                "vpad",
-                Topic::Wind,
-                &WindSample::new(1.0, 270.0),
-            )
-            .await;
-            if tokio::time::timeout(Duration::from_millis(300), advice.recv_async())
-                .await
-                .is_ok()
-            {
-                break;
-            }
-        }
-    })
-    .await;
+    wind_until_advice(&anemometer, "vpad", &WindSample::new(1.0, 270.0), &advice).await;
     let go = next::<LaunchAdvice>(&advice, Duration::from_secs(2), |a| a.go).await;
     assert!(go.go, "a light breeze is GO for the validation rocket");
     bounded("anemometer vanishes", anemometer.close())
@@ -597,24 +567,7 @@ async fn acl_peer_not_allowed_cannot_change_the_motor() {
     .await
     .expect("open");
     let advice = sub(&intruder, "apad", Topic::Advice).await;
-    bounded("advice for the anemometer's wind", async {
-        loop {
-            put(
-                &anemometer,
-                "apad",
-                Topic::Wind,
-                &WindSample::new(2.0, 90.0),
-            )
-            .await;
-            if tokio::time::timeout(Duration::from_millis(300), advice.recv_async())
-                .await
-                .is_ok()
-            {
-                break;
-            }
-        }
-    })
-    .await;
+    wind_until_advice(&anemometer, "apad", &WindSample::new(2.0, 90.0), &advice).await;
     let before: LaunchAdvice = next(&advice, WAIT, |_| true).await;
     // The intruder names the right source, and sends wind too: the ACL drops both on the way in.
     for _ in 0..10 {

@@ -9,8 +9,7 @@
 //! skipped and why. Each test uses a DDS domain of its own so that tests running in parallel do
 //! not see each other. Every wait is bounded.
 
-use std::future::Future;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 use std::time::Duration;
 
@@ -32,19 +31,11 @@ use tipoff_node::transport::zenoh::{self as zt, NodeOptions, Role};
 
 use ros2_client::{Context, Node, Publisher, QosProfile, Subscription};
 
+use crate::common::{bounded, repo};
+
 /// Longest any single wait may take.
 const WAIT: Duration = Duration::from_secs(15);
 const PAD: &str = "pad1";
-
-async fn bounded<T>(what: &str, f: impl Future<Output = T>) -> T {
-    tokio::time::timeout(WAIT, f)
-        .await
-        .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
-}
-
-fn repo() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
 
 /// `true` inside the private network namespace of `tests/ros2.sh`; otherwise prints why the test
 /// is skipped. Inside, checks that loopback really is the only interface.

@@ -2,8 +2,6 @@
 //! from the OS): wind → advice, motor change, bad inputs, staleness, late joiners, previews, CDR,
 //! and three pads behind one router. Every wait is bounded.
 
-use std::future::IntoFuture;
-use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -24,19 +22,11 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::sample::Sample;
 
+use crate::common::{bounded, repo};
+
 /// Longest any single wait may take.
 const WAIT: Duration = Duration::from_secs(10);
 const SITE: &str = "field";
-
-async fn bounded<T>(what: &str, f: impl IntoFuture<Output = T>) -> T {
-    tokio::time::timeout(WAIT, f)
-        .await
-        .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
-}
-
-fn repo() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
 
 /// config/node.toml for `pad`, on a loopback port of its own, with a fast heartbeat.
 fn config(pad: &str) -> NodeConfig {
