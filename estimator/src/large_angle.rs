@@ -86,12 +86,21 @@ impl LargeAngleModel {
         if a <= self.stall_rad {
             self.cna * (self.cg_m - self.cp_with_fins_m(alpha)) * alpha.sin()
         } else {
-            let s = self.stall_rad;
-            let fins_frozen = self.cna * (self.cg_m - self.cp_with_fins_m(s))
-                - self.cna_body(s) * (self.cg_m - self.cp_body_m(s));
-            self.cna_body(alpha) * (self.cg_m - self.cp_body_m(alpha)) * alpha.sin()
-                + sign * fins_frozen * s.sin()
+            sign * self.above_stall().at(a.sin())
         }
+    }
+
+    /// Above stall, with `s = sin|α|`, `M̂ = sign(α)·p(s)`:
+    /// `p(s) = Cnab(s)·(Cg − Cpb(s))·s + F·sin(stall)`, where the body's `Cnab` and `Cpb` are
+    /// linear in `s` and `F` is the fins' share of the moment frozen at stall — a cubic in `s`.
+    fn above_stall(&self) -> Cubic {
+        let s = self.stall_rad;
+        let fins_frozen = self.cna * (self.cg_m - self.cp_with_fins_m(s))
+            - self.cna_body(s) * (self.cg_m - self.cp_body_m(s));
+        // (A + B s)(D − E s) s + C
+        let (a, b) = (self.cnaob, self.cnac - self.cnaob);
+        let (d, e) = (self.cg_m - self.cpob_m, self.cla_m - self.cpob_m);
+        Cubic([fins_frozen * s.sin(), a * d, b * d - a * e, -b * e])
     }
 
     /// Pitching-moment coefficient `Cm(α) = M̂/d` for a reference diameter `d_m` (Fig. 1).
@@ -129,8 +138,9 @@ impl LargeAngleModel {
     /// restores all the way to 90°.
     ///
     /// Below stall the moment changes sign only where `Cpf(α)` crosses the CG, which is linear
-    /// in `sin|α|` and solved in closed form; above stall a 1° scan brackets the first sign
-    /// change and bisection refines it to 1e-6 rad.
+    /// in `sin|α|` and solved in closed form; above stall the moment is a cubic in `sin α`,
+    /// whose first sign change is bracketed between its turning points and found by safeguarded
+    /// Newton steps to 1e-14 in `sin α`.
     pub fn alpha_crit_rad(&self) -> f64 {
         let restoring = |a: f64| self.moment_m(a) < 0.0;
         if !restoring(1e-4) {
@@ -144,30 +154,32 @@ impl LargeAngleModel {
                 return s_cross.clamp(0.0, 1.0).asin();
             }
         }
-        let top = std::f64::consts::FRAC_PI_2;
-        let step = 1.0_f64.to_radians();
-        let mut lo = self.stall_rad;
-        let mut hi = f64::NAN;
-        while lo < top {
-            let a = (lo + step).min(top);
-            if !restoring(a) {
-                hi = a;
-                break;
-            }
-            lo = a;
-        }
-        if hi.is_nan() {
-            return top;
-        }
-        while hi - lo > 1e-6 {
-            let mid = 0.5 * (lo + hi);
-            if restoring(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
+        // Above stall M̂ is a cubic in s = sin α (`above_stall`): split (sin stall, 1] where its
+        // slope changes sign, take the first monotonic piece that ends non-restoring, and
+        // bisect there (no trigonometry in the loop).
+        let p = self.above_stall();
+        let s0 = self.stall_rad.sin();
+        let mut ends = [f64::NAN; 3];
+        let mut n = 0;
+        for r in p.turning_points() {
+            if r > s0 && r < 1.0 {
+                ends[n] = r;
+                n += 1;
             }
         }
-        0.5 * (lo + hi)
+        ends[n] = 1.0;
+        n += 1;
+        let mut lo = s0;
+        if p.at(lo) >= 0.0 {
+            return self.stall_rad;
+        }
+        for &hi in &ends[..n] {
+            if p.at(hi) >= 0.0 {
+                return p.first_non_negative(lo, hi).asin();
+            }
+            lo = hi;
+        }
+        std::f64::consts::FRAC_PI_2
     }
 
     /// `α_crit` by brute force (0.01° scan), for tests of [`LargeAngleModel::alpha_crit_rad`].
@@ -181,6 +193,68 @@ impl LargeAngleModel {
             a += step;
         }
         std::f64::consts::FRAC_PI_2
+    }
+}
+
+/// A cubic `c0 + c1·s + c2·s² + c3·s³`.
+#[derive(Debug, Clone, Copy)]
+struct Cubic([f64; 4]);
+
+impl Cubic {
+    fn at(&self, s: f64) -> f64 {
+        let [c0, c1, c2, c3] = self.0;
+        ((c3 * s + c2) * s + c1) * s + c0
+    }
+
+    fn slope(&self, s: f64) -> f64 {
+        let [_, c1, c2, c3] = self.0;
+        (3.0 * c3 * s + 2.0 * c2) * s + c1
+    }
+
+    /// The root in `[lo, hi]` of a cubic monotonic there, negative at `lo` and non-negative at
+    /// `hi`: Newton steps kept inside a shrinking bracket, to 1e-14.
+    fn first_non_negative(&self, mut lo: f64, mut hi: f64) -> f64 {
+        let mut s = 0.5 * (lo + hi);
+        for _ in 0..200 {
+            let f = self.at(s);
+            if f < 0.0 {
+                lo = s;
+            } else {
+                hi = s;
+            }
+            let d = self.slope(s);
+            let newton = s - f / d;
+            if hi - lo <= 1e-14 || (d != 0.0 && (newton - s).abs() <= 1e-14) {
+                return newton.clamp(lo, hi);
+            }
+            s = if d != 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        s
+    }
+
+    /// Where the slope `c1 + 2c2·s + 3c3·s²` vanishes, ascending (NaN when it does not).
+    fn turning_points(&self) -> [f64; 2] {
+        let [_, c1, c2, c3] = self.0;
+        let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
+        if qa == 0.0 {
+            return [if qb != 0.0 { -qc / qb } else { f64::NAN }, f64::NAN];
+        }
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc < 0.0 {
+            return [f64::NAN; 2];
+        }
+        // The stable form of the quadratic formula.
+        let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+        let (r1, r2) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            (q / qa, qc / q)
+        };
+        if r1 <= r2 { [r1, r2] } else { [r2, r1] }
     }
 }
 
@@ -266,6 +340,34 @@ mod tests {
         let fast = m.alpha_crit_rad();
         assert!((fast - m.alpha_crit_scan_rad()).abs() <= 0.011_f64.to_radians());
         assert!(fast < m.stall_rad);
+    }
+
+    proptest::proptest! {
+        /// The cubic's bracketing finds the first non-restoring angle the 0.01° brute-force scan
+        /// finds, for planform centroids, cutout coefficients, stall angles and CGs far from
+        /// the validation rocket's (crossings below stall, above it, or none before 90°).
+        #[test]
+        fn alpha_crit_matches_brute_force_for_random_models(
+            cg in 0.070..0.0878_f64,
+            cla in 0.0..0.12_f64,
+            cnac in 0.2..25.0_f64,
+            stall_deg in 3.0..60.0_f64,
+        ) {
+            let (_, mut m) = model_at(cg);
+            m.cla_m = cla;
+            m.cnac = cnac;
+            m.stall_rad = stall_deg.to_radians();
+            // Statically stable at small angles (the unstable case is tested above).
+            proptest::prop_assume!(m.moment_m(1e-4) < 0.0);
+            let fast = m.alpha_crit_rad();
+            let slow = m.alpha_crit_scan_rad();
+            proptest::prop_assert!(
+                (fast - slow).abs() <= 0.011_f64.to_radians(),
+                "fast {} vs scan {} deg",
+                fast.to_degrees(),
+                slow.to_degrees()
+            );
+        }
     }
 
     #[test]

@@ -99,6 +99,12 @@ impl Cubic {
             }
             let slope = self.v(u);
             let newton = u - f / slope;
+            // Converged: a Newton step below the tolerance. (Checked before the bracket: at the
+            // root, rounding can put the step just outside it, and bisection from there would
+            // crawl 45 more halvings to the same answer.)
+            if slope != 0.0 && (newton - u).abs() <= 1e-15 * (1.0 + u.abs()) {
+                return newton.clamp(lo, hi);
+            }
             let next = if slope != 0.0 && newton > lo && newton < hi {
                 newton
             } else {
