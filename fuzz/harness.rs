@@ -248,7 +248,7 @@ impl RocketVariant {
 
 /// Limits varied around the defaults.
 pub fn limits_from(b: &mut Bytes<'_>) -> Limits {
-    if b.u8() % 2 == 0 {
+    if b.u8().is_multiple_of(2) {
         return Limits::default();
     }
     Limits {
@@ -266,8 +266,11 @@ impl Setup {
         let variant = RocketVariant {
             file: usize::from(b.u8()),
             fin_span_scale: b.range(0.2, 2.5),
-            cg_shift_cal: (b.u8() % 3 == 0).then(|| b.range(-3.0, 2.0)),
-            ballast: (b.u8() % 3 == 0).then(|| (b.range(-0.3, 1.0), b.range(0.0, 1.0))),
+            cg_shift_cal: b.u8().is_multiple_of(3).then(|| b.range(-3.0, 2.0)),
+            ballast: b
+                .u8()
+                .is_multiple_of(3)
+                .then(|| (b.range(-0.3, 1.0), b.range(0.0, 1.0))),
         };
         let rocket = variant.build().ok()?;
         let motors = catalog().motors();
@@ -286,8 +289,8 @@ impl Setup {
             thrust_misalignment_rad: None,
             atmosphere: Site::default(),
             limits: limits_from(b),
-            preview: b.u8() % 2 == 0,
-            allowed_motor_sources: if b.u8() % 2 == 0 {
+            preview: b.u8().is_multiple_of(2),
+            allowed_motor_sources: if b.u8().is_multiple_of(2) {
                 Vec::new()
             } else {
                 vec![RANGE_SAFETY.to_string()]
@@ -337,7 +340,7 @@ fn name_from(b: &mut Bytes<'_>) -> String {
         2 => "X".repeat(200),
         i => {
             let m = &motors[usize::from(i) % motors.len()];
-            if b.u8() % 2 == 0 {
+            if b.u8().is_multiple_of(2) {
                 m.common_name.clone()
             } else {
                 m.designation.clone()
@@ -357,7 +360,7 @@ pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
                     stamp: Time::from_secs_f64(f64::from(b.u16())),
                     speed_mps: b.speed(20.0),
                     direction_from_deg: b.speed(360.0),
-                    gust_mps: (b.u8() % 2 == 0).then(|| b.speed(30.0)),
+                    gust_mps: b.u8().is_multiple_of(2).then(|| b.speed(30.0)),
                     source: "anemometer".into(),
                 },
             },
@@ -379,7 +382,7 @@ pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
             6 => Op::Get { dt_s: dt_from(b) },
             _ => Op::Undecodable {
                 dt_s: dt_from(b),
-                wind: b.u8() % 2 == 0,
+                wind: b.u8().is_multiple_of(2),
             },
         };
         ops.push(op);

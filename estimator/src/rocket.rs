@@ -394,23 +394,23 @@ impl Rocket {
         check_positive(&mut errs, "fins.root_chord_m", "m", f.root_chord_m);
         check_non_negative(&mut errs, "fins.tip_chord_m", "m", f.tip_chord_m);
         check_positive(&mut errs, "fins.span_m", "m", f.span_m);
-        if let Some(s) = f.sweep_m {
-            if !s.is_finite() {
-                errs.push(Error::out_of_range(
-                    "fins.sweep_m",
-                    "must be a finite number",
-                    s,
-                ));
-            }
+        if let Some(s) = f.sweep_m
+            && !s.is_finite()
+        {
+            errs.push(Error::out_of_range(
+                "fins.sweep_m",
+                "must be a finite number",
+                s,
+            ));
         }
-        if let Some(a) = f.sweep_angle_deg {
-            if !(a.is_finite() && a > -80.0 && a < 80.0) {
-                errs.push(Error::out_of_range(
-                    "fins.sweep_angle_deg",
-                    "must be within (-80, 80) deg",
-                    a,
-                ));
-            }
+        if let Some(a) = f.sweep_angle_deg
+            && !(a.is_finite() && a > -80.0 && a < 80.0)
+        {
+            errs.push(Error::out_of_range(
+                "fins.sweep_angle_deg",
+                "must be within (-80, 80) deg",
+                a,
+            ));
         }
         if f.sweep_m.is_some() && f.sweep_angle_deg.is_some() {
             errs.push(Error::invalid(
@@ -437,14 +437,14 @@ impl Rocket {
             ("mass.airframe_cg_m", m.airframe_cg_m),
             ("mass.loaded_cg_m", m.loaded_cg_m),
         ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0 && v < total) {
-                    errs.push(Error::out_of_range(
-                        field,
-                        format!("must lie inside the body (0 to {total} m)"),
-                        v,
-                    ));
-                }
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0 && v < total)
+            {
+                errs.push(Error::out_of_range(
+                    field,
+                    format!("must lie inside the body (0 to {total} m)"),
+                    v,
+                ));
             }
         }
         for (field, v) in [
@@ -455,14 +455,14 @@ impl Rocket {
                 check_positive(&mut errs, field, "kg·m²", v);
             }
         }
-        if let Some(v) = m.motor_aft_m {
-            if !(v.is_finite() && v > 0.0 && v <= total + 0.05) {
-                errs.push(Error::out_of_range(
-                    "mass.motor_aft_m",
-                    format!("must be within the body (0 to {total} m, +50 mm overhang)"),
-                    v,
-                ));
-            }
+        if let Some(v) = m.motor_aft_m
+            && !(v.is_finite() && v > 0.0 && v <= total + 0.05)
+        {
+            errs.push(Error::out_of_range(
+                "mass.motor_aft_m",
+                format!("must be within the body (0 to {total} m, +50 mm overhang)"),
+                v,
+            ));
         }
         let has_airframe = m.airframe_cg_m.is_some() && m.airframe_inertia_kg_m2.is_some();
         let has_loaded = m.loaded_cg_m.is_some() && m.loaded_inertia_kg_m2.is_some();
@@ -529,14 +529,14 @@ impl Rocket {
                 _ => {}
             }
         }
-        if let Some(cg) = self.cg_override_m {
-            if !(cg.is_finite() && cg > 0.0 && cg < total) {
-                errs.push(Error::out_of_range(
-                    "cg",
-                    format!("must lie inside the body (0 to {total} m)"),
-                    cg,
-                ));
-            }
+        if let Some(cg) = self.cg_override_m
+            && !(cg.is_finite() && cg > 0.0 && cg < total)
+        {
+            errs.push(Error::out_of_range(
+                "cg",
+                format!("must lie inside the body (0 to {total} m)"),
+                cg,
+            ));
         }
         match errs.len() {
             0 => Ok(()),
@@ -721,11 +721,12 @@ impl Rocket {
         let mass = ma + mm;
         let mut cg = (ma * acg + mm * mcg) / mass;
         let mut inertia = ai + ma * (acg - cg).powi(2) + mi + mm * (mcg - cg).powi(2);
-        if is_reference && t_s <= 0.0 {
-            if let (Some(lcg), Some(li)) = (self.mass.loaded_cg_m, self.mass.loaded_inertia_kg_m2) {
-                cg = lcg;
-                inertia = li;
-            }
+        if is_reference
+            && t_s <= 0.0
+            && let (Some(lcg), Some(li)) = (self.mass.loaded_cg_m, self.mass.loaded_inertia_kg_m2)
+        {
+            cg = lcg;
+            inertia = li;
         }
         if let Some(c) = self.cg_override_m {
             cg = c;

@@ -879,7 +879,8 @@ pub fn advice_diff(recorded: &LaunchAdvice, replayed: &LaunchAdvice) -> Vec<Fiel
         recorded.wind_samples.to_string(),
         replayed.wind_samples.to_string(),
     );
-    let numbers: [(&'static str, fn(&LaunchAdvice) -> f64); 22] = [
+    type Field = (&'static str, fn(&LaunchAdvice) -> f64);
+    let numbers: [Field; 22] = [
         ("launcher_m", |a| a.launcher_m),
         ("wind_speed_mps", |a| a.wind_speed_mps),
         ("wind_from_deg", |a| a.wind_from_deg),

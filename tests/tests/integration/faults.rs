@@ -128,9 +128,9 @@ async fn client_node_router_restarted_advice_again_within_5s() {
     let ep = free_endpoint();
     let r = router(&ep).await;
     let mut c = config("rpad");
-    c.zenoh = settings(ZenohMode::Client, &[], &[ep.clone()]);
+    c.zenoh = settings(ZenohMode::Client, &[], std::slice::from_ref(&ep));
     let node = start(&c).await;
-    let dash = open(&settings(ZenohMode::Client, &[], &[ep.clone()])).await;
+    let dash = open(&settings(ZenohMode::Client, &[], std::slice::from_ref(&ep))).await;
     let advice = sub(&dash, "rpad", Topic::Advice).await;
     wind_until_advice(&dash, "rpad", &WindSample::new(2.0, 90.0), &advice).await;
     drop(advice);
@@ -144,7 +144,7 @@ async fn client_node_router_restarted_advice_again_within_5s() {
     tokio::time::sleep(Duration::from_secs(1)).await;
     let r = router(&ep).await;
     let restarted = Instant::now();
-    let dash = open(&settings(ZenohMode::Client, &[], &[ep.clone()])).await;
+    let dash = open(&settings(ZenohMode::Client, &[], std::slice::from_ref(&ep))).await;
     let advice = sub(&dash, "rpad", Topic::Advice).await;
     let a: LaunchAdvice = next(&advice, Duration::from_secs(5), |_| true).await;
     let after_s = restarted.elapsed().as_secs_f64();
@@ -297,7 +297,12 @@ impl Drop for NodeProcess {
 }
 
 async fn connected_client(node: &NodeProcess, pad: &str) -> (Session, Sub, Sub) {
-    let s = open(&settings(ZenohMode::Peer, &[], &[node.endpoint.clone()])).await;
+    let s = open(&settings(
+        ZenohMode::Peer,
+        &[],
+        std::slice::from_ref(&node.endpoint),
+    ))
+    .await;
     let advice = sub(&s, pad, Topic::Advice).await;
     let status = sub(&s, pad, Topic::Status).await;
     // The node's heartbeat status proves both directions work.
@@ -502,7 +507,7 @@ async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
         .get("/tipoff/spad/status")
         .copied()
         .unwrap_or(0);
-    assert!(status_n > 0 && record.counts.get("/tipoff/spad/advice").is_some());
+    assert!(status_n > 0 && record.counts.contains_key("/tipoff/spad/advice"));
     // The reference reader from PyPI.
     let in_ci = std::env::var_os("CI").is_some();
     match python_with_mcap() {

@@ -5,7 +5,7 @@
 //! invariants. A few seconds in total.
 
 #[path = "../../../fuzz/harness.rs"]
-mod harness;
+pub(crate) mod harness;
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;

@@ -5,9 +5,7 @@
 //! beyond the site's maximum. Every advice published, repeated or answered to a `get` is judged by
 //! `tipoff_node::safety::WindOracle`, which re-derives these from the wind it saw itself.
 
-#[path = "../../../fuzz/harness.rs"]
-mod harness;
-
+use crate::fuzz::harness;
 use harness::{Op, RocketVariant, Setup};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -125,12 +123,11 @@ proptest! {
         restricted in prop::bool::ANY,
         ops in prop::collection::vec(op(), 1..60),
     ) {
-        if let Some(s) = setup(variant, motor, limits, span_s, staleness_s, restricted) {
-            if let Err(e) = harness::run_advisor(&s, &ops) {
+        if let Some(s) = setup(variant, motor, limits, span_s, staleness_s, restricted)
+            && let Err(e) = harness::run_advisor(&s, &ops) {
                 let setup = format!("{s:?}");
                 panic!("VIOLATION {e}\nsetup: {}", &setup[setup.len().saturating_sub(700)..]);
             }
-        }
     }
 }
 
