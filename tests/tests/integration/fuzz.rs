@@ -10,9 +10,15 @@ pub(crate) mod harness;
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
-fn config(cases: u32) -> Config {
+/// `cases` random cases, or `TIPOFF_PROPTEST_SCALE` times as many (a longer run by hand:
+/// `TIPOFF_PROPTEST_SCALE=50 cargo test -p tipoff-tests -- fuzz:: safety::`).
+pub(crate) fn config(cases: u32) -> Config {
+    let scale: u32 = std::env::var("TIPOFF_PROPTEST_SCALE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
     Config {
-        cases,
+        cases: cases.saturating_mul(scale.max(1)),
         failure_persistence: None,
         ..Config::default()
     }

@@ -8,7 +8,6 @@
 use crate::fuzz::harness;
 use harness::{Op, RocketVariant, Setup};
 use proptest::prelude::*;
-use proptest::test_runner::Config;
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
 use tipoff_msgs::{MotorSelection, Time, WindSample};
@@ -111,7 +110,7 @@ fn setup(
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 300, failure_persistence: None, ..Config::default() })]
+    #![proptest_config(crate::fuzz::config(300))]
 
     #[test]
     fn random_rockets_motors_winds_never_go_when_unsafe(
