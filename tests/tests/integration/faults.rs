@@ -439,23 +439,34 @@ fn python_with_mcap() -> Option<PathBuf> {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
-    let dir = scratch("sigterm");
+    signal_mid_stream_record_complete("TERM", "spad").await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigint_mid_stream_mcap_complete_for_the_python_reader() {
+    signal_mid_stream_record_complete("INT", "ipad").await;
+}
+
+/// The node as its own process, recording, gets `sig` while wind arrives at 200 Hz: it exits 0
+/// and the record is complete for our reader and for PyPI's `mcap`.
+async fn signal_mid_stream_record_complete(sig: &str, pad: &str) {
+    let dir = scratch(&format!("sig{sig}"));
     let records = dir.join("records");
     let mut node = NodeProcess::spawn(
         &dir,
-        "spad",
+        pad,
         "",
         &["--record-dir", records.to_str().expect("utf-8 path")],
     );
-    let (client, advice, status) = connected_client(&node, "spad").await;
+    let (client, advice, status) = connected_client(&node, pad).await;
     let mut sent = 0u64;
     let mut last_status_wind = 0u64;
     let started = Instant::now();
-    // 200 Hz for 1.5 s, then SIGTERM while still sending.
+    // 200 Hz; the signal after 300 samples, while still sending.
     while started.elapsed() < Duration::from_millis(2500) {
         put(
             &client,
-            "spad",
+            pad,
             Topic::Wind,
             &WindSample::new(3.0 + (sent % 10) as f64 * 0.1, 250.0),
         )
@@ -464,12 +475,12 @@ async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
         if sent == 300 {
             put(
                 &client,
-                "spad",
+                pad,
                 Topic::Motor,
                 &MotorSelection::new("A8").from_source("test"),
             )
             .await;
-            node.signal("TERM");
+            node.signal(sig);
         }
         while let Ok(Some(s)) = status.try_recv() {
             if let Ok(st) = zt::decode_valid_sample::<NodeStatus>(&s, Encoding::Json) {
@@ -495,7 +506,7 @@ async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
     let file = &files[0];
     // Our own reader: every message decodes.
     let record = tipoff_node::record::Record::read(file).expect("record reads");
-    let wind_topic = "/tipoff/spad/wind".to_string();
+    let wind_topic = format!("/tipoff/{pad}/wind");
     let wind_n = record.counts.get(&wind_topic).copied().unwrap_or(0);
     assert!(
         wind_n >= last_status_wind && wind_n <= sent,
@@ -504,10 +515,10 @@ async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
     assert!(wind_n > 100, "{wind_n}");
     let status_n = record
         .counts
-        .get("/tipoff/spad/status")
+        .get(&format!("/tipoff/{pad}/status"))
         .copied()
         .unwrap_or(0);
-    assert!(status_n > 0 && record.counts.contains_key("/tipoff/spad/advice"));
+    assert!(status_n > 0 && record.counts.contains_key(&format!("/tipoff/{pad}/advice")));
     // The reference reader from PyPI.
     let in_ci = std::env::var_os("CI").is_some();
     match python_with_mcap() {
@@ -518,7 +529,7 @@ async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
                 .arg("--expect-topic")
                 .arg(format!("{wind_topic}={wind_n}"))
                 .arg("--min-topic")
-                .arg("/tipoff/spad/advice=1")
+                .arg(format!("/tipoff/{pad}/advice=1"))
                 .output()
                 .expect("python runs");
             let report = String::from_utf8_lossy(&out.stdout);
