@@ -212,49 +212,15 @@ impl Cubic {
     }
 
     /// The root in `[lo, hi]` of a cubic monotonic there, negative at `lo` and non-negative at
-    /// `hi`: Newton steps kept inside a shrinking bracket, to 1e-14.
-    fn first_non_negative(&self, mut lo: f64, mut hi: f64) -> f64 {
-        let mut s = 0.5 * (lo + hi);
-        for _ in 0..200 {
-            let f = self.at(s);
-            if f < 0.0 {
-                lo = s;
-            } else {
-                hi = s;
-            }
-            let d = self.slope(s);
-            let newton = s - f / d;
-            if hi - lo <= 1e-14 || (d != 0.0 && (newton - s).abs() <= 1e-14) {
-                return newton.clamp(lo, hi);
-            }
-            s = if d != 0.0 && newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-        }
-        s
+    /// `hi`, to 1e-14.
+    fn first_non_negative(&self, lo: f64, hi: f64) -> f64 {
+        crate::roots::newton_bracketed(|s| (self.at(s), self.slope(s)), lo, hi, true, 1e-14)
     }
 
     /// Where the slope `c1 + 2c2·s + 3c3·s²` vanishes, ascending (NaN when it does not).
     fn turning_points(&self) -> [f64; 2] {
         let [_, c1, c2, c3] = self.0;
-        let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
-        if qa == 0.0 {
-            return [if qb != 0.0 { -qc / qb } else { f64::NAN }, f64::NAN];
-        }
-        let disc = qb * qb - 4.0 * qa * qc;
-        if disc < 0.0 {
-            return [f64::NAN; 2];
-        }
-        // The stable form of the quadratic formula.
-        let q = -0.5 * (qb + qb.signum() * disc.sqrt());
-        let (r1, r2) = if q == 0.0 {
-            (0.0, 0.0)
-        } else {
-            (q / qa, qc / q)
-        };
-        if r1 <= r2 { [r1, r2] } else { [r2, r1] }
+        crate::roots::quadratic(3.0 * c3, 2.0 * c2, c1)
     }
 }
 

@@ -38,6 +38,7 @@ pub mod large_angle;
 pub mod montecarlo;
 pub mod motor;
 pub mod rocket;
+mod roots;
 pub mod sim;
 pub mod stability;
 

@@ -62,60 +62,25 @@ impl Cubic {
                 n += 1;
             }
         };
-        if a == 0.0 {
-            if b != 0.0 {
-                push(-c / b);
-            }
-        } else {
-            let disc = b * b - 4.0 * a * c;
-            if disc >= 0.0 {
-                // Numerically stable form of the quadratic formula.
-                let q = -0.5 * (b + b.signum() * disc.sqrt());
-                let (r1, r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
-                let (lo, hi) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
-                push(lo);
-                if hi != lo {
-                    push(hi);
-                }
-            }
+        let [lo, hi] = crate::roots::quadratic(a, b, c);
+        push(lo);
+        if hi != lo {
+            push(hi);
         }
         (roots, n)
     }
 
     /// The `u` in `[lo, hi]` where `x(u) = target`, for `x` monotonic on the interval with the
     /// target between `x(lo)` and `x(hi)`: Newton steps kept inside a shrinking bracket.
-    fn solve_x(&self, target: f64, mut lo: f64, mut hi: f64) -> f64 {
+    fn solve_x(&self, target: f64, lo: f64, hi: f64) -> f64 {
         let increasing = self.x(hi) >= self.x(lo);
-        let mut u = 0.5 * (lo + hi);
-        for _ in 0..100 {
-            let f = self.x(u) - target;
-            if f == 0.0 {
-                return u;
-            }
-            if (f < 0.0) == increasing {
-                lo = u;
-            } else {
-                hi = u;
-            }
-            let slope = self.v(u);
-            let newton = u - f / slope;
-            // Converged: a Newton step below the tolerance. (Checked before the bracket: at the
-            // root, rounding can put the step just outside it, and bisection from there would
-            // crawl 45 more halvings to the same answer.)
-            if slope != 0.0 && (newton - u).abs() <= 1e-15 * (1.0 + u.abs()) {
-                return newton.clamp(lo, hi);
-            }
-            let next = if slope != 0.0 && newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            if (next - u).abs() <= 1e-15 * (1.0 + u.abs()) || hi - lo <= 1e-15 * (1.0 + hi.abs()) {
-                return next;
-            }
-            u = next;
-        }
-        u
+        crate::roots::newton_bracketed(
+            |u| (self.x(u) - target, self.v(u)),
+            lo,
+            hi,
+            increasing,
+            1e-15,
+        )
     }
 }
 
