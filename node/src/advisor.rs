@@ -37,8 +37,9 @@ pub const WINDOW_SLOTS: usize = 1000;
 /// Reason the estimator's verdict gives for old wind, as the issue asks.
 pub const STALE_REASON: &str = "wind data stale";
 
-/// What the advisor needs besides the rocket and the motors.
-#[derive(Clone, Debug)]
+/// What the advisor needs besides the rocket and the motors (also the flight-line record's
+/// setup, `record::RecordedSetup`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AdvisorSettings {
     /// Site name.
     pub site: String,

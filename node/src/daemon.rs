@@ -51,20 +51,32 @@ pub fn load_catalog(dir: Option<&Path>) -> Result<Catalog> {
     Ok(catalog)
 }
 
+/// The advisor's default motor: `name` (of `manufacturer`) from the catalog, else the rocket
+/// file's own, else none until a selection arrives.
+pub fn default_motor(
+    rocket: &Rocket,
+    catalog: &Catalog,
+    name: Option<&str>,
+    manufacturer: Option<&str>,
+) -> Result<Option<Motor>> {
+    Ok(match name {
+        Some(name) => Some(catalog.find(name, manufacturer)?.clone()),
+        None => rocket.reference_motor(catalog)?,
+    })
+}
+
 /// The advisor for `config`: its rocket, its catalog and its default motor (the config's, else
 /// the rocket file's own, else none until a selection arrives).
 pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
     let rocket =
         Rocket::from_toml_str(&read(&config.rocket)?, &config.rocket.display().to_string())?;
     let catalog = load_catalog(config.motors_dir.as_deref())?;
-    let motor: Option<Motor> = match &config.motor {
-        Some(name) => Some(
-            catalog
-                .find(name, config.motor_manufacturer.as_deref())?
-                .clone(),
-        ),
-        None => rocket.reference_motor(&catalog)?,
-    };
+    let motor = default_motor(
+        &rocket,
+        &catalog,
+        config.motor.as_deref(),
+        config.motor_manufacturer.as_deref(),
+    )?;
     info!(
         rocket = %rocket.name,
         motor = motor.as_ref().map_or("none (waiting for a selection)", |m| m.designation.as_str()),

@@ -39,9 +39,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
-use tipoff_estimator::advice::Limits;
-use tipoff_estimator::atmosphere::Site;
-use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::motor::Catalog;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{
     Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic, TrajectoryPreview,
@@ -169,17 +167,12 @@ pub fn utc_compact(t: Time) -> String {
 // ---------------------------------------------------------------------------------------------
 // Setup
 
-/// What a replay needs to rebuild the advisor: [`AdvisorSettings`] in serde form, the default
-/// motor and the start of the run.
+/// What a replay needs to rebuild the advisor: [`AdvisorSettings`] (its fields inline in the
+/// JSON), the default motor and the start of the run.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
-#[serde(deny_unknown_fields)]
 pub struct RecordedSetup {
     /// `tipoff` version that wrote the record.
     pub tipoff_version: String,
-    /// Site name.
-    pub site: String,
-    /// Pad name.
-    pub pad: String,
     /// When the advisor started.
     pub started: Time,
     /// The rocket file's path as configured (for people; its text is the attachment).
@@ -188,24 +181,9 @@ pub struct RecordedSetup {
     pub motor: Option<String>,
     /// Its manufacturer.
     pub motor_manufacturer: Option<String>,
-    /// Wind window span (s).
-    pub span_s: f64,
-    /// Staleness limit (s).
-    pub staleness_s: f64,
-    /// Launcher length (m).
-    pub launcher_m: f64,
-    /// Airframe error (rad).
-    pub airframe_error_rad: Option<f64>,
-    /// Thrust misalignment (rad).
-    pub thrust_misalignment_rad: Option<f64>,
-    /// Pad atmosphere.
-    pub atmosphere: Site,
-    /// GO/NO-GO limits.
-    pub limits: Limits,
-    /// Previews asked for.
-    pub preview: bool,
-    /// Allowed motor sources.
-    pub allowed_motor_sources: Vec<String>,
+    /// The advisor's settings.
+    #[serde(flatten)]
+    pub settings: AdvisorSettings,
 }
 
 impl RecordedSetup {
@@ -213,38 +191,11 @@ impl RecordedSetup {
     pub fn new(config: &NodeConfig, settings: &AdvisorSettings, started: Time) -> Self {
         Self {
             tipoff_version: env!("CARGO_PKG_VERSION").into(),
-            site: settings.site.clone(),
-            pad: settings.pad.clone(),
             started,
             rocket_file: config.rocket.display().to_string(),
             motor: config.motor.clone(),
             motor_manufacturer: config.motor_manufacturer.clone(),
-            span_s: settings.span_s,
-            staleness_s: settings.staleness_s,
-            launcher_m: settings.launcher_m,
-            airframe_error_rad: settings.airframe_error_rad,
-            thrust_misalignment_rad: settings.thrust_misalignment_rad,
-            atmosphere: settings.atmosphere,
-            limits: settings.limits,
-            preview: settings.preview,
-            allowed_motor_sources: settings.allowed_motor_sources.clone(),
-        }
-    }
-
-    /// The advisor's settings.
-    pub fn settings(&self) -> AdvisorSettings {
-        AdvisorSettings {
-            site: self.site.clone(),
-            pad: self.pad.clone(),
-            span_s: self.span_s,
-            staleness_s: self.staleness_s,
-            launcher_m: self.launcher_m,
-            airframe_error_rad: self.airframe_error_rad,
-            thrust_misalignment_rad: self.thrust_misalignment_rad,
-            atmosphere: self.atmosphere,
-            limits: self.limits,
-            preview: self.preview,
-            allowed_motor_sources: self.allowed_motor_sources.clone(),
+            settings: settings.clone(),
         }
     }
 }
@@ -765,16 +716,14 @@ impl Record {
         if !self.motor_files.is_empty() {
             catalog.merge(Catalog::from_sources(self.motor_files.clone())?);
         }
-        let motor: Option<Motor> = match &setup.motor {
-            Some(name) => Some(
-                catalog
-                    .find(name, setup.motor_manufacturer.as_deref())?
-                    .clone(),
-            ),
-            None => rocket.reference_motor(&catalog)?,
-        };
+        let motor = crate::daemon::default_motor(
+            &rocket,
+            &catalog,
+            setup.motor.as_deref(),
+            setup.motor_manufacturer.as_deref(),
+        )?;
         Ok(Advisor::new(
-            setup.settings(),
+            setup.settings.clone(),
             rocket,
             catalog,
             motor,
@@ -926,7 +875,7 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
     let settings = record
         .setup
         .as_ref()
-        .map_or_else(|| advisor.settings().clone(), RecordedSetup::settings);
+        .map_or_else(|| advisor.settings().clone(), |s| s.settings.clone());
     let mut oracle = WindOracle::new(settings.limits, settings.span_s, settings.staleness_s);
     let started = record.started();
     let t_s = |at: Time| at.seconds_since(started);
