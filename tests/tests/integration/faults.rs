@@ -375,7 +375,14 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     let mid_kb = at_3s(&rss, start_kb);
     let max_kb = rss.iter().map(|(_, kb)| *kb).max().unwrap_or(end_kb);
     let end_heap_kb = done.heap_live_bytes / 1024;
-    let heap_3s_kb = at_3s(&heap, end_heap_kb);
+    // The heap once the window has filled: the least report between 2 and 4 s (one report may
+    // be a peak of samples in flight).
+    let heap_3s_kb = heap
+        .iter()
+        .filter(|(t, _)| (2.0..=4.0).contains(t))
+        .map(|(_, kb)| *kb)
+        .min()
+        .unwrap_or(end_heap_kb);
     let heap_max_kb = heap.iter().map(|(_, kb)| *kb).max().unwrap_or(end_heap_kb);
     eprintln!(
         "flood: {sent} samples in {burst_s:.2} s ({:.0} Hz); node caught up {caught_up_s:.2} s after; \
@@ -401,19 +408,32 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     );
     assert!(last.age_s < 1.0, "the last advice is current: {last:?}");
     // Flat: the heap the node holds (its counting allocator, exact) stops growing once the
-    // wind window has filled its slots (measured: ≈ 0.6 MB at 3 s and at the end, peaks of
-    // ≈ 1.9 MB with samples in flight); an unbounded queue would hold ≥ 100 bytes more for
-    // every sample received, ≥ 7 MB over the 7 s after the 3 s mark. Allowed: 4 MB of samples
-    // in flight at the peak, 1 MB kept at the end.
+    // wind window has filled its slots: measured ≈ 0.6 MB at 2–4 s, at the median of the status
+    // reports after it and at the end. Samples in flight make short peaks (≈ 2 MB on a quiet
+    // machine, up to 13 MB with two busy loops beside the suite) that are gone by the next
+    // report. An unbounded queue would hold ≥ 100 bytes more for every sample received,
+    // ≥ 7 MB over the 7 s after the 3 s mark, in the median as at the peak. Allowed: 1 MB more
+    // at the median and at the end, 64 MB at the peak.
     assert!(
         end_heap_kb > 0 && heap.len() > 20,
         "the binary counts its heap: {heap:?}"
     );
+    let mut after_3s: Vec<u64> = heap
+        .iter()
+        .filter(|(t, _)| *t >= 3.0)
+        .map(|(_, kb)| *kb)
+        .collect();
+    after_3s.sort_unstable();
+    let median_kb = after_3s
+        .get(after_3s.len() / 2)
+        .copied()
+        .unwrap_or(end_heap_kb);
     assert!(
-        heap_max_kb.saturating_sub(heap_3s_kb) < 4 * 1024
-            && end_heap_kb.saturating_sub(heap_3s_kb) < 1024,
-        "the node's heap grew from {heap_3s_kb} kB (3 s) to {heap_max_kb} kB (end \
-         {end_heap_kb} kB): {heap:?}"
+        median_kb.saturating_sub(heap_3s_kb) < 1024
+            && end_heap_kb.saturating_sub(heap_3s_kb) < 1024
+            && heap_max_kb < 64 * 1024,
+        "the node's heap grew from {heap_3s_kb} kB (3 s) to a median of {median_kb} kB, a peak \
+         of {heap_max_kb} kB, {end_heap_kb} kB at the end: {heap:?}"
     );
     // RSS also steps up with glibc's arenas when the machine is busy (22 → 48 MB measured with
     // the whole test suite beside it, flat at 26 MB otherwise): bounded, loosely.
