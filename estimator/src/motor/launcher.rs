@@ -4,8 +4,10 @@
 //! launcher), friction neglected, the lift-off mass `Mt` constant (little propellant burns on the
 //! launcher), and an average thrust `Ft` on the launcher. [`Motor::launcher_exit`] keeps those
 //! assumptions but integrates the real thrust curve exactly instead of using an average, and
-//! reports the time-averaged thrust over the time spent moving, which is the `Ft` to use in
-//! (C1). For a constant-thrust motor (C1) is then exact.
+//! reports two averages: the distance-average over the launcher, the `Ft` the estimator uses in
+//! (C1) (it makes (C1) exact for any curve), and the time-average over the time spent moving,
+//! the other reading of the report's words (lower when the thrust rises on the launcher). For a
+//! constant-thrust motor they are equal and (C1) is exact with either.
 
 use serde::Serialize;
 
@@ -130,8 +132,9 @@ impl Motor {
     /// linear between the curve's points, so within each segment the position is a cubic in time,
     /// solved exactly (Newton inside a bracket, to machine precision): no step size.
     ///
-    /// Returns the exit time, the exact exit speed and the time-averaged thrust between the
-    /// start of motion and exit. For a constant-thrust motor that average is the thrust and the
+    /// Returns the exit time, the exact exit speed, the distance-averaged thrust over the
+    /// launcher (the `Ft` of (C1) that gives that speed) and the time-averaged thrust between the
+    /// start of motion and exit. For a constant-thrust motor both averages are the thrust and the
     /// speed is `sqrt(2·L·(F/m − g))`.
     ///
     /// # Errors
