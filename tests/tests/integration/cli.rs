@@ -13,7 +13,6 @@ const VALIDATION: &str = "config/rockets/report-validation.toml";
 
 fn tipoff(args: &[&str]) -> Output {
     let bin = tipoff_bin();
-    assert!(bin.exists(), "build the binary first: {}", bin.display());
     Command::new(bin)
         .args(args)
         .current_dir(root())

@@ -1,8 +1,11 @@
-//! What every test module needs: the repo root, the `tipoff` binary cargo built beside the test
-//! binary, and a bound on every wait.
+//! What every test module needs: the repo root, the `tipoff` binary (built here when it is not
+//! built yet), the venv's Python, a bound on every wait, and the one way a test may be skipped.
 
 use std::future::IntoFuture;
+use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
 use std::time::Duration;
 
 /// Longest any single bounded wait may take.
@@ -23,11 +26,73 @@ pub fn repo() -> PathBuf {
         .to_path_buf()
 }
 
-/// The `tipoff` binary cargo built beside this test binary (target/<profile>/tipoff).
+/// The `tipoff` binary, built once per test run.
+///
+/// `cargo test` builds no binary of another package, so this asks cargo for it (escargot runs
+/// `cargo build -p tipoff-node --bin tipoff` in this test binary's profile, honouring
+/// `CARGO_TARGET_DIR`) and takes the path cargo reports. When it is up to date that costs a
+/// fraction of a second; the first test to get here builds it, the others wait for it.
 pub fn tipoff_bin() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    exe.parent()
-        .and_then(|deps| deps.parent())
-        .expect("target/<profile>/deps/<test>")
-        .join(format!("tipoff{}", std::env::consts::EXE_SUFFIX))
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let run = escargot::CargoBuild::new()
+            .manifest_path(repo().join("Cargo.toml"))
+            .package("tipoff-node")
+            .bin("tipoff")
+            .current_release()
+            .run()
+            .unwrap_or_else(|e| panic!("cargo build -p tipoff-node --bin tipoff: {e}"));
+        run.path().to_path_buf()
+    })
+    .clone()
+}
+
+/// `true` where the `CI` environment variable is set (`.ci/run` runs there).
+pub fn in_ci() -> bool {
+    std::env::var_os("CI").is_some()
+}
+
+/// A test that cannot run here because a tool it needs is missing (the venv, a namespace, a
+/// browser). Under CI that is a failure: it panics. Elsewhere it says so on stderr. Either way
+/// it appends a line to the file named by `TIPOFF_SKIP_LOG`, when set, so that `.ci/run` can
+/// count the skips and fail on any.
+pub fn skip(test: &str, why: &str) {
+    let line = format!("skipped {test}: {why}");
+    if let Some(log) = std::env::var_os("TIPOFF_SKIP_LOG") {
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&log)
+            .unwrap_or_else(|e| panic!("TIPOFF_SKIP_LOG {}: {e}", Path::new(&log).display()));
+        writeln!(f, "{line}").expect("append to TIPOFF_SKIP_LOG");
+    }
+    if in_ci() {
+        panic!("{line} (CI is set: a missing tool fails the test)");
+    }
+    eprintln!("{line}");
+}
+
+/// The venv's Python (`TIPOFF_PYTHON`, else `.venv/bin/python`) when it can import every module
+/// of `modules`; otherwise `None` after [`skip`] (which fails under CI).
+pub fn python_with(test: &str, modules: &[&str]) -> Option<PathBuf> {
+    let py = std::env::var_os("TIPOFF_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join(".venv/bin/python"));
+    let import = format!("import {}", modules.join(", "));
+    let ok = Command::new(&py)
+        .args(["-c", &import])
+        .status()
+        .is_ok_and(|s| s.success());
+    if ok {
+        return Some(py);
+    }
+    skip(
+        test,
+        &format!(
+            "{} cannot `{import}` (python3 -m venv .venv && .venv/bin/pip install -r \
+             tests/python/requirements.txt)",
+            py.display()
+        ),
+    );
+    None
 }

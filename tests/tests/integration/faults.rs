@@ -16,7 +16,7 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
-use crate::common::{bounded, repo, tipoff_bin};
+use crate::common::{bounded, python_with, repo, tipoff_bin};
 
 const WAIT: Duration = Duration::from_secs(10);
 const SITE: &str = "field";
@@ -218,7 +218,6 @@ struct NodeProcess {
 impl NodeProcess {
     fn spawn(dir: &Path, pad: &str, extra_toml: &str, args: &[&str]) -> NodeProcess {
         let bin = tipoff_bin();
-        assert!(bin.exists(), "build the binary first: {}", bin.display());
         let endpoint = free_endpoint();
         let rocket = repo().join("config/rockets/report-validation.toml");
         let cfg = dir.join("node.toml");
@@ -445,18 +444,6 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     bounded("close", client.close()).await.expect("close");
 }
 
-/// The venv's Python with the `mcap` reader, when there is one (CI always has it).
-fn python_with_mcap() -> Option<PathBuf> {
-    let py = std::env::var_os("TIPOFF_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join(".venv/bin/python"));
-    let ok = Command::new(&py)
-        .args(["-c", "import mcap, mcap_ros2"])
-        .status()
-        .is_ok_and(|s| s.success());
-    ok.then_some(py)
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sigterm_mid_stream_mcap_complete_for_the_python_reader() {
     signal_mid_stream_record_complete("TERM", "spad").await;
@@ -540,33 +527,29 @@ async fn signal_mid_stream_record_complete(sig: &str, pad: &str) {
         .unwrap_or(0);
     assert!(status_n > 0 && record.counts.contains_key(&format!("/tipoff/{pad}/advice")));
     // The reference reader from PyPI.
-    let in_ci = std::env::var_os("CI").is_some();
-    match python_with_mcap() {
-        Some(py) => {
-            let out = Command::new(py)
-                .arg(repo().join("tests/python/mcap_check.py"))
-                .arg(file)
-                .arg("--expect-topic")
-                .arg(format!("{wind_topic}={wind_n}"))
-                .arg("--min-topic")
-                .arg(format!("/tipoff/{pad}/advice=1"))
-                .output()
-                .expect("python runs");
-            let report = String::from_utf8_lossy(&out.stdout);
-            eprintln!("mcap_check: {report}");
-            assert!(
-                out.status.success(),
-                "mcap_check failed: {report} {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            let v: serde_json::Value = serde_json::from_str(&report).expect("one JSON object");
-            assert_eq!(v["complete"], true);
-            assert_eq!(v["profile"], "ros2");
-            let total: u64 = record.counts.values().sum();
-            assert_eq!(v["summary_message_count"].as_u64(), Some(total));
-        }
-        None if in_ci => panic!("CI needs .venv with tests/python/requirements.txt (mcap)"),
-        None => eprintln!("skipping the Python reader: no .venv with mcap (CI runs it)"),
+    let test = format!("faults: {sig} mid-stream, the PyPI mcap reader");
+    if let Some(py) = python_with(&test, &["mcap", "mcap_ros2"]) {
+        let out = Command::new(py)
+            .arg(repo().join("tests/python/mcap_check.py"))
+            .arg(file)
+            .arg("--expect-topic")
+            .arg(format!("{wind_topic}={wind_n}"))
+            .arg("--min-topic")
+            .arg(format!("/tipoff/{pad}/advice=1"))
+            .output()
+            .expect("python runs");
+        let report = String::from_utf8_lossy(&out.stdout);
+        eprintln!("mcap_check: {report}");
+        assert!(
+            out.status.success(),
+            "mcap_check failed: {report} {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_str(&report).expect("one JSON object");
+        assert_eq!(v["complete"], true);
+        assert_eq!(v["profile"], "ros2");
+        let total: u64 = record.counts.values().sum();
+        assert_eq!(v["summary_message_count"].as_u64(), Some(total));
     }
 }
 

@@ -4,9 +4,10 @@
 //! the RIHS01 hashes checked against rosbags.
 //!
 //! DDS discovery multicasts, so every test that opens DDS runs only inside a private network
-//! namespace with nothing but loopback: `tests/ros2.sh` makes one (`unshare -n`, `lo` up) and
-//! sets `TIPOFF_ROS2_NETNS=1`; CI runs it. Run elsewhere, those tests print that they were
-//! skipped and why. Each test uses a DDS domain of its own so that tests running in parallel do
+//! namespace with nothing but loopback: run plainly, each re-runs itself in one of its own
+//! (`unshare --net`, needs root or user namespaces); `tests/ros2.sh` runs them all inside one,
+//! with multicast and then without. Where no namespace can be made they are skipped, and under
+//! CI a skip fails. Each test uses a DDS domain of its own so that tests running in parallel do
 //! not see each other. Every wait is bounded.
 
 use std::path::PathBuf;
@@ -31,22 +32,80 @@ use tipoff_node::transport::zenoh::{self as zt, NodeOptions, Role};
 
 use ros2_client::{Context, Node, Publisher, QosProfile, Subscription};
 
-use crate::common::{bounded, repo};
+use crate::common::{bounded, python_with, repo, skip};
 
 /// Longest any single wait may take.
 const WAIT: Duration = Duration::from_secs(15);
 const PAD: &str = "pad1";
 
-/// `true` inside the private network namespace of `tests/ros2.sh`; otherwise prints why the test
-/// is skipped. Inside, checks that loopback really is the only interface.
+/// Whether the calling DDS test should run its body here.
+///
+/// Inside a private loopback-only network namespace (`TIPOFF_ROS2_NETNS=1`, set by
+/// `tests/ros2.sh` and by the re-run below) it checks that loopback really is the only interface
+/// and returns `true`. Anywhere else it re-runs this one test in a namespace of its own
+/// (`unshare --net`, `lo` up with multicast as on a real network), asserts that it passed there,
+/// and returns `false`: the test has then run, in the namespace. Where namespaces cannot be made
+/// (not root, no `unshare`/`ip`) it is [`skip`]ped, which fails under CI.
 fn dds_allowed(test: &str) -> bool {
-    if std::env::var("TIPOFF_ROS2_NETNS").as_deref() != Ok("1") {
-        eprintln!(
-            "skipped {test}: it opens DDS, whose discovery multicasts; it runs only inside the \
-             private loopback-only network namespace of tests/ros2.sh (CI runs that script)"
+    if std::env::var("TIPOFF_ROS2_NETNS").as_deref() == Ok("1") {
+        assert_only_loopback();
+        return true;
+    }
+    if let Err(why) = namespaces_available() {
+        skip(
+            test,
+            &format!(
+                "it opens DDS, whose discovery multicasts, so it runs only inside a private \
+                 loopback-only network namespace, and none can be made here: {why}"
+            ),
         );
         return false;
     }
+    let exe = std::env::current_exe().expect("test binary path");
+    let out = Command::new("unshare")
+        .args(["--net", "--", "sh", "-c", NETNS_SETUP])
+        .arg(&exe)
+        .arg(format!("ros2_node::{test}"))
+        .env("TIPOFF_ROS2_NETNS", "1")
+        .output()
+        .expect("unshare runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && stdout.contains("1 passed"),
+        "{test} in its private network namespace: {}\n{stdout}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    false
+}
+
+/// Loopback up with multicast and a multicast route (DDS discovery as on a real network), then
+/// the test binary `$0` runs the one test `$1`. `set -e`: a step that fails fails the test.
+const NETNS_SETUP: &str = "set -e; ip link set lo up; ip link set lo multicast on; \
+    ip route add 224.0.0.0/4 dev lo; exec \"$0\" --exact \"$1\" --test-threads 1";
+
+/// `Ok` when this process can make a network namespace and set its loopback up (checked once).
+fn namespaces_available() -> Result<(), String> {
+    static PROBE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    PROBE
+        .get_or_init(|| {
+            match Command::new("unshare")
+                .args(["--net", "--", "ip", "link", "set", "lo", "up"])
+                .output()
+            {
+                Ok(o) if o.status.success() => Ok(()),
+                Ok(o) => Err(format!(
+                    "`unshare --net ip link set lo up` failed: {}",
+                    String::from_utf8_lossy(&o.stderr).trim()
+                )),
+                Err(e) => Err(format!("cannot run unshare: {e}")),
+            }
+        })
+        .clone()
+}
+
+/// Panics unless loopback is the only interface of this process's network namespace.
+fn assert_only_loopback() {
     // /proc/self/net/dev lists the interfaces of this process's own network namespace.
     let dev = std::fs::read_to_string("/proc/self/net/dev").expect("/proc/self/net/dev");
     let mut ifaces: Vec<&str> = dev
@@ -61,7 +120,6 @@ fn dds_allowed(test: &str) -> bool {
         ["lo"],
         "TIPOFF_ROS2_NETNS=1 but interfaces other than lo exist"
     );
-    true
 }
 
 /// config/ros2.toml on DDS domain `domain`, with a fast heartbeat.
@@ -623,20 +681,9 @@ async fn ros2_both_transports_served_by_one_advisor() {
     stop(node).await;
 }
 
-/// The `.venv` python with rosbags, or none (then the caller skips; in CI a missing venv fails).
+/// The venv's Python with rosbags, or `None` after [`skip`] (which fails under CI).
 fn python() -> Option<PathBuf> {
-    let p = repo().join(".venv/bin/python");
-    if p.exists() {
-        return Some(p);
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "CI must have created .venv (see .ci/run)"
-    );
-    eprintln!(
-        "skipped: no .venv with rosbags (python3 -m venv .venv && .venv/bin/pip install -r tests/python/requirements.txt)"
-    );
-    None
+    python_with("ros2_node: rosbags", &["rosbags"])
 }
 
 fn rosbags(args: &[&str]) -> String {
