@@ -432,3 +432,18 @@ fn json_floats_round_trip_to_the_same_bits() {
         assert_eq!(back.speed_mps.to_bits(), w.speed_mps.to_bits());
     }
 }
+
+#[test]
+fn time_seconds_since_extremes_no_overflow() {
+    // Found by the ecowitt fuzz target (an upload dated 9999 against a zero clock).
+    let a = Time {
+        sec: i32::MAX,
+        nanosec: 0,
+    };
+    let b = Time {
+        sec: i32::MIN,
+        nanosec: 0,
+    };
+    assert_eq!(a.seconds_since(b), 4_294_967_295.0);
+    assert_eq!(b.seconds_since(a), -4_294_967_295.0);
+}

@@ -52,9 +52,10 @@ impl Time {
         self == Self::ZERO
     }
 
-    /// `self − earlier` in seconds (negative when `earlier` is later).
+    /// `self − earlier` in seconds (negative when `earlier` is later); any two stamps, however
+    /// far apart (the difference of two `i32` seconds is taken in `i64`).
     pub fn seconds_since(self, earlier: Time) -> f64 {
-        f64::from(self.sec - earlier.sec)
+        (i64::from(self.sec) - i64::from(earlier.sec)) as f64
             + (f64::from(self.nanosec) - f64::from(earlier.nanosec)) * 1e-9
     }
 

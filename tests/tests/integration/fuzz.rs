@@ -97,3 +97,46 @@ fn decoders_valid_messages_decode_and_survive() {
         .expect_err("negative speed");
     assert!(e.to_string().starts_with("speed_mps "), "{e}");
 }
+
+#[path = "../../../fuzz/sensors_harness.rs"]
+pub(crate) mod sensors_harness;
+
+/// NMEA-looking text: `$`, talkers, the wind sentences, fields, checksums, line ends, noise.
+fn nmeaish() -> impl Strategy<Value = Vec<u8>> {
+    let token = prop_oneof![
+        Just(b"$".to_vec()),
+        Just(b"WIMWV".to_vec()),
+        Just(b"IIMWD".to_vec()),
+        Just(b"PLCJ".to_vec()),
+        Just(b",".to_vec()),
+        Just(b"*".to_vec()),
+        Just(b"\r\n".to_vec()),
+        Just(b"R".to_vec()),
+        Just(b"T".to_vec()),
+        Just(b"A".to_vec()),
+        Just(b"V".to_vec()),
+        Just(b"N".to_vec()),
+        Just(b"M".to_vec()),
+        "[0-9A-Fa-f]{2}".prop_map(String::into_bytes),
+        "[0-9]{1,3}(\\.[0-9]{1,2})?".prop_map(String::into_bytes),
+        prop::collection::vec(any::<u8>(), 0..4),
+    ];
+    prop::collection::vec(token, 0..60).prop_map(|t| t.concat())
+}
+
+proptest! {
+    #![proptest_config(config(1000))]
+
+    #[test]
+    fn sensor_decoders_random_bytes_no_panic(bytes in prop::collection::vec(any::<u8>(), 0..600)) {
+        sensors_harness::check_nmea(&bytes);
+        sensors_harness::check_gill(&bytes);
+        sensors_harness::check_tempest(&bytes);
+        sensors_harness::check_ecowitt(&bytes);
+    }
+
+    #[test]
+    fn nmea_decoder_nmeaish_text_no_panic(bytes in nmeaish()) {
+        sensors_harness::check_nmea(&bytes);
+    }
+}
