@@ -52,11 +52,13 @@ impl Time {
         self == Self::ZERO
     }
 
-    /// `self − earlier` in seconds (negative when `earlier` is later); any two stamps, however
-    /// far apart (the difference of two `i32` seconds is taken in `i64`).
+    /// `self − earlier` in seconds (negative when `earlier` is later). Defined for any two
+    /// stamps, including the extremes a record file or a peer may carry: the whole seconds are
+    /// subtracted in `i64`, where the difference of two `i32` cannot overflow (up to ±2³² s,
+    /// exact in `f64`).
     pub fn seconds_since(self, earlier: Time) -> f64 {
-        (i64::from(self.sec) - i64::from(earlier.sec)) as f64
-            + (f64::from(self.nanosec) - f64::from(earlier.nanosec)) * 1e-9
+        let whole_s = i64::from(self.sec) - i64::from(earlier.sec);
+        whole_s as f64 + (f64::from(self.nanosec) - f64::from(earlier.nanosec)) * 1e-9
     }
 
     /// `self + secs`.
@@ -75,5 +77,51 @@ impl Time {
         } else {
             Ok(())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MIN: Time = Time {
+        sec: i32::MIN,
+        nanosec: 0,
+    };
+    const MAX: Time = Time {
+        sec: i32::MAX,
+        nanosec: 999_999_999,
+    };
+
+    #[test]
+    fn seconds_since_extreme_stamps_does_not_overflow() {
+        // i32::MAX − i32::MIN overflowed i32 (a panic in debug, a wrap to −1 in release).
+        let span_s = 2f64.powi(32) - 1.0 + 0.999_999_999;
+        assert_eq!(MAX.seconds_since(MIN), span_s);
+        assert_eq!(MIN.seconds_since(MAX), -span_s);
+        assert_eq!(MAX.seconds_since(MAX), 0.0);
+        assert_eq!(MIN.seconds_since(Time::ZERO), -(2f64.powi(31)));
+    }
+
+    #[test]
+    fn seconds_since_ordinary_stamps() {
+        let a = Time {
+            sec: 1_700_000_000,
+            nanosec: 250_000_000,
+        };
+        let b = Time {
+            sec: 1_700_000_002,
+            nanosec: 0,
+        };
+        assert_eq!(b.seconds_since(a), 1.75);
+        assert_eq!(a.seconds_since(b), -1.75);
+    }
+
+    #[test]
+    fn from_secs_f64_saturates_and_nan_is_zero() {
+        assert_eq!(Time::from_secs_f64(f64::NAN), Time::ZERO);
+        assert_eq!(Time::from_secs_f64(1e300).sec, i32::MAX);
+        assert_eq!(Time::from_secs_f64(-1e300).sec, i32::MIN);
+        assert_eq!(MAX.add_secs_f64(1e12).sec, i32::MAX);
     }
 }
