@@ -551,6 +551,7 @@ pub fn estimate(
 mod tests {
     use super::*;
     use crate::motor::Catalog;
+    use crate::pin::assert_rel;
     use proptest::prelude::*;
 
     fn validation() -> (Rocket, Motor) {
@@ -593,11 +594,51 @@ mod tests {
         let e = estimate(&r, &m, &cond(0.0, 90.0, 0.0, 0.914), &Limits::default()).expect("est");
         assert_eq!(e.tilt_deg, 0.0);
         assert!(e.go, "{:?}", e.reasons);
-        assert!(
-            e.critical_wind_mps > 5.0 && e.critical_wind_mps < 9.0,
-            "{}",
-            e.critical_wind_mps
+        // (B4) at min(15°, α_crit 24.9°) = 15°: Vtip·tan 15°, exact for the (C1) Vtip. The report
+        // prints no critical wind for its rocket; ours is held to 1e-4 so a regression fails.
+        assert_eq!(e.alpha_max_used_deg, 15.0);
+        let c1 = (2.0 * 0.914 * (3.8 / 0.00986 - crate::G0_MPS2)).sqrt();
+        assert_rel(
+            "critical wind by hand (B4)",
+            e.critical_wind_mps,
+            c1 * 15f64.to_radians().tan(),
+            1e-12,
         );
+        assert_rel(
+            "critical wind 0.914 m",
+            e.critical_wind_mps,
+            7.020_966_735,
+            1e-4,
+        );
+        let long = estimate(&r, &m, &cond(0.0, 90.0, 0.0, 1.83), &Limits::default()).expect("est");
+        assert_rel(
+            "critical wind 1.83 m",
+            long.critical_wind_mps,
+            9.934_576_592,
+            1e-4,
+        );
+    }
+
+    #[test]
+    fn report_case_tilt_and_azimuth() {
+        // The report's 5 m/s wind, from the west (270°), on 0.914 m and 1.83 m, with the
+        // advisor's default errors (ψ = +0.018 rad, β = −0.018 rad for black powder): the tilt
+        // is |γ_wind| (the errors add to γ but are not tilted for), the azimuth downwind, 90°.
+        // The report prints no tilt; ours is held to 1e-4 so a regression fails.
+        let (r, m) = validation();
+        for (launcher, tilt_deg) in [(0.914, 5.753_276_590), (1.83, 4.842_879_093)] {
+            let e = estimate(&r, &m, &cond(5.0, 270.0, 5.0, launcher), &Limits::default())
+                .expect("est");
+            assert_eq!(e.tilt_azimuth_deg, 90.0);
+            assert_eq!(e.tilt_deg, e.gamma_wind_rad.abs().to_degrees());
+            assert_rel(
+                &format!("tilt at {launcher} m (deg)"),
+                e.tilt_deg,
+                tilt_deg,
+                1e-4,
+            );
+            assert!(e.go, "{:?}", e.reasons);
+        }
     }
 
     #[test]
@@ -605,7 +646,7 @@ mod tests {
         let (r, m) = validation();
         let e = estimate(&r, &m, &cond(4.0, 270.0, 4.5, 0.914), &Limits::default()).expect("est");
         assert_eq!(e.tilt_azimuth_deg, 90.0);
-        assert!(e.tilt_deg > 1.0 && e.tilt_deg < 20.0, "{}", e.tilt_deg);
+        assert_rel("tilt 4 m/s (deg)", e.tilt_deg, 4.602_621_272, 1e-4);
         assert!(e.ymax_tilted_m > e.ymax_m);
     }
 

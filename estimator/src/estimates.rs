@@ -670,6 +670,7 @@ pub fn estimate_flight(rocket: &Rocket, motor: &Motor, s: &Scenario) -> Result<F
 mod tests {
     use super::*;
     use crate::motor::Catalog;
+    use crate::pin::{assert_printed, assert_rel};
     use approx::assert_relative_eq;
 
     fn validation() -> (Rocket, Motor) {
@@ -747,10 +748,18 @@ mod tests {
         // Report: doubling the launcher 0.914 → 1.83 m at 5 m/s takes α_peak 0.187 → 0.133 rad.
         // Closed form (B3) of the same inputs: tolerance 2 %.
         let (r, m) = validation();
+        // Ours: 0.18855 → 0.13405 (+0.8 % each), held to 1e-4 of our own value too.
         let short = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
         let long = estimate_flight(&r, &m, &scenario(1.83, 5.0, 0.0, 0.0)).expect("est");
-        assert_relative_eq!(short.alpha_peak_rad, 0.187, max_relative = 0.02);
-        assert_relative_eq!(long.alpha_peak_rad, 0.133, max_relative = 0.02);
+        assert_rel(
+            "α_peak 0.914 m vs report",
+            short.alpha_peak_rad,
+            0.187,
+            0.02,
+        );
+        assert_rel("α_peak 1.83 m vs report", long.alpha_peak_rad, 0.133, 0.02);
+        assert_rel("α_peak 0.914 m", short.alpha_peak_rad, 0.188_553_956, 1e-4);
+        assert_rel("α_peak 1.83 m", long.alpha_peak_rad, 0.134_048_163, 1e-4);
     }
 
     #[test]
@@ -761,9 +770,22 @@ mod tests {
         let (r, m) = validation();
         let short = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
         let long = estimate_flight(&r, &m, &scenario(1.83, 5.0, 0.0, 0.0)).expect("est");
+        // Ours −12.93 → −10.89 (−7.6 %, +8.9 %), held to 1e-4 of our own value too.
         assert!(short.vx_wind_mps < 0.0, "stable rocket turns into the wind");
-        assert_relative_eq!(short.vx_wind_mps.abs(), 14.0, max_relative = 0.15);
-        assert_relative_eq!(long.vx_wind_mps.abs(), 10.0, max_relative = 0.15);
+        assert_rel(
+            "|Vx| wind 0.914 m vs report",
+            short.vx_wind_mps.abs(),
+            14.0,
+            0.15,
+        );
+        assert_rel(
+            "|Vx| wind 1.83 m vs report",
+            long.vx_wind_mps.abs(),
+            10.0,
+            0.15,
+        );
+        assert_rel("Vx wind 0.914 m", short.vx_wind_mps, -12.934_189_25, 1e-4);
+        assert_rel("Vx wind 1.83 m", long.vx_wind_mps, -10.887_485_37, 1e-4);
         assert!(long.vx_wind_mps.abs() < short.vx_wind_mps.abs());
     }
 
@@ -777,8 +799,31 @@ mod tests {
         let (r, m) = validation();
         let short = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.08, 0.0)).expect("est");
         let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.08, 0.0)).expect("est");
-        assert_relative_eq!(short.vx_airframe_mps.abs(), 14.0, max_relative = 0.2);
-        assert_relative_eq!(long.vx_airframe_mps.abs(), 12.0, max_relative = 0.2);
+        // Ours −11.97 → −12.96 (−14.5 %, +8.0 %), held to 1e-4 of our own value too.
+        assert_rel(
+            "|Vx| airframe 0.914 m vs report",
+            short.vx_airframe_mps.abs(),
+            14.0,
+            0.2,
+        );
+        assert_rel(
+            "|Vx| airframe 1.83 m vs report",
+            long.vx_airframe_mps.abs(),
+            12.0,
+            0.2,
+        );
+        assert_rel(
+            "Vx airframe 0.914 m",
+            short.vx_airframe_mps,
+            -11.969_747_98,
+            1e-4,
+        );
+        assert_rel(
+            "Vx airframe 1.83 m",
+            long.vx_airframe_mps,
+            -12.958_061_26,
+            1e-4,
+        );
         assert_relative_eq!(short.alpha_peak_rad, long.alpha_peak_rad, epsilon = 1e-12);
         assert!(
             short.vx_airframe_mps < 0.0,
@@ -790,35 +835,114 @@ mod tests {
     fn report_horizontal_velocity_thrust() {
         // Report: ≈ 14 → 11 m/s for β = −0.011 rad. The thrust estimate goes as
         // 2·Fb/(Q·CMC) + 1/|Zs|, so it is the one most sensitive to the margin: with the printed
-        // Cg (0.36 cal) we get ≈ 21.8 → 16 m/s, 55 % above the report. With the Cg the report's
-        // figures fit (≈ 3.5 mm forward, READING-NOTES) we get ≈ 17 m/s, within 25 % (the
-        // nozzle stays put, so Ln grows from 30 to 33.5 mm as well; at Ln = 30 mm it is 15). Both are
-        // tested: the printed-Cg case with a tolerance that states the gap, the shifted-Cg case
-        // to show the gap is the Cg and not the formula. Constants are Table 2's, untouched.
+        // Cg (0.36 cal) we get 21.8 → 19.8 m/s, 56 % and 80 % above the report. With the Cg the
+        // report's figures fit (≈ 3.5 mm forward, READING-NOTES) we get 17.0 → 15.0 m/s, within
+        // 25 % and 40 % (the nozzle stays put, so Ln grows from 30 to 33.5 mm as well; at
+        // Ln = 30 mm it is 15). The printed-Cg case differs from the report for that documented
+        // reason, so it is held to our own value (1e-4) rather than to a range wide enough to
+        // hide the gap; the shifted-Cg case shows the gap is the Cg and not the formula.
+        // Constants are Table 2's, untouched.
         let (r, m) = validation();
         let short = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.0, -0.011)).expect("est");
         let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.0, -0.011)).expect("est");
-        assert_relative_eq!(short.vx_thrust_mps.abs(), 14.0, max_relative = 0.6);
-        assert_relative_eq!(long.vx_thrust_mps.abs(), 11.0, max_relative = 0.6);
+        assert_rel(
+            "Vx thrust 0.914 m",
+            short.vx_thrust_mps,
+            -21.795_022_71,
+            1e-4,
+        );
+        assert_rel("Vx thrust 1.83 m", long.vx_thrust_mps, -19.814_053_81, 1e-4);
         assert!(long.vx_thrust_mps.abs() < short.vx_thrust_mps.abs());
         assert!(short.vx_thrust_mps < 0.0, "same deflection as +5 m/s wind");
         let fwd = r.with_cg(0.0832 - 0.0035).expect("cg");
         let short = estimate_flight(&fwd, &m, &scenario(0.914, 0.0, 0.0, -0.011)).expect("est");
         let long = estimate_flight(&fwd, &m, &scenario(1.83, 0.0, 0.0, -0.011)).expect("est");
-        assert_relative_eq!(short.vx_thrust_mps.abs(), 14.0, max_relative = 0.25);
+        assert_rel(
+            "|Vx| thrust, Cg forward, 0.914 m vs report",
+            short.vx_thrust_mps.abs(),
+            14.0,
+            0.25,
+        );
+        assert_rel(
+            "Vx thrust, Cg forward, 0.914 m",
+            short.vx_thrust_mps,
+            -16.966_055_98,
+            1e-4,
+        );
+        assert_rel(
+            "Vx thrust, Cg forward, 1.83 m",
+            long.vx_thrust_mps,
+            -14.991_550_60,
+            1e-4,
+        );
         // The estimate's launcher dependence is weaker than the report's 14 → 11 (ours
         // 17 → 15): only Veff_thrust changes with Vtip, and with Ke_t = 1.5 the excess velocity
         // dominates it. The report's figure reads like its 3DOF's; READING-NOTES calls the
         // thrust estimate loose (±35 %): tolerance 40 %.
-        assert_relative_eq!(long.vx_thrust_mps.abs(), 11.0, max_relative = 0.4);
+        assert_rel(
+            "|Vx| thrust, Cg forward, 1.83 m vs report",
+            long.vx_thrust_mps.abs(),
+            11.0,
+            0.4,
+        );
     }
 
     #[test]
     fn translational_axis_raises_damping_well_above_mandell() {
+        // The report prints no ωn or ξ, only "well above Mandell's" for ξ: that is checked, and
+        // the figures docs/validation.md prints (ξ 0.162 / 0.078) are held to their digits.
         let (r, m) = validation();
         let e = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
         assert!(e.damping_ratio > 2.0 * e.damping_ratio_mandell, "{e:?}");
-        assert!(e.natural_freq_rad_s > 0.0);
+        assert_printed("ξ (docs)", e.damping_ratio, "0.162");
+        assert_printed("ξ Mandell (docs)", e.damping_ratio_mandell, "0.078");
+    }
+
+    #[test]
+    fn report_case_rotation_axis_figures() {
+        // The validation rocket (Table 1, printed Cg) at 5 m/s, 0.914 m and 1.83 m. (3), (4) are
+        // exact eigenvalues of the report's own 2DOF at Veff_wind, so our values are held to
+        // 1e-4: the report prints none of them (α_crit: "20–40°" for slender bodies), so a
+        // change here is a regression or a change of reading to be documented.
+        let (r, m) = validation();
+        let short = estimate_flight(&r, &m, &scenario(0.914, 5.0, 0.0, 0.0)).expect("est");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 5.0, 0.0, 0.0)).expect("est");
+        assert_rel(
+            "ωn 0.914 m (rad/s)",
+            short.natural_freq_rad_s,
+            28.563_311_96,
+            1e-4,
+        );
+        assert_rel(
+            "ωn 1.83 m (rad/s)",
+            long.natural_freq_rad_s,
+            33.924_529_18,
+            1e-4,
+        );
+        assert_rel("ξ 0.914 m", short.damping_ratio, 0.161_810_646, 1e-4);
+        assert_rel("ξ 1.83 m", long.damping_ratio, 0.160_656_302, 1e-4);
+        assert_rel(
+            "ξ Mandell 0.914 m",
+            short.damping_ratio_mandell,
+            0.078_161_598,
+            1e-4,
+        );
+        assert_rel(
+            "α_crit (deg)",
+            short.alpha_crit_rad.to_degrees(),
+            24.897_650_14,
+            1e-4,
+        );
+        assert_eq!(
+            short.alpha_crit_rad, long.alpha_crit_rad,
+            "α_crit is the airframe's"
+        );
+        assert_rel(
+            "static margin (cal)",
+            short.stability.static_margin_cal,
+            0.361_251_19,
+            1e-4,
+        );
     }
 
     #[test]
@@ -864,9 +988,21 @@ mod tests {
     #[test]
     fn vertical_flight_is_plausible() {
         let (r, m) = validation();
+        // Constant thrust: (C1) with Table 1's inputs is exact (3.8 N, 9.86 g, 0.914 m), and the
+        // estimator must give it to rounding. Vb (C2), Ya (C6) and the time to apogee have no
+        // printed value in the report; they are held to the digits docs/validation.md prints
+        // (its "closed form" column): 2e-5 relative or tighter.
         let e = estimate_flight(&r, &m, &scenario(0.914, 0.0, 0.0, 0.0)).expect("est");
-        assert_relative_eq!(e.v_tip_mps, 26.20, max_relative = 0.005);
-        assert!(e.apogee_m > 200.0 && e.apogee_m < 400.0, "{}", e.apogee_m);
+        let c1 = |l: f64| (2.0 * l * (3.8 / 0.00986 - G0_MPS2)).sqrt();
+        assert_rel("Vtip 0.914 m by hand (C1)", e.v_tip_mps, c1(0.914), 1e-12);
+        assert_printed("Vtip 0.914 m (docs)", e.v_tip_mps, "26.203");
+        let long = estimate_flight(&r, &m, &scenario(1.83, 0.0, 0.0, 0.0)).expect("est");
+        assert_rel("Vtip 1.83 m by hand (C1)", long.v_tip_mps, c1(1.83), 1e-12);
+        assert_printed("Vb (docs)", e.v_burnout_mps, "128.81");
+        assert_printed("Ya (docs)", e.apogee_m, "264.59");
+        assert_printed("time to apogee (docs)", e.time_to_apogee_s, "6.205");
+        assert_rel("Vb", e.v_burnout_mps, 128.809_113_19, 1e-5);
+        assert_rel("Ya", e.apogee_m, 264.594_504_92, 1e-5);
         assert_eq!(e.gamma_rad, 0.0);
         assert!(e.ymax_m < e.apogee_m);
     }

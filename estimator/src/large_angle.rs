@@ -271,11 +271,12 @@ mod tests {
 
     #[test]
     fn alpha_crit_of_validation_rocket() {
-        // By hand (see docs/physics.md): with the printed Cg the moment turns positive near
-        // 25°, inside the 20–40° the report quotes for slender bodies.
+        // With the printed Cg the moment turns positive at 24.9° (docs/physics.md), inside the
+        // 20–40° the report quotes for slender bodies; it prints no value for its rocket, so ours
+        // is held to 1e-4 (the 0.01° scan agrees to its step, `alpha_crit_agrees_with_brute_force`).
         let (_, m) = model_at(0.0832);
         let a = m.alpha_crit_rad().to_degrees();
-        assert!((23.0..27.0).contains(&a), "α_crit {a}°");
+        crate::pin::assert_rel("α_crit (deg)", a, 24.897_650_14, 1e-4);
         assert!(m.moment_m(m.alpha_crit_rad() + 0.01) > 0.0);
     }
 

@@ -37,6 +37,8 @@ pub mod estimates;
 pub mod large_angle;
 pub mod montecarlo;
 pub mod motor;
+#[cfg(test)]
+mod pin;
 pub mod rocket;
 mod roots;
 pub mod sim;

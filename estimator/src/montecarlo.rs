@@ -839,6 +839,99 @@ mod tests {
         }
     }
 
+    /// Explicitly slow (≈ SLOW s in a debug build on 2 cores; 0.9 s in release,
+    /// docs/performance.md): the 1000 runs docs/validation.md quotes, `tipoff montecarlo
+    /// --runs 1000 --seed 1` with `config/montecarlo.toml`. Every statistic the docs print is
+    /// held to the digits printed (half a unit of the last digit), the counts exactly.
+    #[test]
+    fn docs_validation_statistics_of_1000_runs() {
+        let config = MonteCarloConfig {
+            runs: 1000,
+            ..MonteCarloConfig::from_toml_str(
+                include_str!("../../config/montecarlo.toml"),
+                "montecarlo.toml",
+            )
+            .expect("config")
+        };
+        assert_eq!(config.seed, 1);
+        let report = run(&validation(), &config, true, None).expect("monte carlo");
+        assert_eq!(
+            (
+                report.nominal,
+                report.tumbles,
+                report.low_margin,
+                report.compared
+            ),
+            (973, 27, 70, 903),
+            "apogee, tumble, margin < 0.25 cal, compared"
+        );
+        assert_eq!(report.failures, 0, "{:?}", report.first_failure);
+        // The 27 tumbles are exactly the runs with a margin ≤ 0.
+        let unstable = report
+            .records
+            .iter()
+            .filter(|r| r.static_margin_cal <= 0.0)
+            .count();
+        assert_eq!(unstable, 27);
+        let mut pins = crate::pin::Pins::default();
+        let refit = report.vx_refit.expect("joint refit comparison");
+        for (name, c, [est, sim, slope, r2, err, std]) in [
+            (
+                "Vx",
+                report.vx,
+                ["36.18", "35.04", "0.971", "0.981", "-1.14", "3.09"],
+            ),
+            (
+                "γ",
+                report.gamma,
+                ["0.192", "0.183", "0.889", "0.897", "-0.009", "0.026"],
+            ),
+            (
+                "α_peak",
+                report.alpha_peak,
+                ["0.202", "0.200", "0.985", "1.000", "-0.002", "0.002"],
+            ),
+            (
+                "Ymax",
+                report.ymax,
+                ["307.9", "309.0", "0.988", "0.999", "1.12", "3.05"],
+            ),
+            (
+                "Vx joint refit",
+                refit,
+                ["35.12", "35.04", "1.006", "0.987", "-0.08", "2.46"],
+            ),
+        ] {
+            assert_eq!(c.n, 903, "{name}");
+            pins.printed(&format!("{name} est mean"), c.est_mean, est);
+            pins.printed(&format!("{name} 3DOF mean"), c.sim_mean, sim);
+            pins.printed(&format!("{name} slope"), c.slope, slope);
+            pins.printed(&format!("{name} r²"), c.r2, r2);
+            pins.printed(&format!("{name} error mean"), c.error_mean, err);
+            pins.printed(&format!("{name} error std"), c.error_std, std);
+        }
+        // Over every nominal run (no margin floor).
+        pins.printed("Vx all margins slope", report.vx_all_margins.slope, "0.45");
+        pins.printed("Vx all margins r²", report.vx_all_margins.r2, "0.54");
+        pins.printed(
+            "Vx all margins error std",
+            report.vx_all_margins.error_std,
+            "26",
+        );
+        let joint = report.refit_joint.expect("joint refit");
+        let single = report.refit_single.expect("single refit");
+        for (name, fit, [w, a, t, std]) in [
+            ("joint", joint, ["0.811", "1.114", "1.123", "2.46"]),
+            ("single", single, ["0.861", "1.047", "1.194", "1.30"]),
+        ] {
+            pins.printed(&format!("{name} Ka_w"), fit.ka_w.expect("Ka_w"), w);
+            pins.printed(&format!("{name} Ka_a"), fit.ka_a.expect("Ka_a"), a);
+            pins.printed(&format!("{name} Ka_t"), fit.ka_t.expect("Ka_t"), t);
+            pins.printed(&format!("{name} residual std"), fit.residual_std_mps, std);
+        }
+        pins.check();
+    }
+
     #[test]
     fn least_squares_recovers_known_constants() {
         let rows: Vec<([f64; 3], f64)> = (0..20)

@@ -407,3 +407,173 @@ fn cg_forward_reproduces_figure_6() {
         max_relative = 0.05
     );
 }
+
+#[test]
+fn docs_validation_design_figures() {
+    // Every design optimum and procedure figure docs/validation.md prints ("The design
+    // procedure"), held to the digits it prints (`Pins::printed`: half a unit of the last
+    // digit). These are our own figures: where they differ from the report's (17 mm, 1.5 m) the
+    // docs say why (the printed Cg; the turn-loss term of C9), and the report comparisons with
+    // their tolerances are in the tests above.
+    let mut pins = crate::pin::Pins::default();
+    let (r, m) = validation();
+    let fins = |rocket: Rocket, sc: Scenario| Problem {
+        rocket,
+        motor: m.clone(),
+        scenario: sc,
+        variable: Variable::FinSpan,
+        alpha_max_rad: DEFAULT_ALPHA_MAX_DEG.to_radians(),
+    };
+    let optimum = |p: &Problem, grid: &[f64]| {
+        sweep(p, grid, None, &mut |_, _| {})
+            .expect("sweep")
+            .optimum
+            .expect("optimum")
+    };
+    // Figure 6, β = −0.011 rad alone, at the printed Cg and 3.5 mm forward.
+    for (label, rocket, [span, ymax, m17, m20, loss, y30, m30]) in [
+        (
+            "printed Cg",
+            r.clone(),
+            ["19.81", "257.0", "0.11", "0.36", "1.0", "244.8", "0.92"],
+        ),
+        (
+            "Cg 3.5 mm forward",
+            r.with_cg(0.0832 - 0.0035).expect("cg"),
+            ["17.75", "260.4", "0.36", "0.61", "0.6", "244.9", "1.18"],
+        ),
+    ] {
+        let p = fins(rocket, scenario(0.914, 0.0, 0.0, -0.011));
+        let o = optimum(&p, &spans());
+        pins.printed(&format!("{label}: fin optimum (mm)"), o.value * 1e3, span);
+        pins.printed(&format!("{label}: Ymax at the optimum (m)"), o.ymax_m, ymax);
+        let at = |s: f64| p.point(s).expect("point");
+        pins.printed(
+            &format!("{label}: margin at 17 mm (cal)"),
+            at(0.017).static_margin_cal,
+            m17,
+        );
+        pins.printed(
+            &format!("{label}: margin at 20 mm (cal)"),
+            at(0.020).static_margin_cal,
+            m20,
+        );
+        // The loss 3 mm above the optimum, as the docs give it: at 23 mm for the printed Cg,
+        // at 20 mm (the report's figure) for the Cg forward.
+        let probe = if label == "printed Cg" { 0.023 } else { 0.020 };
+        pins.printed(
+            &format!("{label}: loss above the optimum (%)"),
+            100.0 * (1.0 - at(probe).ymax_m / o.ymax_m),
+            loss,
+        );
+        pins.printed(
+            &format!("{label}: Ymax at 30 mm (m)"),
+            at(0.030).ymax_m,
+            y30,
+        );
+        pins.printed(
+            &format!("{label}: margin at 30 mm (cal)"),
+            at(0.030).static_margin_cal,
+            m30,
+        );
+    }
+    // Wind alone: the smallest feasible fin.
+    let o = optimum(&fins(r.clone(), scenario(0.914, 5.0, 0.0, 0.0)), &spans());
+    pins.printed(
+        "wind alone: smallest feasible fin (mm)",
+        o.value * 1e3,
+        "15.96",
+    );
+    // Figure 7, 20 mm fins.
+    let launchers = linspace(0.2, 3.0, 29);
+    let launcher = |sc: Scenario| Problem {
+        variable: Variable::Launcher,
+        ..fins(r.clone(), sc)
+    };
+    let combined = launcher(scenario(0.914, 5.0, 0.08, -0.011));
+    // The estimate's own optimum, with α_crit as the only limit (the 15° limit moves it to the
+    // shortest launcher within 15°, below).
+    let unlimited = Problem {
+        alpha_max_rad: std::f64::consts::FRAC_PI_2,
+        ..launcher(scenario(0.914, 5.0, 0.08, -0.011))
+    };
+    let o = optimum(&unlimited, &launchers);
+    pins.printed(
+        "combined: launcher optimum within α_crit (m)",
+        o.value,
+        "0.375",
+    );
+    pins.printed("combined: Ymax at the optimum (m)", o.ymax_m, "238.9");
+    let o = optimum(&combined, &launchers);
+    pins.printed("combined: launcher optimum within 15° (m)", o.value, "0.99");
+    pins.printed(
+        "combined: Ymax at 1 m (m)",
+        combined.point(1.0).expect("1 m").ymax_m,
+        "238.1",
+    );
+    let limit = DEFAULT_ALPHA_MAX_DEG.to_radians();
+    let shortest = |p: &Problem| {
+        smallest_launcher_within_alpha(&p.rocket, &p.motor, &p.scenario, limit, 0.2, 3.0)
+            .expect("estimate")
+            .expect("a launcher is long enough")
+    };
+    let s = shortest(&combined);
+    pins.printed("combined: shortest launcher within 15° (m)", s, "0.99");
+    pins.printed(
+        "combined: α_peak there (rad)",
+        combined.point(s).expect("at").alpha_peak_rad,
+        "0.262",
+    );
+    let wind = launcher(scenario(0.914, 5.0, 0.0, 0.0));
+    pins.printed(
+        "wind alone: shortest launcher within 15° (m)",
+        shortest(&wind),
+        "0.464",
+    );
+    let strong = launcher(scenario(0.914, 10.0, 0.018, -0.018));
+    let o = optimum(&strong, &launchers);
+    pins.printed("10 m/s: launcher optimum (m)", o.value, "2.51");
+    pins.printed("10 m/s: Ymax at the optimum (m)", o.ymax_m, "219.9");
+    // The five steps (`design report`).
+    for (file, spec, [span, launcher_m, ymax, alpha, margin, worst]) in [
+        (
+            "report-validation.toml",
+            SPEC_REPORT,
+            ["19.69", "0.30", "258.5", "8.2", "0.34", "0.32"],
+        ),
+        (
+            "club-field.toml",
+            SPEC_CLUB,
+            ["22.56", "2.34", "222.3", "14.4", "0.54", "0.52"],
+        ),
+    ] {
+        let spec = DesignSpec::from_toml_str(spec, file).expect("spec");
+        let out = design_procedure(&r, &m, &spec).expect("procedure");
+        pins.printed(&format!("{file}: fin (mm)"), out.fin_span_m * 1e3, span);
+        pins.printed(&format!("{file}: launcher (m)"), out.launcher_m, launcher_m);
+        pins.printed(&format!("{file}: Ymax (m)"), out.ymax_m, ymax);
+        pins.printed(
+            &format!("{file}: α_peak (deg)"),
+            out.alpha_peak_rad.to_degrees(),
+            alpha,
+        );
+        pins.printed(
+            &format!("{file}: margin (cal)"),
+            out.static_margin_cal,
+            margin,
+        );
+        pins.printed(
+            &format!("{file}: margin at the worst-case CG (cal)"),
+            out.static_margin_worst_cal,
+            worst,
+        );
+        if file == "club-field.toml" {
+            pins.printed(
+                "club-field.toml: α limit from (m)",
+                out.smallest_launcher_m.expect("a launcher is long enough"),
+                "2.15",
+            );
+        }
+    }
+    pins.check();
+}
