@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod common;
+pub mod dashboard;
 pub mod harness;
 pub mod replay;
 pub mod run;
@@ -40,6 +41,8 @@ pub enum Command {
     /// Publish a wind sample or a motor selection to a node.
     #[command(subcommand)]
     Pub(harness::PubCommand),
+    /// Serve the live dashboard of a site (every pad) to browsers, and optionally Foxglove.
+    Dashboard(dashboard::DashboardArgs),
     /// Print the advice, status or previews a node publishes.
     Echo(harness::EchoArgs),
     /// Ask a node for its latest advice or preview.
@@ -83,6 +86,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
     crate::logging::init();
     match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Dashboard(args) => dashboard::run(args),
         Command::Pub(cmd) => harness::run_pub(cmd),
         Command::Echo(args) => harness::run_echo(args),
         Command::Get(args) => harness::run_get(args),

@@ -30,6 +30,9 @@ pub struct RunArgs {
     /// live as a table.
     #[arg(long)]
     pub demo: bool,
+    /// Where `--demo` serves the dashboard (a free port if this one is taken).
+    #[arg(long, value_name = "ADDR:PORT", default_value = tipoff_dashboard::DEFAULT_HTTP_ADDR)]
+    pub dashboard_http: std::net::SocketAddr,
     /// Stop after this many seconds (default: run until SIGINT or SIGTERM).
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
@@ -75,7 +78,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let duration = args.duration_s.map(Duration::from_secs_f64);
     super::runtime()?.block_on(async move {
         if args.demo {
-            demo(config, shutdown_signal(duration)).await
+            demo(config, args.dashboard_http, shutdown_signal(duration)).await
         } else {
             Ok(daemon::run(config, shutdown_signal(duration)).await?)
         }
@@ -118,6 +121,7 @@ pub async fn shutdown_signal(duration: Option<Duration>) {
 /// publishes wind to the node over loopback and prints the advice it receives.
 async fn demo(
     config: NodeConfig,
+    dashboard_http: std::net::SocketAddr,
     shutdown: impl std::future::Future<Output = ()>,
 ) -> anyhow::Result<()> {
     let node = daemon::start(&config, daemon::default_options(&config)).await?;
@@ -145,6 +149,8 @@ async fn demo(
     if !zt::wait_for_subscriber(&wind_pub, Duration::from_secs(5)).await {
         anyhow::bail!("the demo anemometer found no subscriber on {wind_key} within 5 s");
     }
+    let dashboard = start_dashboard(&client, &config, dashboard_http).await?;
+    println!("tipoff demo: dashboard at {}", dashboard.url());
     println!(
         "tipoff demo: pad {}/{}, synthetic gusty wind every {DEMO_WIND_PERIOD_S} s (Ctrl-C to stop)",
         config.site, config.pad
@@ -176,10 +182,33 @@ async fn demo(
         }
     }
     drop((wind_pub, advice_sub));
+    dashboard.stop().await;
     client
         .close()
         .await
         .map_err(|e| anyhow::anyhow!("closing the demo session: {e}"))?;
     node.stop().await?;
     Ok(())
+}
+
+/// The demo's dashboard on the demo client's session, at `http` or, when that is taken, on a
+/// free port of the same address.
+async fn start_dashboard(
+    session: &zenoh::Session,
+    config: &NodeConfig,
+    http: std::net::SocketAddr,
+) -> anyhow::Result<tipoff_dashboard::DashboardHandle> {
+    let mut settings = tipoff_dashboard::Settings {
+        site: config.site.clone(),
+        http,
+        limits: super::dashboard::limits_for(config),
+    };
+    match tipoff_dashboard::start(session, &settings, Vec::new()).await {
+        Ok(d) => Ok(d),
+        Err(tipoff_dashboard::Error::Io { .. }) if http.port() != 0 => {
+            settings.http.set_port(0);
+            Ok(tipoff_dashboard::start(session, &settings, Vec::new()).await?)
+        }
+        Err(e) => Err(e.into()),
+    }
 }

@@ -1,6 +1,7 @@
 //! Integration tests: one binary, a module per area.
 mod cli;
 mod common;
+mod dashboard;
 mod faults;
 mod fuzz;
 mod plots;

@@ -1,0 +1,222 @@
+"use strict";
+// One pad: compass rose, gauge, wind chart, 3DOF preview and inputs, pushed over /ws/pad/<pad>.
+(() => {
+  const T = TIPOFF;
+  const S = T.svg;
+  const pad = decodeURIComponent(location.pathname.split("/")[2] || "");
+  const conn = document.getElementById("conn");
+  document.getElementById("pad").textContent = pad;
+  document.title = "tipoff · " + pad;
+  let data = null;
+  let receivedAt = 0;
+  if (!T.PAD_RE.test(pad)) {
+    document.getElementById("verdict").textContent = "NO DATA";
+    T.setReasons(document.getElementById("reasons"), ["not a pad name"]);
+    return;
+  }
+  const link = T.connect("/ws/pad/" + encodeURIComponent(pad), (m, at) => {
+    if (m && m.type === "pad" && m.pad === pad) {
+      data = m;
+      receivedAt = at;
+      render();
+    }
+  }, (up) => { T.setConn(conn, up); render(); });
+
+  // x right, y down; bearing clockwise from north.
+  function polar(r, deg) {
+    const a = (deg * Math.PI) / 180;
+    return [r * Math.sin(a), -r * Math.cos(a)];
+  }
+
+  function drawCompass(p, j) {
+    const g = document.getElementById("compass");
+    T.clear(g);
+    const R = 100;
+    g.appendChild(S("circle", { cx: 0, cy: 0, r: R, class: "ring" }));
+    for (let d = 0; d < 360; d += 10) {
+      const long = d % 30 === 0;
+      const [x1, y1] = polar(R, d);
+      const [x2, y2] = polar(R - (long ? 14 : 7), d);
+      g.appendChild(S("line", { x1, y1, x2, y2, class: "tick" }));
+    }
+    for (const [d, name] of [[0, "N"], [90, "E"], [180, "S"], [270, "W"]]) {
+      const [x, y] = polar(R - 30, d);
+      g.appendChild(S("text", { x, y: y + 7, "text-anchor": "middle", class: "cardinal" }, name));
+    }
+    // Tilt rings: 5, 10, 15, 20 degrees of lean.
+    const maxTilt = 20;
+    for (const t of [5, 10, 15]) {
+      g.appendChild(S("circle", { cx: 0, cy: 0, r: (t / maxTilt) * (R - 36), class: "grid-line" }));
+    }
+    if (T.num(p.wind_from_deg)) {
+      // Wind: an arrow from outside the rim toward the centre, from where it blows.
+      const from = p.wind_from_deg;
+      const [x1, y1] = polar(R + 16, from);
+      const [x2, y2] = polar(R - 38, from);
+      g.appendChild(S("line", { x1, y1, x2, y2, class: "wind-arrow", id: "wind-arrow" }));
+      const [hx, hy] = polar(R - 50, from);
+      const [lx, ly] = polar(R - 30, from - 9);
+      const [rx, ry] = polar(R - 30, from + 9);
+      g.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "wind-arrow" }));
+    }
+    if (T.num(p.tilt_deg) && T.num(p.tilt_azimuth_deg)) {
+      // The launcher's lean: from the pad toward the azimuth, its length the tilt.
+      const len = Math.min(1, p.tilt_deg / maxTilt) * (R - 36);
+      const [x, y] = polar(len, p.tilt_azimuth_deg);
+      g.appendChild(S("line", { x1: 0, y1: 0, x2: x, y2: y, class: "lean-line", id: "lean-line" }));
+      g.appendChild(S("circle", { cx: x, cy: y, r: 8, class: "lean-head" }));
+    }
+    g.appendChild(S("circle", { cx: 0, cy: 0, r: 5, fill: "#000" }));
+    document.getElementById("wind-from").textContent = T.bearing(p.wind_from_deg);
+    document.getElementById("lean-to").textContent = T.bearing(p.tilt_azimuth_deg);
+    document.getElementById("tilt").textContent = T.fmt(p.tilt_deg, 1, "°");
+  }
+
+  function drawGauge(p) {
+    const g = document.getElementById("gauge");
+    T.clear(g);
+    const x0 = 10, w = 380, y0 = 30, h = 34;
+    const gust = T.num(p.gust_mps) ? p.gust_mps : 0;
+    const crit = T.num(p.critical_wind_mps) ? p.critical_wind_mps : null;
+    const limit = T.num(p.site_limit_mps) ? p.site_limit_mps : null;
+    const top = Math.ceil(Math.max(crit || 0, limit || 0, gust, 1) * 1.25);
+    const X = (v) => x0 + (w * Math.min(v, top)) / top;
+    g.appendChild(S("rect", { x: x0, y: y0, width: w, height: h, class: "gauge-track" }));
+    const over = crit !== null && gust >= crit;
+    g.appendChild(S("rect", { x: x0, y: y0, width: X(gust) - x0, height: h, class: "gauge-fill" + (over ? " over" : ""), id: "gauge-fill" }));
+    if (crit !== null) {
+      g.appendChild(S("line", { x1: X(crit), y1: y0 - 8, x2: X(crit), y2: y0 + h + 8, class: "critical" }));
+      g.appendChild(S("text", { x: X(crit), y: y0 + h + 26, "text-anchor": "middle", class: "label" }, "critical " + crit.toFixed(1)));
+    }
+    if (limit !== null) {
+      g.appendChild(S("line", { x1: X(limit), y1: y0 - 8, x2: X(limit), y2: y0 + h + 8, class: "limit" }));
+      g.appendChild(S("text", { x: X(limit), y: y0 - 12, "text-anchor": "middle", class: "label" }, "site limit " + limit.toFixed(1)));
+    }
+    g.appendChild(S("text", { x: x0, y: 18, class: "big" }, "gust " + T.fmt(p.gust_mps, 1, " m/s")));
+  }
+
+  function niceStep(span) {
+    const raw = span / 5;
+    const mag = Math.pow(10, Math.floor(Math.log10(raw)));
+    for (const m of [1, 2, 5, 10]) if (m * mag >= raw) return m * mag;
+    return 10 * mag;
+  }
+
+  function axes(g, box, xr, yr, xlabel, ylabel) {
+    const [L, Tp, W, H] = box;
+    const X = (v) => L + ((v - xr[0]) / (xr[1] - xr[0])) * W;
+    const Y = (v) => Tp + H - ((v - yr[0]) / (yr[1] - yr[0])) * H;
+    const ys = niceStep(yr[1] - yr[0]);
+    for (let v = Math.ceil(yr[0] / ys) * ys; v <= yr[1] + 1e-9; v += ys) {
+      g.appendChild(S("line", { x1: L, y1: Y(v), x2: L + W, y2: Y(v), class: "grid-line" }));
+      g.appendChild(S("text", { x: L - 6, y: Y(v) + 5, "text-anchor": "end", class: "label" }, String(+v.toFixed(2))));
+    }
+    const xs = xr.step || niceStep(xr[1] - xr[0]);
+    for (let v = Math.ceil(xr[0] / xs) * xs; v <= xr[1] + 1e-9; v += xs) {
+      g.appendChild(S("line", { x1: X(v), y1: Tp, x2: X(v), y2: Tp + H, class: "grid-line" }));
+      g.appendChild(S("text", { x: X(v), y: Tp + H + 18, "text-anchor": "middle", class: "label" }, xr.fmt ? xr.fmt(v) : String(+v.toFixed(2))));
+    }
+    g.appendChild(S("rect", { x: L, y: Tp, width: W, height: H, class: "axis" }));
+    g.appendChild(S("text", { x: L + W / 2, y: Tp + H + 38, "text-anchor": "middle", class: "label" }, xlabel));
+    g.appendChild(S("text", { x: 14, y: Tp + H / 2, "text-anchor": "middle", class: "label", transform: `rotate(-90 14 ${Tp + H / 2})` }, ylabel));
+    return [X, Y];
+  }
+
+  function drawChart(d) {
+    const g = document.getElementById("chart");
+    T.clear(g);
+    const hist = Array.isArray(d.history) ? d.history : [];
+    let ymax = 1;
+    for (const b of hist) ymax = Math.max(ymax, b.gust_mps, b.speed_mps);
+    if (T.num(d.critical_wind_mps)) ymax = Math.max(ymax, d.critical_wind_mps);
+    if (T.num(d.site_limit_mps)) ymax = Math.max(ymax, d.site_limit_mps);
+    ymax = Math.ceil(ymax * 1.1);
+    const xr = [-600, 0];
+    xr.step = 120;
+    xr.fmt = (v) => (v === 0 ? "now" : (v / 60).toFixed(0) + " min");
+    const [X, Y] = axes(g, [56, 12, 570, 176], xr, [0, ymax], "time", "m/s");
+    const line = (key, cls, id) => {
+      const pts = hist.map((b) => `${X(-b.ago_s).toFixed(1)},${Y(b[key]).toFixed(1)}`).join(" ");
+      if (hist.length > 0) g.appendChild(S("polyline", { points: pts, class: cls, id }));
+    };
+    const hline = (v, cls, text) => {
+      if (!T.num(v)) return;
+      g.appendChild(S("line", { x1: X(-600), y1: Y(v), x2: X(0), y2: Y(v), class: cls }));
+      g.appendChild(S("text", { x: X(-595), y: Y(v) - 5, class: "label" }, text + " " + v.toFixed(1)));
+    };
+    hline(d.critical_wind_mps, "critical", "critical");
+    hline(d.site_limit_mps, "limit", "site limit");
+    line("speed_mps", "speed", "chart-speed");
+    line("gust_mps", "gust", "chart-gust");
+    g.appendChild(S("text", { x: 630, y: 232, "text-anchor": "end", class: "label" }, "blue: mean, orange: gust (1 s bins)"));
+  }
+
+  function drawTrajectory(d) {
+    const g = document.getElementById("trajectory");
+    T.clear(g);
+    const p = d.preview;
+    const summary = document.getElementById("preview-summary");
+    if (!p || !Array.isArray(p.points) || p.points.length < 2) {
+      summary.textContent = "no preview yet";
+      return;
+    }
+    let xmin = 0, xmax = 1, ymax = 1;
+    for (const s of p.points) { xmin = Math.min(xmin, s.x_m); xmax = Math.max(xmax, s.x_m); ymax = Math.max(ymax, s.y_m); }
+    // Equal metres on both axes where the box allows, so the lean reads true.
+    const W = 560, H = 240;
+    const span = Math.max((xmax - xmin) * (H / W), ymax) * 1.05;
+    const xspan = span * (W / H);
+    const xc = (xmin + xmax) / 2;
+    const [X, Y] = axes(g, [64, 8, W, H], [xc - xspan / 2, xc + xspan / 2], [0, span], "downrange (m, + downwind)", "altitude (m)");
+    g.appendChild(S("polyline", { points: p.points.map((s) => `${X(s.x_m).toFixed(1)},${Y(s.y_m).toFixed(1)}`).join(" "), class: "path", id: "trajectory-path" }));
+    const apex = p.points.reduce((a, b) => (b.y_m > a.y_m ? b : a));
+    g.appendChild(S("circle", { cx: X(apex.x_m), cy: Y(apex.y_m), r: 6, fill: "#b00000" }));
+    g.appendChild(S("text", { x: X(apex.x_m) + 10, y: Y(apex.y_m) + 18, class: "label" }, "apogee " + apex.y_m.toFixed(0) + " m"));
+    // Issue 16: the landing point and its dispersion ellipse go in this group.
+    g.appendChild(S("g", { id: "landing" }));
+    summary.textContent = "apogee " + T.fmt(p.apogee_m, 0, " m") + " at " + T.fmt(p.time_to_apogee_s, 1, " s") +
+      ", " + T.fmt(p.downrange_m, 0, " m") + " downrange; tilt " + T.fmt(p.tilt_deg, 1, "°") + " toward " +
+      T.bearing(p.tilt_azimuth_deg) + "; " + String(p.outcome || "") + "; received " + T.fmt(p.received_age_s, 1, " s") + " ago";
+  }
+
+  function drawInputs(d, j) {
+    const body = document.querySelector("#inputs tbody");
+    T.clear(body);
+    const row = (k, v) => {
+      const tr = T.el("tr");
+      tr.appendChild(T.el("th", null, k));
+      tr.appendChild(T.el("td", null, v));
+      body.appendChild(tr);
+    };
+    const w = d.wind;
+    row("Wind sample", w ? T.fmt(w.speed_mps, 1, " m/s") + " from " + T.bearing(w.from_deg) + ", gust " + T.fmt(w.gust_mps, 1, " m/s") + ", " + (w.source || "no source") + ", received " + T.fmt(w.received_age_s, 1, " s") + " ago" : "none received");
+    row("Advice", d.seq === null ? "none received" : "#" + d.seq + ", " + (j.age === null ? "" : j.age.toFixed(1) + " s old") + ", node says " + (d.advice_go ? "GO" : "NO-GO"));
+    row("Advice's wind", T.fmt(d.wind_speed_mps, 1, " m/s") + " from " + T.bearing(d.wind_from_deg) + ", gust " + T.fmt(d.gust_mps, 1, " m/s") + ", " + (d.wind_samples ?? "—") + " samples, newest " + T.fmt(d.wind_age_s, 1, " s") + " old at compute");
+    row("Rocket", (d.rocket || "—") + ", launcher " + T.fmt(d.launcher_m, 2, " m") + ", margin " + T.fmt(d.static_margin_cal, 2, " cal") + ", apogee tilted " + T.fmt(d.ymax_tilted_m, 0, " m"));
+    row("Motor", (d.motor ? (d.motor_manufacturer ? d.motor_manufacturer + " " : "") + d.motor : "—") + (T.num(d.motor_age_s) ? (d.motor_age_s < 0 ? " (configured default)" : ", selected " + d.motor_age_s.toFixed(0) + " s before the advice") : ""));
+    const s = d.status;
+    row("Node", s ? s.state + ", up " + T.fmt(s.uptime_s, 0, " s") + ", " + s.wind_received + " wind samples, " + s.bad_inputs + " bad, status " + T.fmt(s.received_age_s, 1, " s") + " ago" : "no status received");
+    row("Last error", (s && s.last_error) || "none");
+    row("Limits", "staleness " + T.fmt(d.staleness_s, 1, " s") + ", node lost after " + T.fmt(d.lost_after_s, 1, " s") + ", site wind limit " + T.fmt(d.site_limit_mps, 2, " m/s"));
+  }
+
+  function render() {
+    if (!data) return;
+    const j = T.judge(data, receivedAt, link);
+    const banner = document.getElementById("banner");
+    banner.className = "banner " + j.state;
+    banner.dataset.state = j.state;
+    document.getElementById("verdict").textContent = T.LABEL[j.state];
+    T.setReasons(document.getElementById("reasons"), j.state === "go" ? [] : j.reasons);
+    drawCompass(data, j);
+    drawGauge(data);
+    drawChart(data);
+    drawTrajectory(data);
+    drawInputs(data, j);
+  }
+
+  setInterval(() => {
+    T.setConn(conn, link.up() && link.ageS() <= T.LINK_LOST_S);
+    render();
+  }, 250);
+})();

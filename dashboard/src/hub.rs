@@ -1,0 +1,414 @@
+//! The hub: every pad's [`PadState`], and the latest-value channels the browsers read.
+//!
+//! Each change rebuilds the range view's JSON once and puts it in a [`watch`] channel: a client
+//! always gets the newest snapshot and never a queue of old ones, so a slow (or stalled) client
+//! holds one snapshot at most and delays no one. Pad pages get the same from one channel per
+//! pad, built only while someone watches it.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Instant;
+
+use axum::extract::ws::Utf8Bytes;
+use serde::Serialize;
+use tipoff_msgs::{
+    Encoding, LaunchAdvice, Message, NodeStatus, Topic, TrajectoryPreview, WindSample, keys,
+};
+use tokio::sync::watch;
+use tracing::warn;
+
+use crate::error::{Error, Result};
+use crate::state::{Limits, PadDetail, PadState, PadView};
+
+/// Most pads the dashboard tracks; samples for further pads are dropped (and counted).
+pub const MAX_PADS: usize = 64;
+/// Largest payload accepted for advice, status and wind (bytes).
+pub const MAX_PAYLOAD_BYTES: usize = 64 * 1024;
+/// Largest payload accepted for a preview (bytes): 10 000 samples of JSON.
+pub const MAX_PREVIEW_PAYLOAD_BYTES: usize = 4 * 1024 * 1024;
+
+/// A decoded, validated message of one pad.
+#[derive(Clone, Debug)]
+pub enum Event {
+    /// Launch advice.
+    Advice(LaunchAdvice),
+    /// Node status.
+    Status(NodeStatus),
+    /// Trajectory preview.
+    Preview(TrajectoryPreview),
+    /// A wind sample.
+    Wind(WindSample),
+}
+
+/// The range view's push message.
+#[derive(Serialize, Debug)]
+struct RangeMessage<'a> {
+    r#type: &'static str,
+    site: &'a str,
+    pads: Vec<PadView>,
+}
+
+/// The pad page's push message.
+#[derive(Serialize, Debug)]
+struct PadMessage<'a> {
+    r#type: &'static str,
+    site: &'a str,
+    #[serde(flatten)]
+    detail: PadDetail,
+}
+
+/// Counters of what the hub refused.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Counters {
+    /// Messages accepted.
+    pub accepted: u64,
+    /// Messages refused (undecodable, invalid, too large, wrong site or pad).
+    pub refused: u64,
+    /// Messages dropped because [`MAX_PADS`] pads are tracked already.
+    pub pads_dropped: u64,
+}
+
+#[derive(Debug)]
+struct Inner {
+    pads: BTreeMap<String, PadState>,
+    details: HashMap<String, watch::Sender<Utf8Bytes>>,
+    counters: Counters,
+    last_error: Option<String>,
+}
+
+/// Every pad of one site, and the channels the browsers read.
+#[derive(Debug)]
+pub struct Hub {
+    site: String,
+    limits: Limits,
+    inner: Mutex<Inner>,
+    range: watch::Sender<Utf8Bytes>,
+}
+
+/// Decodes a payload as `T` (JSON or CDR), validated, its size bounded.
+pub fn decode<T: Message>(bytes: &[u8], encoding: Encoding, max_bytes: usize) -> Result<T> {
+    if bytes.len() > max_bytes {
+        return Err(Error::TooLarge {
+            type_name: T::TYPE_NAME,
+            len: bytes.len(),
+            max: max_bytes,
+        });
+    }
+    Ok(encoding.decode_valid(bytes)?)
+}
+
+impl Hub {
+    /// An empty hub for `site`.
+    pub fn new(site: &str, limits: Limits) -> Result<Arc<Self>> {
+        keys::validate_name("site", site)?;
+        let hub = Arc::new(Self {
+            site: site.to_string(),
+            limits,
+            inner: Mutex::new(Inner {
+                pads: BTreeMap::new(),
+                details: HashMap::new(),
+                counters: Counters::default(),
+                last_error: None,
+            }),
+            range: watch::channel(Utf8Bytes::from_static("")).0,
+        });
+        hub.publish(Instant::now());
+        Ok(hub)
+    }
+
+    /// The site.
+    pub fn site(&self) -> &str {
+        &self.site
+    }
+
+    /// The limits in force.
+    pub fn limits(&self) -> Limits {
+        self.limits
+    }
+
+    fn lock(&self) -> MutexGuard<'_, Inner> {
+        // Nothing panics while the lock is held; a poisoned lock still holds valid state.
+        self.inner.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Decodes the payload of `key` into an event. The key must be a pad topic of this site; the
+    /// message's own site and pad must match it.
+    pub fn decode(&self, key: &str, bytes: &[u8], encoding: Encoding) -> Result<(String, Event)> {
+        let bad_key = || Error::Key(key.to_string());
+        let (site, pad, topic) = keys::parse_key(key).ok_or_else(bad_key)?;
+        if site != self.site || keys::validate_name("pad", pad).is_err() {
+            return Err(bad_key());
+        }
+        let check = |field: &'static str, got: &str, want: &str| {
+            if got == want {
+                Ok(())
+            } else {
+                Err(Error::Mismatch {
+                    field,
+                    got: got.to_string(),
+                    key: key.to_string(),
+                })
+            }
+        };
+        let event = match topic {
+            Topic::Advice => {
+                let a: LaunchAdvice = decode(bytes, encoding, MAX_PAYLOAD_BYTES)?;
+                check("site", &a.site, site)?;
+                check("pad", &a.pad, pad)?;
+                Event::Advice(a)
+            }
+            Topic::Status => {
+                let s: NodeStatus = decode(bytes, encoding, MAX_PAYLOAD_BYTES)?;
+                check("site", &s.site, site)?;
+                check("pad", &s.pad, pad)?;
+                Event::Status(s)
+            }
+            Topic::Preview => {
+                let p: TrajectoryPreview = decode(bytes, encoding, MAX_PREVIEW_PAYLOAD_BYTES)?;
+                check("site", &p.site, site)?;
+                check("pad", &p.pad, pad)?;
+                Event::Preview(p)
+            }
+            Topic::Wind => Event::Wind(decode(bytes, encoding, MAX_PAYLOAD_BYTES)?),
+            Topic::Motor => return Err(bad_key()),
+        };
+        Ok((pad.to_string(), event))
+    }
+
+    /// Counts a refused message, and logs it (the first of each kind at warn).
+    pub fn refuse(&self, error: &Error) {
+        let text = error.to_string();
+        let mut inner = self.lock();
+        inner.counters.refused += 1;
+        if inner.last_error.as_deref() != Some(text.as_str()) {
+            warn!(error = %text, "refused a message");
+            inner.last_error = Some(text);
+        }
+    }
+
+    /// Applies an event of `pad` received at `now`, then pushes the new views.
+    pub fn apply(&self, pad: &str, event: Event, now: Instant) {
+        {
+            let mut inner = self.lock();
+            if !inner.pads.contains_key(pad) {
+                if inner.pads.len() >= MAX_PADS {
+                    inner.counters.pads_dropped += 1;
+                    return;
+                }
+                inner.pads.insert(pad.to_string(), PadState::new(pad));
+            }
+            inner.counters.accepted += 1;
+            let state = inner.pads.get_mut(pad).expect("inserted above");
+            match event {
+                Event::Advice(a) => state.on_advice(a, now),
+                Event::Status(s) => state.on_status(s, now),
+                Event::Preview(p) => state.on_preview(p, now),
+                Event::Wind(w) => state.on_wind(w, now),
+            }
+        }
+        self.publish_pad(pad, now);
+    }
+
+    /// The range view at `now`, one entry per pad in name order.
+    pub fn views(&self, now: Instant) -> Vec<PadView> {
+        self.lock()
+            .pads
+            .values()
+            .map(|p| p.view(now, &self.limits))
+            .collect()
+    }
+
+    /// The pad page of `pad` at `now`, `None` for a pad never heard from.
+    pub fn detail(&self, pad: &str, now: Instant) -> Option<PadDetail> {
+        self.lock()
+            .pads
+            .get(pad)
+            .map(|p| p.detail(now, &self.limits))
+    }
+
+    /// What was accepted and refused.
+    pub fn counters(&self) -> Counters {
+        self.lock().counters
+    }
+
+    /// The range view's JSON at `now`.
+    pub fn range_json(&self, now: Instant) -> String {
+        let msg = RangeMessage {
+            r#type: "pads",
+            site: &self.site,
+            pads: self.views(now),
+        };
+        serde_json::to_string(&msg).expect("views serialize (no maps with non-string keys)")
+    }
+
+    fn pad_json(&self, detail: PadDetail) -> String {
+        let msg = PadMessage {
+            r#type: "pad",
+            site: &self.site,
+            detail,
+        };
+        serde_json::to_string(&msg).expect("details serialize")
+    }
+
+    /// Pushes the range view, and every watched pad page, as of `now` (the periodic tick: ages
+    /// grow and losses show even when nothing arrives).
+    pub fn publish(&self, now: Instant) {
+        self.range
+            .send_replace(Utf8Bytes::from(self.range_json(now)));
+        let watched: Vec<String> = {
+            let mut inner = self.lock();
+            inner.details.retain(|_, tx| tx.receiver_count() > 0);
+            inner.details.keys().cloned().collect()
+        };
+        for pad in watched {
+            self.publish_detail(&pad, now);
+        }
+    }
+
+    /// Pushes the range view and `pad`'s page (if watched) as of `now`.
+    fn publish_pad(&self, pad: &str, now: Instant) {
+        self.range
+            .send_replace(Utf8Bytes::from(self.range_json(now)));
+        self.publish_detail(pad, now);
+    }
+
+    fn publish_detail(&self, pad: &str, now: Instant) {
+        let (tx, detail) = {
+            let inner = self.lock();
+            let Some(tx) = inner.details.get(pad).filter(|tx| tx.receiver_count() > 0) else {
+                return;
+            };
+            let detail = inner.pads.get(pad).map(|p| p.detail(now, &self.limits));
+            (tx.clone(), detail)
+        };
+        if let Some(d) = detail {
+            tx.send_replace(Utf8Bytes::from(self.pad_json(d)));
+        }
+    }
+
+    /// A receiver of the range view's pushes (it holds the latest at once).
+    pub fn subscribe_range(&self) -> watch::Receiver<Utf8Bytes> {
+        self.range.subscribe()
+    }
+
+    /// A receiver of `pad`'s page pushes, or `None` when `pad` is not a valid name or too many
+    /// pads are watched.
+    pub fn subscribe_pad(&self, pad: &str, now: Instant) -> Option<watch::Receiver<Utf8Bytes>> {
+        keys::validate_name("pad", pad).ok()?;
+        let rx = {
+            let mut inner = self.lock();
+            if !inner.details.contains_key(pad) && inner.details.len() >= MAX_PADS {
+                inner.details.retain(|_, tx| tx.receiver_count() > 0);
+                if inner.details.len() >= MAX_PADS {
+                    return None;
+                }
+            }
+            inner
+                .details
+                .entry(pad.to_string())
+                .or_insert_with(|| watch::channel(Utf8Bytes::from_static("")).0)
+                .subscribe()
+        };
+        self.publish_detail(pad, now);
+        Some(rx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::Limits;
+
+    fn hub() -> Arc<Hub> {
+        Hub::new(
+            "field",
+            Limits {
+                staleness_s: 10.0,
+                lost_after_s: 1.5,
+                site_limit_mps: None,
+            },
+        )
+        .expect("hub")
+    }
+
+    fn advice_json(site: &str, pad: &str) -> Vec<u8> {
+        let a = LaunchAdvice {
+            site: site.into(),
+            pad: pad.into(),
+            go: true,
+            gust_mps: 3.0,
+            critical_wind_mps: 6.0,
+            ..LaunchAdvice::default()
+        };
+        serde_json::to_vec(&a).expect("json")
+    }
+
+    #[test]
+    fn decode_refuses_wrong_site_pad_key_and_size() {
+        let h = hub();
+        let ok = h.decode(
+            "tipoff/field/pad1/advice",
+            &advice_json("field", "pad1"),
+            Encoding::Json,
+        );
+        assert!(matches!(ok, Ok((ref p, Event::Advice(_))) if p == "pad1"));
+        let e = h
+            .decode(
+                "tipoff/field/pad2/advice",
+                &advice_json("field", "pad1"),
+                Encoding::Json,
+            )
+            .expect_err("pad mismatch");
+        assert!(e.to_string().contains("pad"), "{e}");
+        assert!(
+            h.decode(
+                "tipoff/other/pad1/advice",
+                &advice_json("other", "pad1"),
+                Encoding::Json
+            )
+            .is_err()
+        );
+        assert!(
+            h.decode("tipoff/field/pad1/motor", b"{}", Encoding::Json)
+                .is_err()
+        );
+        let big = vec![b' '; MAX_PAYLOAD_BYTES + 1];
+        let e = h
+            .decode("tipoff/field/pad1/wind", &big, Encoding::Json)
+            .expect_err("too large");
+        assert!(e.to_string().contains("65537"), "{e}");
+    }
+
+    #[test]
+    fn pads_bounded() {
+        let h = hub();
+        let now = Instant::now();
+        for i in 0..(MAX_PADS + 10) {
+            h.apply(
+                &format!("p{i}"),
+                Event::Wind(WindSample::new(1.0, 0.0)),
+                now,
+            );
+        }
+        assert_eq!(h.views(now).len(), MAX_PADS);
+        assert_eq!(h.counters().pads_dropped, 10);
+    }
+
+    #[test]
+    fn range_channel_holds_latest_only() {
+        let h = hub();
+        let mut rx = h.subscribe_range();
+        let now = Instant::now();
+        for i in 0..100 {
+            h.apply(
+                "pad1",
+                Event::Wind(WindSample::new(f64::from(i) * 0.1, 0.0)),
+                now,
+            );
+        }
+        assert!(rx.has_changed().expect("open"));
+        let latest = rx.borrow_and_update().to_string();
+        assert!(latest.contains("\"speed_mps\":9.9"), "{latest}");
+        assert!(!rx.has_changed().expect("open"), "one value, not a queue");
+    }
+}

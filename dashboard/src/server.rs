@@ -1,0 +1,246 @@
+//! The HTTP side: the pages, the JSON API and the WebSocket pushes, all assets embedded.
+//!
+//! Routes: `/` (range view), `/pad/{pad}` (one pad), `/assets/*` (CSS and JS), `/api/pads`
+//! (JSON list), `/api/pads/{pad}` (one pad's page data), `/ws` and `/ws/pad/{pad}` (pushes).
+//! The pages carry no data: scripts fetch it and write it with `textContent`, and the
+//! Content-Security-Policy forbids inline scripts, so a name that looks like markup stays text.
+//!
+//! [`router`] builds the routes and [`serve`] runs them on a listener: the one place a TLS
+//! acceptor would be layered (issue 17).
+
+use std::future::Future;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use axum::Router;
+use axum::extract::ws::{Message, Utf8Bytes, WebSocket, WebSocketUpgrade};
+use axum::extract::{Path, State};
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use tokio::net::TcpListener;
+use tokio::sync::watch;
+
+use crate::hub::Hub;
+
+/// Most WebSocket clients served at once; more get 503.
+pub const MAX_CLIENTS: usize = 256;
+/// A client that takes longer than this to accept one push is dropped.
+pub const SEND_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// The Content-Security-Policy of every response: our own scripts and styles only, no inline
+/// script, connections back to this server only.
+pub const CSP: &str = "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; \
+     connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
+
+const INDEX_HTML: &str = include_str!("assets/index.html");
+const PAD_HTML: &str = include_str!("assets/pad.html");
+const STYLE_CSS: &str = include_str!("assets/style.css");
+const COMMON_JS: &str = include_str!("assets/common.js");
+const RANGE_JS: &str = include_str!("assets/range.js");
+const PAD_JS: &str = include_str!("assets/pad.js");
+const ICON_SVG: &str = include_str!("assets/icon.svg");
+
+#[derive(Clone, Debug)]
+struct AppState {
+    hub: Arc<Hub>,
+    stop: watch::Receiver<bool>,
+    clients: Arc<AtomicUsize>,
+}
+
+fn with_headers(content_type: &'static str, body: impl IntoResponse) -> Response {
+    let mut r = body.into_response();
+    let h = r.headers_mut();
+    h.insert(header::CONTENT_TYPE, HeaderValue::from_static(content_type));
+    h.insert(
+        header::CONTENT_SECURITY_POLICY,
+        HeaderValue::from_static(CSP),
+    );
+    h.insert(
+        header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
+    );
+    h.insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    h.insert(
+        header::REFERRER_POLICY,
+        HeaderValue::from_static("no-referrer"),
+    );
+    r
+}
+
+fn not_found(what: &str) -> Response {
+    // `what` is never echoed: a path is hostile input.
+    let mut r = with_headers("text/plain; charset=utf-8", format!("not found: {what}\n"));
+    *r.status_mut() = StatusCode::NOT_FOUND;
+    r
+}
+
+fn valid_pad(pad: &str) -> bool {
+    tipoff_msgs::keys::validate_name("pad", pad).is_ok()
+}
+
+/// The routes of the dashboard over `hub`; pushes end when `stop` turns true.
+pub fn router(hub: Arc<Hub>, stop: watch::Receiver<bool>) -> Router {
+    let state = AppState {
+        hub,
+        stop,
+        clients: Arc::new(AtomicUsize::new(0)),
+    };
+    Router::new()
+        .route(
+            "/",
+            get(|| async { with_headers("text/html; charset=utf-8", INDEX_HTML) }),
+        )
+        .route("/pad/{pad}", get(pad_page))
+        .route(
+            "/assets/style.css",
+            get(|| async { with_headers("text/css; charset=utf-8", STYLE_CSS) }),
+        )
+        .route(
+            "/assets/common.js",
+            get(|| async { with_headers("text/javascript; charset=utf-8", COMMON_JS) }),
+        )
+        .route(
+            "/assets/range.js",
+            get(|| async { with_headers("text/javascript; charset=utf-8", RANGE_JS) }),
+        )
+        .route(
+            "/assets/pad.js",
+            get(|| async { with_headers("text/javascript; charset=utf-8", PAD_JS) }),
+        )
+        .route(
+            "/assets/icon.svg",
+            get(|| async { with_headers("image/svg+xml", ICON_SVG) }),
+        )
+        .route("/api/pads", get(api_pads))
+        .route("/api/pads/{pad}", get(api_pad))
+        .route("/ws", get(ws_range))
+        .route("/ws/pad/{pad}", get(ws_pad))
+        .fallback(|| async { not_found("no such page") })
+        .with_state(state)
+}
+
+async fn pad_page(Path(pad): Path<String>) -> Response {
+    if valid_pad(&pad) {
+        with_headers("text/html; charset=utf-8", PAD_HTML)
+    } else {
+        not_found("pad names are ASCII letters, digits and '_'")
+    }
+}
+
+async fn api_pads(State(s): State<AppState>) -> Response {
+    let views = s.hub.views(Instant::now());
+    let body = serde_json::to_string(&views).expect("views serialize");
+    with_headers("application/json", body)
+}
+
+async fn api_pad(State(s): State<AppState>, Path(pad): Path<String>) -> Response {
+    if !valid_pad(&pad) {
+        return not_found("pad names are ASCII letters, digits and '_'");
+    }
+    match s.hub.detail(&pad, Instant::now()) {
+        Some(d) => with_headers(
+            "application/json",
+            serde_json::to_string(&d).expect("detail serializes"),
+        ),
+        None => not_found("no such pad heard from"),
+    }
+}
+
+/// Counts a WebSocket client for as long as it lives.
+struct ClientSlot(Arc<AtomicUsize>);
+
+impl ClientSlot {
+    fn take(clients: &Arc<AtomicUsize>) -> Option<Self> {
+        let prev = clients.fetch_add(1, Ordering::SeqCst);
+        if prev >= MAX_CLIENTS {
+            clients.fetch_sub(1, Ordering::SeqCst);
+            None
+        } else {
+            Some(Self(Arc::clone(clients)))
+        }
+    }
+}
+
+impl Drop for ClientSlot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+fn busy() -> Response {
+    let mut r = with_headers("text/plain; charset=utf-8", "too many clients\n");
+    *r.status_mut() = StatusCode::SERVICE_UNAVAILABLE;
+    r
+}
+
+async fn ws_range(State(s): State<AppState>, ws: WebSocketUpgrade) -> Response {
+    let Some(slot) = ClientSlot::take(&s.clients) else {
+        return busy();
+    };
+    let rx = s.hub.subscribe_range();
+    let stop = s.stop.clone();
+    ws.on_upgrade(move |socket| push(socket, rx, stop, slot))
+}
+
+async fn ws_pad(
+    State(s): State<AppState>,
+    Path(pad): Path<String>,
+    ws: WebSocketUpgrade,
+) -> Response {
+    let Some(slot) = ClientSlot::take(&s.clients) else {
+        return busy();
+    };
+    let Some(rx) = s.hub.subscribe_pad(&pad, Instant::now()) else {
+        return not_found("pad names are ASCII letters, digits and '_'");
+    };
+    let stop = s.stop.clone();
+    ws.on_upgrade(move |socket| push(socket, rx, stop, slot))
+}
+
+/// Sends the latest value of `rx` whenever it changes: never a backlog, one message in flight
+/// at most. Ends when the client closes, a send stalls past [`SEND_TIMEOUT`], or on stop.
+async fn push(
+    mut socket: WebSocket,
+    mut rx: watch::Receiver<Utf8Bytes>,
+    mut stop: watch::Receiver<bool>,
+    _slot: ClientSlot,
+) {
+    rx.mark_changed();
+    loop {
+        tokio::select! {
+            _ = stop.changed() => break,
+            r = rx.changed() => {
+                if r.is_err() {
+                    break;
+                }
+                let msg = rx.borrow_and_update().clone();
+                if msg.as_str().is_empty() {
+                    continue;
+                }
+                match tokio::time::timeout(SEND_TIMEOUT, socket.send(Message::Text(msg))).await {
+                    Ok(Ok(())) => {}
+                    _ => break,
+                }
+            }
+            m = socket.recv() => match m {
+                None | Some(Err(_)) | Some(Ok(Message::Close(_))) => break,
+                Some(Ok(_)) => {}
+            },
+        }
+    }
+    let _ = tokio::time::timeout(Duration::from_secs(1), socket.send(Message::Close(None))).await;
+}
+
+/// Serves `app` on `listener` until `shutdown` resolves. The one place the transport is chosen:
+/// HTTPS would wrap the listener here.
+pub async fn serve(
+    listener: TcpListener,
+    app: Router,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    axum::serve(listener, app)
+        .with_graceful_shutdown(shutdown)
+        .await
+}

@@ -1,0 +1,639 @@
+//! What the dashboard knows of each pad, and what it shows. Pure: time arrives as an argument
+//! (a monotonic [`Instant`] of receipt, never the senders' clocks), results are returned values.
+//!
+//! The one rule that matters: [`PadState::view`] says `go` only when the node's latest advice
+//! says GO, that advice is younger than the node's staleness limit, the node was heard from
+//! within the loss limit, and the advice's own gust is below its critical wind and the site
+//! limit. Everything else is **NO DATA** (nothing trustworthy to show) or **NO-GO**.
+
+use std::collections::VecDeque;
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+use tipoff_msgs::{LaunchAdvice, NodeStatus, TrajectoryPreview, WindSample};
+
+/// Span of the wind history the pad page charts (s).
+pub const HISTORY_SPAN_S: u64 = 600;
+/// Width of one bin of the wind history (s).
+pub const HISTORY_BIN_S: f64 = 1.0;
+/// Most trajectory points a pad page is sent (the preview is thinned to this).
+pub const MAX_PREVIEW_POINTS: usize = 400;
+
+/// The limits the dashboard judges freshness by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// The node's staleness limit (s): advice older than this is never shown as GO.
+    pub staleness_s: f64,
+    /// A pad not heard from (advice or status) for this long is lost (s). Must exceed the
+    /// node's heartbeat.
+    pub lost_after_s: f64,
+    /// The site wind limit (m/s), when known: drawn on the gauge, and a gust at or above it is
+    /// never shown as GO.
+    pub site_limit_mps: Option<f64>,
+}
+
+/// One bin of the wind history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct WindBin {
+    /// Start of the bin.
+    start: Instant,
+    sum_speed_mps: f64,
+    count: u32,
+    max_gust_mps: f64,
+    from_deg: f64,
+}
+
+/// What the dashboard holds of one pad: the latest of each topic with its receipt time, and the
+/// wind of the last [`HISTORY_SPAN_S`] in 1 s bins. Bounded: one message per topic, at most
+/// `HISTORY_SPAN_S / HISTORY_BIN_S` bins.
+#[derive(Clone, Debug)]
+pub struct PadState {
+    /// Pad name (a validated key chunk).
+    pub pad: String,
+    advice: Option<(LaunchAdvice, Instant)>,
+    status: Option<(NodeStatus, Instant)>,
+    preview: Option<(TrajectoryPreview, Instant)>,
+    wind: Option<(WindSample, Instant)>,
+    history: VecDeque<WindBin>,
+}
+
+/// The newest wind sample as shown.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct WindView {
+    /// Mean speed (m/s).
+    pub speed_mps: f64,
+    /// Where it blows from, deg clockwise from north.
+    pub from_deg: f64,
+    /// Gust (m/s), when reported.
+    pub gust_mps: Option<f64>,
+    /// Who measured it (text from the network: shown as text).
+    pub source: String,
+    /// Seconds since the dashboard received it.
+    pub received_age_s: f64,
+}
+
+/// What the range view shows of a pad; `/api/pads` is a list of these.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PadView {
+    /// Pad name.
+    pub pad: String,
+    /// Site name, from the advice (empty before the first).
+    pub site: String,
+    /// `"go"`, `"no-go"` or `"no-data"`: what the tile shows.
+    pub state: &'static str,
+    /// GO as shown: the node's GO, fresh, heard from, and consistent (see the module docs).
+    pub go: bool,
+    /// True when there is nothing trustworthy to show: no advice, advice older than the
+    /// staleness limit, or the node not heard from within the loss limit.
+    pub stale: bool,
+    /// True when the node has not been heard from within the loss limit.
+    pub lost: bool,
+    /// Advised tilt from vertical (deg).
+    pub tilt_deg: Option<f64>,
+    /// Azimuth the launcher leans toward, deg clockwise from north.
+    pub tilt_azimuth_deg: Option<f64>,
+    /// Critical wind (m/s).
+    pub critical_wind_mps: Option<f64>,
+    /// The advice's mean wind (m/s).
+    pub wind_speed_mps: Option<f64>,
+    /// The advice's mean wind direction, FROM, deg clockwise from north.
+    pub wind_from_deg: Option<f64>,
+    /// The advice's gust (m/s).
+    pub gust_mps: Option<f64>,
+    /// Rocket name (text).
+    pub rocket: String,
+    /// Motor (text).
+    pub motor: String,
+    /// Motor manufacturer (text).
+    pub motor_manufacturer: String,
+    /// Age of the advice now (s): its age when sent plus the time since it arrived.
+    pub age_s: Option<f64>,
+    /// Seconds since the node was last heard from (advice or status).
+    pub received_age_s: Option<f64>,
+    /// Why not GO: the node's reasons, then the dashboard's own.
+    pub reasons: Vec<String>,
+    /// The advice's sequence number.
+    pub seq: Option<u64>,
+    /// What the node said (before the dashboard's checks).
+    pub advice_go: Option<bool>,
+    /// Launcher length (m).
+    pub launcher_m: Option<f64>,
+    /// Apogee with the advised tilt (m).
+    pub ymax_tilted_m: Option<f64>,
+    /// Static margin (calibers).
+    pub static_margin_cal: Option<f64>,
+    /// Age of the newest wind sample when the advice was computed (s).
+    pub wind_age_s: Option<f64>,
+    /// Age of the motor selection when the advice was computed (s), −1 for the default.
+    pub motor_age_s: Option<f64>,
+    /// Samples in the advice's wind window.
+    pub wind_samples: Option<u32>,
+    /// The node's state (`ok`, `stale`, …), from its status.
+    pub node_state: Option<&'static str>,
+    /// The node's last error (text).
+    pub last_error: String,
+    /// The newest wind sample seen on the pad's wind key.
+    pub wind: Option<WindView>,
+    /// The site wind limit (m/s), when known.
+    pub site_limit_mps: Option<f64>,
+    /// The staleness limit in force (s).
+    pub staleness_s: f64,
+    /// The loss limit in force (s).
+    pub lost_after_s: f64,
+}
+
+/// One point of the wind chart.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq)]
+pub struct WindPoint {
+    /// Seconds before now (≥ 0).
+    pub ago_s: f64,
+    /// Mean of the bin (m/s).
+    pub speed_mps: f64,
+    /// Largest gust (or speed) of the bin (m/s).
+    pub gust_mps: f64,
+    /// Direction of the bin's last sample, FROM (deg).
+    pub from_deg: f64,
+}
+
+/// One point of the preview trajectory, in the launch plane (+x downwind).
+#[derive(Serialize, Clone, Copy, Debug, PartialEq)]
+pub struct TrajectoryPoint {
+    /// Time since ignition (s).
+    pub t_s: f64,
+    /// Downrange (m), + downwind.
+    pub x_m: f64,
+    /// Altitude (m).
+    pub y_m: f64,
+}
+
+/// The preview as the pad page draws it.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PreviewView {
+    /// `seq` of the advice it previews.
+    pub advice_seq: u64,
+    /// Tilt used (deg).
+    pub tilt_deg: f64,
+    /// Azimuth of the lean (deg).
+    pub tilt_azimuth_deg: f64,
+    /// Apogee (m).
+    pub apogee_m: f64,
+    /// Downrange at apogee (m).
+    pub downrange_m: f64,
+    /// Time to apogee (s).
+    pub time_to_apogee_s: f64,
+    /// Launcher exit speed (m/s).
+    pub v_tip_mps: f64,
+    /// How the simulation ended (text).
+    pub outcome: String,
+    /// Seconds since the dashboard received it.
+    pub received_age_s: f64,
+    /// The trajectory, thinned to at most [`MAX_PREVIEW_POINTS`].
+    pub points: Vec<TrajectoryPoint>,
+}
+
+/// The node's status as the pad page lists it.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct StatusView {
+    /// State.
+    pub state: &'static str,
+    /// Last error (text).
+    pub last_error: String,
+    /// Uptime (s).
+    pub uptime_s: f64,
+    /// Wind samples received.
+    pub wind_received: u64,
+    /// Bad inputs.
+    pub bad_inputs: u64,
+    /// Advice published.
+    pub advice_published: u64,
+    /// The node's RSS (bytes).
+    pub rss_bytes: u64,
+    /// Seconds since the dashboard received it.
+    pub received_age_s: f64,
+}
+
+/// Everything the pad page shows.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PadDetail {
+    /// What the range view shows.
+    #[serde(flatten)]
+    pub view: PadView,
+    /// The last [`HISTORY_SPAN_S`] of wind, oldest first.
+    pub history: Vec<WindPoint>,
+    /// The latest preview.
+    pub preview: Option<PreviewView>,
+    /// The latest status.
+    pub status: Option<StatusView>,
+}
+
+/// `v < limit`, false when either is NaN.
+fn below(v: f64, limit: f64) -> bool {
+    v.partial_cmp(&limit) == Some(std::cmp::Ordering::Less)
+}
+
+fn secs(d: Duration) -> f64 {
+    d.as_secs_f64()
+}
+
+impl PadState {
+    /// A pad nothing has been heard from.
+    pub fn new(pad: impl Into<String>) -> Self {
+        Self {
+            pad: pad.into(),
+            advice: None,
+            status: None,
+            preview: None,
+            wind: None,
+            history: VecDeque::new(),
+        }
+    }
+
+    /// A validated advice arrived at `now`.
+    pub fn on_advice(&mut self, advice: LaunchAdvice, now: Instant) {
+        self.advice = Some((advice, now));
+    }
+
+    /// A validated status arrived at `now`.
+    pub fn on_status(&mut self, status: NodeStatus, now: Instant) {
+        self.status = Some((status, now));
+    }
+
+    /// A validated preview arrived at `now`.
+    pub fn on_preview(&mut self, preview: TrajectoryPreview, now: Instant) {
+        self.preview = Some((preview, now));
+    }
+
+    /// A validated wind sample arrived at `now`: kept as the newest and binned into the history.
+    pub fn on_wind(&mut self, wind: WindSample, now: Instant) {
+        let gust = wind.peak_mps();
+        match self.history.back_mut() {
+            Some(b) if secs(now.saturating_duration_since(b.start)) < HISTORY_BIN_S => {
+                b.sum_speed_mps += wind.speed_mps;
+                b.count += 1;
+                b.max_gust_mps = b.max_gust_mps.max(gust);
+                b.from_deg = wind.direction_from_deg;
+            }
+            _ => self.history.push_back(WindBin {
+                start: now,
+                sum_speed_mps: wind.speed_mps,
+                count: 1,
+                max_gust_mps: gust,
+                from_deg: wind.direction_from_deg,
+            }),
+        }
+        self.prune(now);
+        self.wind = Some((wind, now));
+    }
+
+    /// Drops history bins older than [`HISTORY_SPAN_S`].
+    pub fn prune(&mut self, now: Instant) {
+        let span = Duration::from_secs(HISTORY_SPAN_S);
+        while let Some(b) = self.history.front() {
+            if now.saturating_duration_since(b.start) > span {
+                self.history.pop_front();
+            } else {
+                break;
+            }
+        }
+    }
+
+    /// Bins in the history (bounded by `HISTORY_SPAN_S / HISTORY_BIN_S + 1`).
+    pub fn history_len(&self) -> usize {
+        self.history.len()
+    }
+
+    /// When the node was last heard from (advice or status).
+    fn last_heard(&self) -> Option<Instant> {
+        let a = self.advice.as_ref().map(|(_, t)| *t);
+        let s = self.status.as_ref().map(|(_, t)| *t);
+        a.max(s)
+    }
+
+    /// What the range view shows at `now` under `limits`.
+    pub fn view(&self, now: Instant, limits: &Limits) -> PadView {
+        let received_age_s = self
+            .last_heard()
+            .map(|t| secs(now.saturating_duration_since(t)));
+        let lost = received_age_s.is_none_or(|a| a > limits.lost_after_s);
+        let advice = self.advice.as_ref();
+        let age_s = advice.map(|(a, t)| a.age_s.max(0.0) + secs(now.saturating_duration_since(*t)));
+        let mut reasons: Vec<String> = Vec::new();
+        let mut stale = lost;
+        match (advice, received_age_s) {
+            (None, _) => {
+                stale = true;
+                reasons.push("no advice received yet".into());
+            }
+            (Some((a, _)), heard) => {
+                reasons.extend(a.reasons.iter().cloned());
+                if lost {
+                    reasons.push(format!(
+                        "node not heard from for {:.1} s (limit {:.1} s)",
+                        heard.unwrap_or(f64::INFINITY),
+                        limits.lost_after_s
+                    ));
+                }
+                if let Some(age) = age_s
+                    && age > limits.staleness_s
+                {
+                    stale = true;
+                    reasons.push(format!(
+                        "advice is {age:.1} s old (staleness limit {:.1} s)",
+                        limits.staleness_s
+                    ));
+                }
+            }
+        }
+        // The dashboard's own check on a GO, no arithmetic shared with the node: the advice's
+        // gust must be below its critical wind and the site limit.
+        let mut consistent = true;
+        if let Some((a, _)) = advice
+            && a.go
+        {
+            if !below(a.gust_mps, a.critical_wind_mps) {
+                consistent = false;
+                reasons.push(format!(
+                    "advice says GO but its gust {:.1} m/s is not below its critical wind {:.1} m/s",
+                    a.gust_mps, a.critical_wind_mps
+                ));
+            }
+            if let Some(limit) = limits.site_limit_mps
+                && !below(a.gust_mps, limit)
+            {
+                consistent = false;
+                reasons.push(format!(
+                    "advice says GO but its gust {:.1} m/s is not below the site limit {limit:.1} m/s",
+                    a.gust_mps
+                ));
+            }
+        }
+        let go = !stale && consistent && advice.is_some_and(|(a, _)| a.go);
+        let state = if stale {
+            "no-data"
+        } else if go {
+            "go"
+        } else {
+            "no-go"
+        };
+        let a = advice.map(|(a, _)| a);
+        let status = self.status.as_ref().map(|(s, _)| s);
+        PadView {
+            pad: self.pad.clone(),
+            site: a.map(|a| a.site.clone()).unwrap_or_default(),
+            state,
+            go,
+            stale,
+            lost,
+            tilt_deg: a.map(|a| a.tilt_deg),
+            tilt_azimuth_deg: a.map(|a| a.tilt_azimuth_deg),
+            critical_wind_mps: a.map(|a| a.critical_wind_mps),
+            wind_speed_mps: a.map(|a| a.wind_speed_mps),
+            wind_from_deg: a.map(|a| a.wind_from_deg),
+            gust_mps: a.map(|a| a.gust_mps),
+            rocket: a.map(|a| a.rocket.clone()).unwrap_or_default(),
+            motor: a.map(|a| a.motor.clone()).unwrap_or_default(),
+            motor_manufacturer: a.map(|a| a.motor_manufacturer.clone()).unwrap_or_default(),
+            age_s,
+            received_age_s,
+            reasons,
+            seq: a.map(|a| a.seq),
+            advice_go: a.map(|a| a.go),
+            launcher_m: a.map(|a| a.launcher_m),
+            ymax_tilted_m: a.map(|a| a.ymax_tilted_m),
+            static_margin_cal: a.map(|a| a.static_margin_cal),
+            wind_age_s: a.map(|a| a.wind_age_s),
+            motor_age_s: a.map(|a| a.motor_age_s),
+            wind_samples: a.map(|a| a.wind_samples),
+            node_state: status.map(|s| s.state.as_str()),
+            last_error: status.map(|s| s.last_error.clone()).unwrap_or_default(),
+            wind: self.wind.as_ref().map(|(w, t)| WindView {
+                speed_mps: w.speed_mps,
+                from_deg: w.direction_from_deg,
+                gust_mps: w.gust_mps,
+                source: w.source.clone(),
+                received_age_s: secs(now.saturating_duration_since(*t)),
+            }),
+            site_limit_mps: limits.site_limit_mps,
+            staleness_s: limits.staleness_s,
+            lost_after_s: limits.lost_after_s,
+        }
+    }
+
+    /// Everything the pad page shows at `now`.
+    pub fn detail(&self, now: Instant, limits: &Limits) -> PadDetail {
+        let history = self
+            .history
+            .iter()
+            .filter(|b| b.count > 0)
+            .map(|b| WindPoint {
+                ago_s: secs(now.saturating_duration_since(b.start)),
+                speed_mps: b.sum_speed_mps / f64::from(b.count),
+                gust_mps: b.max_gust_mps,
+                from_deg: b.from_deg,
+            })
+            .collect();
+        let preview = self.preview.as_ref().map(|(p, t)| {
+            let step = p.samples.len().div_ceil(MAX_PREVIEW_POINTS).max(1);
+            let mut points: Vec<TrajectoryPoint> = p
+                .samples
+                .iter()
+                .step_by(step)
+                .map(|s| TrajectoryPoint {
+                    t_s: s.t_s,
+                    x_m: s.x_m,
+                    y_m: s.y_m,
+                })
+                .collect();
+            if let Some(last) = p.samples.last()
+                && (p.samples.len() - 1) % step != 0
+            {
+                points.push(TrajectoryPoint {
+                    t_s: last.t_s,
+                    x_m: last.x_m,
+                    y_m: last.y_m,
+                });
+            }
+            PreviewView {
+                advice_seq: p.advice_seq,
+                tilt_deg: p.tilt_deg,
+                tilt_azimuth_deg: p.tilt_azimuth_deg,
+                apogee_m: p.summary.apogee_m,
+                downrange_m: p.summary.downrange_m,
+                time_to_apogee_s: p.summary.time_to_apogee_s,
+                v_tip_mps: p.summary.v_tip_mps,
+                outcome: p.summary.outcome.clone(),
+                received_age_s: secs(now.saturating_duration_since(*t)),
+                points,
+            }
+        });
+        let status = self.status.as_ref().map(|(s, t)| StatusView {
+            state: s.state.as_str(),
+            last_error: s.last_error.clone(),
+            uptime_s: s.uptime_s,
+            wind_received: s.wind_received,
+            bad_inputs: s.bad_inputs,
+            advice_published: s.advice_published,
+            rss_bytes: s.rss_bytes,
+            received_age_s: secs(now.saturating_duration_since(*t)),
+        });
+        PadDetail {
+            view: self.view(now, limits),
+            history,
+            preview,
+            status,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIMITS: Limits = Limits {
+        staleness_s: 10.0,
+        lost_after_s: 1.5,
+        site_limit_mps: Some(8.94),
+    };
+
+    fn advice(go: bool, gust: f64, critical: f64) -> LaunchAdvice {
+        LaunchAdvice {
+            site: "field".into(),
+            pad: "pad1".into(),
+            seq: 3,
+            gust_mps: gust,
+            critical_wind_mps: critical,
+            tilt_deg: 4.5,
+            tilt_azimuth_deg: 90.0,
+            go,
+            reasons: if go { vec![] } else { vec!["gust".into()] },
+            rocket: "<img src=x onerror=alert(1)>".into(),
+            ..LaunchAdvice::default()
+        }
+    }
+
+    #[test]
+    fn view_fresh_go_is_go() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(true, 5.0, 7.0), t0);
+        let v = p.view(t0 + Duration::from_millis(500), &LIMITS);
+        assert_eq!((v.state, v.go, v.stale, v.lost), ("go", true, false, false));
+        assert_eq!(v.tilt_deg, Some(4.5));
+        assert_eq!(
+            v.rocket, "<img src=x onerror=alert(1)>",
+            "names kept as text"
+        );
+        assert!(v.reasons.is_empty(), "{:?}", v.reasons);
+    }
+
+    #[test]
+    fn view_nothing_heard_no_data() {
+        let v = PadState::new("pad1").view(Instant::now(), &LIMITS);
+        assert_eq!(
+            (v.state, v.go, v.stale, v.lost),
+            ("no-data", false, true, true)
+        );
+        assert_eq!(v.reasons, ["no advice received yet"]);
+    }
+
+    #[test]
+    fn view_node_silent_past_loss_limit_no_data() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(true, 5.0, 7.0), t0);
+        let v = p.view(t0 + Duration::from_millis(1400), &LIMITS);
+        assert_eq!(v.state, "go", "within the loss limit");
+        let v = p.view(t0 + Duration::from_millis(1600), &LIMITS);
+        assert_eq!((v.state, v.go, v.lost), ("no-data", false, true));
+        assert!(
+            v.reasons[0].starts_with("node not heard from"),
+            "{:?}",
+            v.reasons
+        );
+    }
+
+    #[test]
+    fn view_status_keeps_node_heard_but_old_advice_no_data() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        let mut a = advice(true, 5.0, 7.0);
+        a.age_s = 9.0;
+        p.on_advice(a, t0);
+        p.on_status(NodeStatus::default(), t0 + Duration::from_millis(1200));
+        let v = p.view(t0 + Duration::from_millis(1300), &LIMITS);
+        assert_eq!((v.state, v.lost), ("no-data", false), "9 s + 1.3 s > 10 s");
+        assert!(
+            v.reasons[0].starts_with("advice is 10.3 s old"),
+            "{:?}",
+            v.reasons
+        );
+    }
+
+    #[test]
+    fn view_go_with_gust_at_critical_is_no_go() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(true, 7.0, 7.0), t0);
+        let v = p.view(t0, &LIMITS);
+        assert_eq!((v.state, v.go, v.advice_go), ("no-go", false, Some(true)));
+        p.on_advice(advice(true, 9.0, 12.0), t0);
+        let v = p.view(t0, &LIMITS);
+        assert_eq!(
+            v.state, "no-go",
+            "gust above the site limit: {:?}",
+            v.reasons
+        );
+        p.on_advice(advice(true, f64::NAN, 12.0), t0);
+        assert_eq!(p.view(t0, &LIMITS).state, "no-go", "NaN is not below");
+    }
+
+    #[test]
+    fn view_no_go_advice_shows_node_reasons() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(false, 9.0, 7.0), t0);
+        let v = p.view(t0, &LIMITS);
+        assert_eq!((v.state, v.go), ("no-go", false));
+        assert_eq!(v.reasons, ["gust"]);
+    }
+
+    #[test]
+    fn history_bins_bounded_to_ten_minutes() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        for i in 0..(20 * 60 * 10) {
+            let mut w = WindSample::new(3.0, 270.0);
+            w.gust_mps = Some(3.0 + f64::from(i % 10));
+            p.on_wind(w, t0 + Duration::from_millis(100 * u64::from(i as u32)));
+        }
+        assert!(p.history_len() <= 601, "{}", p.history_len());
+        let d = p.detail(t0 + Duration::from_secs(1200), &LIMITS);
+        assert!(d.history.iter().all(|b| b.ago_s <= 600.0 + 1e-9));
+        assert!(d.history.iter().all(|b| (b.gust_mps - 12.0).abs() < 1e-9));
+        assert!(d.history.iter().all(|b| (b.speed_mps - 3.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn preview_thinned_keeps_last_point() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        let samples = (0..1001)
+            .map(|i| tipoff_msgs::TrajectorySample {
+                t_s: f64::from(i) * 0.01,
+                y_m: f64::from(i),
+                ..Default::default()
+            })
+            .collect();
+        p.on_preview(
+            TrajectoryPreview {
+                samples,
+                ..Default::default()
+            },
+            t0,
+        );
+        let d = p.detail(t0, &LIMITS);
+        let pts = d.preview.expect("preview").points;
+        assert!(pts.len() <= MAX_PREVIEW_POINTS + 1, "{}", pts.len());
+        assert_eq!(pts.last().expect("points").y_m, 1000.0);
+    }
+}

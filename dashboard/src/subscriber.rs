@@ -1,0 +1,96 @@
+//! The Zenoh side: subscribers on `tipoff/<site>/*/{advice,status,preview,wind}` (key
+//! expressions from `tipoff_msgs::keys` only). Read-only: the dashboard declares no publisher
+//! and no queryable, and puts nothing.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use tipoff_msgs::{Encoding, Topic, keys};
+use tokio::sync::watch;
+use tokio::task::JoinHandle;
+use zenoh::Session;
+use zenoh::bytes::Encoding as ZEncoding;
+use zenoh::sample::Sample;
+
+use crate::error::{Error, Result};
+use crate::hub::{Event, Hub};
+
+/// The topics the dashboard reads.
+pub const TOPICS: [Topic; 4] = [Topic::Advice, Topic::Status, Topic::Preview, Topic::Wind];
+
+/// A sink for every accepted message besides the hub (the Foxglove server).
+pub trait Sink: Send + Sync + 'static {
+    /// Called for each accepted message of `pad`, in arrival order.
+    fn log(&self, pad: &str, event: &Event);
+}
+
+/// The tipoff encoding a Zenoh encoding names; JSON when it names none (`zenoh/bytes`, the
+/// default of a publisher that sets none).
+pub fn payload_encoding(z: &ZEncoding) -> Result<Encoding> {
+    let text = z.to_string();
+    let base = text.split(';').next().unwrap_or("");
+    match base {
+        "" | "zenoh/bytes" | "zenoh/string" | "text/plain" => Ok(Encoding::Json),
+        _ => Ok(Encoding::from_mime(&text)?),
+    }
+}
+
+fn on_sample(hub: &Hub, sinks: &[Arc<dyn Sink>], sample: &Sample) {
+    let decoded = payload_encoding(sample.encoding()).and_then(|enc| {
+        hub.decode(
+            sample.key_expr().as_str(),
+            &sample.payload().to_bytes(),
+            enc,
+        )
+    });
+    match decoded {
+        Ok((pad, event)) => {
+            for s in sinks {
+                s.log(&pad, &event);
+            }
+            hub.apply(&pad, event, Instant::now());
+        }
+        Err(e) => hub.refuse(&e),
+    }
+}
+
+/// Declares the subscribers on `session` and spawns the task that feeds `hub` (and `sinks`)
+/// until `stop` turns true.
+pub async fn spawn(
+    session: &Session,
+    hub: Arc<Hub>,
+    sinks: Vec<Arc<dyn Sink>>,
+    mut stop: watch::Receiver<bool>,
+) -> Result<JoinHandle<()>> {
+    let mut subs = Vec::new();
+    for topic in TOPICS {
+        let key = keys::all_pads(hub.site(), topic);
+        let sub = session
+            .declare_subscriber(key.clone())
+            .await
+            .map_err(|e| Error::Zenoh {
+                what: format!("declaring the subscriber on {key}"),
+                message: e.to_string(),
+            })?;
+        subs.push(sub);
+    }
+    let [advice, status, preview, wind]: [_; 4] = subs
+        .try_into()
+        .map_err(|_| Error::Key("four subscribers".into()))?;
+    Ok(tokio::spawn(async move {
+        loop {
+            let sample = tokio::select! {
+                _ = stop.changed() => break,
+                s = advice.recv_async() => s,
+                s = status.recv_async() => s,
+                s = preview.recv_async() => s,
+                s = wind.recv_async() => s,
+            };
+            match sample {
+                Ok(s) => on_sample(&hub, &sinks, &s),
+                Err(_) => break,
+            }
+        }
+        drop((advice, status, preview, wind));
+    }))
+}

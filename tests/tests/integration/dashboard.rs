@@ -1,0 +1,339 @@
+//! The dashboard against a real node, in-process peers on loopback (multicast scouting off,
+//! ports from the OS): `/api/pads` follows the node's GO → NO-GO, shows the node's tilt and
+//! azimuth, goes NO DATA within 2 s of the node stopping; the WebSocket push carries a rocket
+//! name that looks like markup as a plain JSON string; the pages carry no data. Every wait is
+//! bounded.
+
+use std::net::SocketAddr;
+use std::time::{Duration, Instant};
+
+use futures_util::StreamExt;
+use serde_json::Value;
+use tipoff_dashboard::{DashboardHandle, Limits, Settings};
+use tipoff_msgs::{Encoding, LaunchAdvice, Topic, WindSample, keys};
+use tipoff_node::config::NodeConfig;
+use tipoff_node::daemon;
+use tipoff_node::transport::zenoh::{self as zt, NodeHandle, Role};
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use zenoh::Session;
+use zenoh::pubsub::Publisher;
+
+use crate::common::{bounded, repo};
+
+const SITE: &str = "field";
+const XSS: &str = "<img src=x onerror=alert(1)>";
+
+/// config/node.toml for `pad` on a loopback port of its own, heartbeat 0.2 s.
+fn config(pad: &str) -> NodeConfig {
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = pad.into();
+    c.zenoh = zt::loopback_peer(&[]);
+    c.publish.heartbeat_s = 0.2;
+    c.wind.staleness_s = 30.0;
+    c
+}
+
+fn limits() -> Limits {
+    Limits {
+        staleness_s: 30.0,
+        lost_after_s: 1.0,
+        site_limit_mps: Some(8.94),
+    }
+}
+
+async fn client(connect: &[String]) -> Session {
+    let settings = tipoff_node::config::ZenohSettings {
+        mode: Some(tipoff_node::config::ZenohMode::Peer),
+        listen: vec![],
+        connect: connect.to_vec(),
+        config_file: None,
+        scouting: false,
+    };
+    bounded("a session", zt::open(&settings, Role::Client))
+        .await
+        .expect("session opens")
+}
+
+struct Rig {
+    node: NodeHandle,
+    anemometer: Session,
+    wind: Publisher<'static>,
+    dash_session: Session,
+    dash: DashboardHandle,
+}
+
+async fn rig(c: &NodeConfig) -> Rig {
+    let node = bounded(
+        "the node to start",
+        daemon::start(c, daemon::default_options(c)),
+    )
+    .await
+    .expect("node starts");
+    let anemometer = client(node.locators()).await;
+    let wind = zt::declare_publisher::<WindSample>(
+        &anemometer,
+        keys::key(SITE, &c.pad, Topic::Wind),
+        Encoding::Json,
+    )
+    .await
+    .expect("wind publisher");
+    assert!(zt::wait_for_subscriber(&wind, Duration::from_secs(10)).await);
+    // The dashboard reads on the anemometer's session, as in `run --demo`: peers that listen
+    // nowhere reach each other only through a router, and the node does not route.
+    let dash_session = anemometer.clone();
+    let settings = Settings {
+        site: SITE.into(),
+        http: "127.0.0.1:0".parse().expect("addr"),
+        limits: limits(),
+    };
+    let dash = bounded(
+        "the dashboard to start",
+        tipoff_dashboard::start(&dash_session, &settings, Vec::new()),
+    )
+    .await
+    .expect("dashboard starts");
+    Rig {
+        node,
+        anemometer,
+        wind,
+        dash_session,
+        dash,
+    }
+}
+
+impl Rig {
+    async fn send(&self, speed: f64, from: f64, gust: f64) {
+        let w = WindSample {
+            stamp: zt::now(),
+            speed_mps: speed,
+            direction_from_deg: from,
+            gust_mps: Some(gust),
+            source: "test-anemometer".into(),
+        };
+        self.wind
+            .put(Encoding::Json.encode(&w).expect("encodes"))
+            .await
+            .expect("put");
+    }
+
+    async fn close(self) {
+        self.dash.stop().await;
+        drop(self.wind);
+        let _ = self.anemometer.close().await;
+        let _ = self.dash_session.close().await;
+        let _ = self.node.stop().await;
+    }
+}
+
+/// A GET over plain HTTP/1.1: (status, headers, body).
+async fn get(addr: SocketAddr, path: &str) -> (u16, String, String) {
+    bounded("an HTTP GET", async {
+        let mut s = tokio::net::TcpStream::connect(addr).await.expect("connect");
+        let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
+        s.write_all(req.as_bytes()).await.expect("write");
+        let mut buf = Vec::new();
+        s.read_to_end(&mut buf).await.expect("read");
+        let text = String::from_utf8(buf).expect("utf-8 response");
+        let (head, body) = text.split_once("\r\n\r\n").expect("head and body");
+        let status = head
+            .split(' ')
+            .nth(1)
+            .and_then(|c| c.parse().ok())
+            .expect("status code");
+        (status, head.to_ascii_lowercase(), body.to_string())
+    })
+    .await
+}
+
+async fn pads(addr: SocketAddr) -> Vec<Value> {
+    let (status, head, body) = get(addr, "/api/pads").await;
+    assert_eq!(status, 200, "{head}");
+    assert!(head.contains("content-type: application/json"), "{head}");
+    serde_json::from_str(&body).expect("a JSON list")
+}
+
+/// Polls `/api/pads` until `pad` satisfies `pred`; returns it and when it did.
+async fn until(addr: SocketAddr, pad: &str, what: &str, pred: impl Fn(&Value) -> bool) -> Value {
+    bounded(what, async {
+        loop {
+            if let Some(p) = pads(addr).await.into_iter().find(|p| p["pad"] == pad)
+                && pred(&p)
+            {
+                return p;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    })
+    .await
+}
+
+fn latest_advice(node: &NodeHandle) -> LaunchAdvice {
+    node.advisor()
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .advice(zt::now())
+        .expect("the node has advice")
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_api_go_then_nogo_then_no_data_within_2s() {
+    let c = config("pad1");
+    let rig = rig(&c).await;
+    let addr = rig.dash.http_addr();
+    rig.send(2.0, 270.0, 2.5).await;
+    let p = until(addr, "pad1", "GO on the dashboard", |p| p["state"] == "go").await;
+    assert_eq!(p["go"], true);
+    assert_eq!(p["stale"], false);
+    for key in [
+        "pad",
+        "go",
+        "stale",
+        "tilt_deg",
+        "tilt_azimuth_deg",
+        "critical_wind_mps",
+        "wind_speed_mps",
+        "wind_from_deg",
+        "gust_mps",
+        "rocket",
+        "motor",
+        "age_s",
+        "reasons",
+    ] {
+        assert!(p.get(key).is_some(), "/api/pads lacks {key}: {p}");
+    }
+    // The tilt and azimuth shown are the node's advice of the same seq (exactly: JSON floats
+    // round-trip).
+    let a = latest_advice(&rig.node);
+    let p = until(addr, "pad1", "the node's latest seq", |p| p["seq"] == a.seq).await;
+    assert_eq!(p["tilt_deg"].as_f64(), Some(a.tilt_deg));
+    assert_eq!(p["tilt_azimuth_deg"].as_f64(), Some(a.tilt_azimuth_deg));
+    assert_eq!(p["critical_wind_mps"].as_f64(), Some(a.critical_wind_mps));
+    assert!(
+        (a.tilt_azimuth_deg - 90.0).abs() < 1e-6,
+        "wind from 270 → lean toward 90"
+    );
+    assert_eq!(p["rocket"], a.rocket.as_str());
+    let critical = a.critical_wind_mps;
+
+    // A gust above the critical wind: NO-GO with the node's reason.
+    rig.send(2.0, 270.0, critical + 1.0).await;
+    let p = until(addr, "pad1", "NO-GO after the gust", |p| {
+        p["state"] == "no-go"
+    })
+    .await;
+    assert_eq!(p["go"], false);
+    let reasons = p["reasons"].as_array().expect("reasons");
+    assert!(
+        reasons
+            .iter()
+            .any(|r| r.as_str().is_some_and(|r| r.contains("critical"))),
+        "{reasons:?}"
+    );
+
+    // The node stops: NO DATA within 2 s.
+    let Rig {
+        node,
+        anemometer,
+        wind,
+        dash_session,
+        dash,
+    } = rig;
+    drop(wind);
+    let _ = anemometer.close().await;
+    bounded("the node to stop", node.stop())
+        .await
+        .expect("clean stop");
+    let stopped = Instant::now();
+    let p = until(addr, "pad1", "NO DATA after the node stops", |p| {
+        p["state"] == "no-data"
+    })
+    .await;
+    let took = stopped.elapsed();
+    assert!(took < Duration::from_secs(2), "NO DATA after {took:?}");
+    assert_eq!(
+        (p["go"].clone(), p["lost"].clone()),
+        (false.into(), true.into())
+    );
+    dash.stop().await;
+    let _ = dash_session.close().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_push_carries_markup_names_as_text_and_pages_carry_no_data() {
+    let dir = std::env::temp_dir().join(format!("tipoff-dash-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let mut c = config("xss");
+    let text = std::fs::read_to_string(&c.rocket).expect("rocket file");
+    let name_line = text
+        .lines()
+        .find(|l| l.starts_with("name = "))
+        .expect("a name line");
+    let rocket = dir.join("xss.toml");
+    std::fs::write(&rocket, text.replace(name_line, &format!("name = {XSS:?}"))).expect("write");
+    c.rocket = rocket;
+    let rig = rig(&c).await;
+    let addr = rig.dash.http_addr();
+
+    let (mut ws, _) = bounded(
+        "the WebSocket",
+        tokio_tungstenite::connect_async(format!("ws://{addr}/ws")),
+    )
+    .await
+    .expect("WebSocket connects");
+    rig.send(2.0, 90.0, 2.5).await;
+    let msg = bounded("a push naming the rocket", async {
+        loop {
+            let m = ws.next().await.expect("open").expect("a message");
+            if let tokio_tungstenite::tungstenite::Message::Text(t) = m {
+                let v: Value = serde_json::from_str(t.as_str()).expect("JSON push");
+                if v["pads"]
+                    .as_array()
+                    .is_some_and(|ps| ps.iter().any(|p| p["rocket"] != ""))
+                {
+                    return v;
+                }
+            }
+        }
+    })
+    .await;
+    assert_eq!(msg["type"], "pads");
+    assert_eq!(
+        msg["pads"][0]["rocket"], XSS,
+        "the name, unchanged, as a string"
+    );
+    assert_eq!(msg["pads"][0]["pad"], "xss");
+
+    // The pages are static: no data in them, scripts only from the server, no inline script.
+    for path in ["/", "/pad/xss"] {
+        let (status, head, body) = get(addr, path).await;
+        assert_eq!(status, 200, "{path}");
+        assert!(head.contains("content-security-policy: default-src 'none'; script-src 'self'"));
+        assert!(
+            !body.contains("onerror") && !body.contains("<script>"),
+            "{body}"
+        );
+    }
+    for path in ["/pad/%3Cimg%20src=x%3E", "/api/pads/%3Cb%3E", "/nope"] {
+        let (status, _, body) = get(addr, path).await;
+        assert_eq!(status, 404, "{path}");
+        assert!(!body.contains('<'), "the path is not echoed: {body}");
+    }
+    // The pad page's data: the wind history.
+    let d = bounded("wind in the pad's history", async {
+        loop {
+            rig.send(2.0, 90.0, 2.5).await;
+            let (status, _, body) = get(addr, "/api/pads/xss").await;
+            assert_eq!(status, 200);
+            let d: Value = serde_json::from_str(&body).expect("JSON");
+            if d["history"].as_array().is_some_and(|h| !h.is_empty()) {
+                return d;
+            }
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+    })
+    .await;
+    assert_eq!(d["rocket"], XSS);
+    assert_eq!(d["wind"]["source"], "test-anemometer");
+    rig.close().await;
+    let _ = std::fs::remove_dir_all(&dir);
+}
