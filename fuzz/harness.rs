@@ -452,7 +452,14 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
         return Ok(RunStats::default()); // a named refusal of the configuration
     };
     let s = &setup.settings;
-    let mut oracle = WindOracle::new(s.limits, s.span_s, s.staleness_s);
+    // The oracle knows the rocket and launcher, and every motor the advice may be for (the
+    // configured one, each one a selection names, looked up as the advisor would): each GO is
+    // judged by its own physics too.
+    let mut oracle =
+        WindOracle::new(s.limits, s.span_s, s.staleness_s).with_pad(&setup.rocket, s.launcher_m);
+    if let Some(m) = &setup.motor {
+        oracle.motor(m);
+    }
     let mut stats = RunStats::default();
     let step = |now: Time, dt_s: f64| Time::from_secs_f64((now.as_secs_f64() + dt_s).max(0.0));
     for (i, op) in ops.iter().enumerate() {
@@ -474,6 +481,9 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
             }
             Op::Motor { dt_s, selection } => {
                 now = step(now, *dt_s);
+                if let Ok(m) = catalog().find(&selection.motor, selection.manufacturer.as_deref()) {
+                    oracle.motor(m);
+                }
                 let before = advisor.advice(now).map(|a| (a.seq, a.motor));
                 let u = advisor.on_motor(now, selection.clone());
                 let refused = !s.allowed_motor_sources.is_empty()
@@ -521,14 +531,69 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
     Ok(stats)
 }
 
-/// The fuzz entry point for the advisor: setup and operations from one byte stream.
-pub fn fuzz_advisor(data: &[u8]) {
+/// The fuzz entry point for the advisor: setup and operations from one byte stream. Returns
+/// what the run saw (the callers count the GO cases: a stream that never yields GO proves
+/// nothing).
+pub fn fuzz_advisor(data: &[u8]) -> RunStats {
     let mut b = Bytes::new(data);
     let Some(setup) = Setup::from_bytes(&mut b) else {
-        return;
+        return RunStats::default();
     };
     let ops = ops_from_bytes(&mut b, 256);
-    if let Err(e) = run_advisor(&setup, &ops) {
-        panic!("safety invariant violated: {e}\nsetup: {setup:?}");
+    match run_advisor(&setup, &ops) {
+        Ok(stats) => stats,
+        Err(e) => panic!("safety invariant violated: {e}\nsetup: {setup:?}"),
     }
+}
+
+/// Counts of GO over many runs, with a floor: at least `floor_per_mille` ‰ of the runs must
+/// have published a GO once `runs` reaches `check_from` (and at every later power of two), or
+/// the counts are reported and the process panics.
+#[derive(Debug, Default)]
+pub struct GoCounter {
+    runs: std::sync::atomic::AtomicU64,
+    runs_with_go: std::sync::atomic::AtomicU64,
+    go_advice: std::sync::atomic::AtomicU64,
+}
+
+impl GoCounter {
+    /// A counter at zero.
+    pub const fn new() -> Self {
+        use std::sync::atomic::AtomicU64;
+        Self {
+            runs: AtomicU64::new(0),
+            runs_with_go: AtomicU64::new(0),
+            go_advice: AtomicU64::new(0),
+        }
+    }
+
+    /// Adds one run; returns (runs, runs with a GO, GO advice) so far.
+    pub fn add(&self, stats: RunStats) -> (u64, u64, u64) {
+        use std::sync::atomic::Ordering::Relaxed;
+        let runs = self.runs.fetch_add(1, Relaxed) + 1;
+        let with_go = self
+            .runs_with_go
+            .fetch_add(u64::from(stats.go > 0), Relaxed)
+            + u64::from(stats.go > 0);
+        let go = self.go_advice.fetch_add(stats.go as u64, Relaxed) + stats.go as u64;
+        (runs, with_go, go)
+    }
+
+    /// (runs, runs with a GO, GO advice) so far.
+    pub fn get(&self) -> (u64, u64, u64) {
+        use std::sync::atomic::Ordering::Relaxed;
+        (
+            self.runs.load(Relaxed),
+            self.runs_with_go.load(Relaxed),
+            self.go_advice.load(Relaxed),
+        )
+    }
+}
+
+/// Panics when fewer than `floor_per_mille` ‰ of `runs` had a GO (a vacuous run).
+pub fn assert_go_floor(what: &str, (runs, with_go, go): (u64, u64, u64), floor_per_mille: u64) {
+    assert!(
+        with_go * 1000 >= floor_per_mille * runs,
+        "{what}: only {with_go} of {runs} runs produced a GO ({go} GO advice), below the floor of {floor_per_mille} per mille: the safety check would be vacuous"
+    );
 }

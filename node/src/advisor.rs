@@ -267,6 +267,21 @@ impl Advisor {
         &self.settings
     }
 
+    /// The rocket.
+    pub fn rocket(&self) -> &Rocket {
+        &self.rocket
+    }
+
+    /// The motor catalog selections are looked up in.
+    pub fn catalog(&self) -> &Catalog {
+        &self.catalog
+    }
+
+    /// The motor in force (none before a selection when no default is configured).
+    pub fn motor(&self) -> Option<&Motor> {
+        self.motor.as_ref().map(|m| m.motor.as_ref())
+    }
+
     /// The counters.
     pub fn counters(&self) -> Counters {
         self.counters

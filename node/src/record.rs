@@ -876,7 +876,29 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
         .setup
         .as_ref()
         .map_or_else(|| advisor.settings().clone(), |s| s.settings.clone());
-    let mut oracle = WindOracle::new(settings.limits, settings.span_s, settings.staleness_s);
+    // The oracle's own physics judges each GO for the recorded rocket (the record's attachment;
+    // the advisor's when it has none) on the recorded launcher, with every motor the advice may
+    // be for: the advisor's, the record's default, and each one a selection names.
+    let pad_rocket = record
+        .rocket_toml
+        .as_deref()
+        .and_then(|t| Rocket::from_toml_str(t, ROCKET_ATTACHMENT).ok())
+        .unwrap_or_else(|| advisor.rocket().clone());
+    let mut oracle = WindOracle::new(settings.limits, settings.span_s, settings.staleness_s)
+        .with_pad(&pad_rocket, settings.launcher_m);
+    if let Some(m) = advisor.motor() {
+        oracle.motor(m);
+    }
+    if let Some(setup) = &record.setup
+        && let Ok(Some(m)) = crate::daemon::default_motor(
+            &pad_rocket,
+            advisor.catalog(),
+            setup.motor.as_deref(),
+            setup.motor_manufacturer.as_deref(),
+        )
+    {
+        oracle.motor(&m);
+    }
     let started = record.started();
     let t_s = |at: Time| at.seconds_since(started);
     let mut report = ReplayReport {
@@ -894,6 +916,10 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
             }
             Entry::Motor(m) => {
                 report.inputs += 1;
+                if let Ok(found) = advisor.catalog().find(&m.motor, m.manufacturer.as_deref()) {
+                    let found = found.clone();
+                    oracle.motor(&found);
+                }
                 advisor.on_motor(now, m.clone());
             }
             Entry::Undecodable(topic, _) => {

@@ -66,13 +66,26 @@ proptest! {
     }
 }
 
-proptest! {
-    #![proptest_config(config(400))]
-
-    #[test]
-    fn advisor_random_operation_streams_keep_invariants(bytes in prop::collection::vec(any::<u8>(), 0..1500)) {
-        harness::fuzz_advisor(&bytes);
+/// Random byte streams through the advisor, every advice checked by the oracle; the runs that
+/// produced a GO are counted and must be at least 10 % of them (about half are: 214 of 400), or
+/// the check would be vacuous.
+#[test]
+fn advisor_random_operation_streams_keep_invariants() {
+    let mut runner = proptest::test_runner::TestRunner::new(config(400));
+    let counter = harness::GoCounter::new();
+    let result = runner.run(&prop::collection::vec(any::<u8>(), 0..1500), |bytes| {
+        counter.add(harness::fuzz_advisor(&bytes));
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    let counts = counter.get();
+    eprintln!(
+        "advisor streams: {} of {} runs produced a GO ({} GO advice)",
+        counts.1, counts.0, counts.2
+    );
+    harness::assert_go_floor("advisor streams", counts, 100);
 }
 
 #[test]

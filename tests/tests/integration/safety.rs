@@ -3,11 +3,13 @@
 //! through the advisor: never GO when the gust reaches the critical wind speed or the site limit,
 //! when the wind is stale, with no motor, with a margin that is not positive, or with a tilt
 //! beyond the site's maximum. Every advice published, repeated or answered to a `get` is judged by
-//! `tipoff_node::safety::WindOracle`, which re-derives these from the wind it saw itself.
+//! `tipoff_node::safety::WindOracle`, which re-derives these from the wind it saw itself and
+//! recomputes the tip-off velocity, critical wind and margin sign by its own physics.
 
 use crate::fuzz::harness;
 use harness::{Op, RocketVariant, Setup};
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
 use tipoff_msgs::{MotorSelection, Time, WindSample};
@@ -109,25 +111,53 @@ fn setup(
     })
 }
 
-proptest! {
-    #![proptest_config(crate::fuzz::config(300))]
-
-    #[test]
-    fn random_rockets_motors_winds_never_go_when_unsafe(
-        variant in variant(),
-        motor in prop::option::weighted(0.9, 0..64usize),
-        limits in limits(),
-        span_s in prop_oneof![Just(1.0), Just(5.0), Just(10.0)],
-        staleness_s in prop_oneof![Just(2.0), Just(10.0)],
-        restricted in prop::bool::ANY,
-        ops in prop::collection::vec(op(), 1..60),
-    ) {
-        if let Some(s) = setup(variant, motor, limits, span_s, staleness_s, restricted)
-            && let Err(e) = harness::run_advisor(&s, &ops) {
-                let setup = format!("{s:?}");
-                panic!("VIOLATION {e}\nsetup: {}", &setup[setup.len().saturating_sub(700)..]);
+/// Random rockets, motors, limits and wind histories through the advisor, every advice judged by
+/// the oracle (with its own physics of each motor); the runs that produced a GO are counted and
+/// must be at least 20 % of them (about 60 % are: 189 of 300), or the property would be vacuous.
+#[test]
+fn random_rockets_motors_winds_never_go_when_unsafe() {
+    let strategy = (
+        variant(),
+        prop::option::weighted(0.9, 0..64usize),
+        limits(),
+        prop_oneof![Just(1.0), Just(5.0), Just(10.0)],
+        prop_oneof![Just(2.0), Just(10.0)],
+        prop::bool::ANY,
+        prop::collection::vec(op(), 1..60),
+    );
+    let mut runner = proptest::test_runner::TestRunner::new(crate::fuzz::config(300));
+    let counter = harness::GoCounter::new();
+    let result = runner.run(
+        &strategy,
+        |(variant, motor, limits, span_s, staleness_s, restricted, ops)| {
+            let Some(s) = setup(variant, motor, limits, span_s, staleness_s, restricted) else {
+                counter.add(harness::RunStats::default());
+                return Ok(());
+            };
+            match harness::run_advisor(&s, &ops) {
+                Ok(stats) => {
+                    counter.add(stats);
+                    Ok(())
+                }
+                Err(e) => {
+                    let setup = format!("{s:?}");
+                    Err(TestCaseError::fail(format!(
+                        "VIOLATION {e}\nsetup: {}",
+                        &setup[setup.len().saturating_sub(700)..]
+                    )))
+                }
             }
+        },
+    );
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    let counts = counter.get();
+    eprintln!(
+        "safety property: {} of {} runs produced a GO ({} GO advice)",
+        counts.1, counts.0, counts.2
+    );
+    harness::assert_go_floor("safety property", counts, 200);
 }
 
 fn t(s: f64) -> Time {
@@ -236,40 +266,43 @@ fn no_motor_no_go() {
 
 #[test]
 fn cg_behind_cp_no_go_static_margin() {
+    // The loaded CG pinned 1 cm behind the Cp the oracle computes (inside the rocket, so the
+    // estimator accepts it): the advice must be NO-GO on the margin, and the oracle agrees.
     let (s, _) = reference();
-    let rocket = RocketVariant {
-        file: 0,
-        fin_span_scale: 1.0,
-        cg_shift_cal: Some(40.0),
-        ballast: None,
-    }
-    .build();
-    let Ok(rocket) = rocket else {
-        return; // refused outright with a named error: also never GO
-    };
-    let motor = rocket
+    let motor = s
+        .rocket
         .reference_motor(harness::catalog())
         .expect("m")
         .expect("m");
-    match Advisor::new(
+    let limits = Limits::default();
+    let cp = tipoff_node::safety::PadPhysics::new(&s.rocket, &motor, 1.0, &limits)
+        .expect("physics")
+        .cp_m;
+    let rocket = s
+        .rocket
+        .with_cg(cp + 0.01)
+        .expect("a CG inside the rocket is accepted");
+    let own = tipoff_node::safety::PadPhysics::new(&rocket, &motor, 1.0, &limits).expect("physics");
+    assert!(own.static_margin_cal < 0.0, "{own:?}");
+    let mut a = Advisor::new(
         s.settings.clone(),
         rocket,
         harness::catalog().clone(),
         Some(motor),
         t(0.0),
-    ) {
-        Ok(mut a) => {
-            let u = a.on_wind(t(1.0), WindSample::new(1.0, 270.0));
-            let adv = u.advice.expect("advice");
-            assert!(!adv.go);
-            assert!(
-                adv.reasons.iter().any(|r| r.contains("static margin")),
-                "{:?}",
-                adv.reasons
-            );
-        }
-        Err(e) => assert!(!e.to_string().is_empty()),
-    }
+    )
+    .expect("the advisor accepts the rocket");
+    let adv = a
+        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
+        .advice
+        .expect("advice");
+    assert!(!adv.go);
+    assert!(adv.static_margin_cal < 0.0, "{}", adv.static_margin_cal);
+    assert!(
+        adv.reasons.iter().any(|r| r.contains("static margin")),
+        "{:?}",
+        adv.reasons
+    );
 }
 
 #[test]

@@ -1,0 +1,219 @@
+//! The wind the advisor was fed, kept by the oracle itself, and the pad the advice is for.
+
+use std::collections::VecDeque;
+
+use tipoff_estimator::advice::Limits;
+use tipoff_estimator::motor::Motor;
+use tipoff_estimator::rocket::Rocket;
+use tipoff_msgs::{LaunchAdvice, Time, WindSample};
+
+use crate::check::{PHYSICS_REL_TOL, physics_violations, violations};
+use crate::physics::PadPhysics;
+
+/// Relative slack for comparing the advice's gust with the oracle's own window (the advisor
+/// sums in another order).
+const REL_TOL: f64 = 1e-9;
+
+/// Which motor: designation, manufacturer and source file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct MotorKey {
+    designation: String,
+    manufacturer: String,
+    source: String,
+}
+
+impl MotorKey {
+    fn of(m: &Motor) -> Self {
+        MotorKey {
+            designation: m.designation.clone(),
+            manufacturer: m.manufacturer.clone(),
+            source: m.source.clone(),
+        }
+    }
+}
+
+/// The wind an advisor was fed, kept by the oracle itself: every valid sample with its receive
+/// time, for `span_s` (plus the newest). With [`WindOracle::with_pad`] and
+/// [`WindOracle::motor`] it also knows the rocket, the launcher and the motors the advice may be
+/// for, and judges each GO against its own physics ([`PadPhysics`]).
+#[derive(Clone, Debug)]
+pub struct WindOracle {
+    limits: Limits,
+    span_s: f64,
+    staleness_s: f64,
+    samples: VecDeque<(Time, f64)>,
+    newest: Option<Time>,
+    /// The latest clock reading seen ([`WindOracle::clock`]).
+    latest: Option<Time>,
+    /// The rocket (as the advisor uses it) and the launcher length (m).
+    pad: Option<(Rocket, f64)>,
+    /// The oracle's physics of each motor it was told of (by designation, manufacturer and
+    /// source), or why it has none.
+    motors: Vec<(MotorKey, Result<PadPhysics, String>)>,
+}
+
+impl WindOracle {
+    /// An oracle for an advisor with these limits, window span and staleness limit.
+    pub fn new(limits: Limits, span_s: f64, staleness_s: f64) -> Self {
+        Self {
+            limits,
+            span_s,
+            staleness_s,
+            samples: VecDeque::new(),
+            newest: None,
+            latest: None,
+            pad: None,
+            motors: Vec::new(),
+        }
+    }
+
+    /// The rocket (as the advisor uses it, overrides applied) and the launcher length (m): from
+    /// now on every GO is also judged by the oracle's own physics of the motor it names, which
+    /// must be one the oracle was told of ([`WindOracle::motor`]).
+    pub fn with_pad(mut self, rocket: &Rocket, launcher_m: f64) -> Self {
+        self.pad = Some((rocket.clone(), launcher_m));
+        self
+    }
+
+    /// A motor the advice may be for (the configured one, or one a selection names, looked up
+    /// as the advisor would). Its physics is computed once; without [`WindOracle::with_pad`]
+    /// nothing happens.
+    pub fn motor(&mut self, motor: &Motor) {
+        let Some((rocket, launcher_m)) = &self.pad else {
+            return;
+        };
+        let key = MotorKey::of(motor);
+        if self.motors.iter().any(|(k, _)| *k == key) {
+            return;
+        }
+        let physics = PadPhysics::new(rocket, motor, *launcher_m, &self.limits);
+        self.motors.push((key, physics));
+    }
+
+    /// The oracle's physics for the motors it was told of (for reports and tests).
+    pub fn physics(&self) -> impl Iterator<Item = &PadPhysics> {
+        self.motors.iter().filter_map(|(_, p)| p.as_ref().ok())
+    }
+
+    /// Violations of the oracle's own physics by a GO `advice` (none without a pad).
+    fn pad_violations(&self, advice: &LaunchAdvice) -> Vec<String> {
+        let Some((_, launcher_m)) = &self.pad else {
+            return Vec::new();
+        };
+        if !advice.go {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        if (advice.launcher_m - launcher_m).abs() > PHYSICS_REL_TOL * launcher_m {
+            out.push(format!(
+                "GO for a {} m launcher, but the pad's is {launcher_m} m",
+                advice.launcher_m
+            ));
+        }
+        let candidates: Vec<&Result<PadPhysics, String>> = self
+            .motors
+            .iter()
+            .filter(|(k, _)| k.designation == advice.motor)
+            .map(|(_, p)| p)
+            .collect();
+        // Of several motors with that designation, the one whose critical wind is nearest.
+        let best = candidates
+            .iter()
+            .filter_map(|p| p.as_ref().ok())
+            .min_by(|a, b| {
+                let da = (a.critical_wind_mps - advice.critical_wind_mps).abs();
+                let db = (b.critical_wind_mps - advice.critical_wind_mps).abs();
+                da.total_cmp(&db)
+            });
+        match (best, candidates.first()) {
+            (Some(p), _) => out.extend(physics_violations(advice, p, &self.limits)),
+            (None, Some(Err(e))) => out.push(format!(
+                "GO for motor {:?}, for which the oracle finds: {e}",
+                advice.motor
+            )),
+            _ => out.push(format!(
+                "GO for motor {:?}, which the oracle was not told of",
+                advice.motor
+            )),
+        }
+        out
+    }
+
+    /// The advisor was called at `now` (any event: the advisor may age its window on each).
+    /// A clock that later steps back does not bring back a sample that had aged out by then:
+    /// a sample counts as received "within the span" only if it is within the span of both
+    /// the current and the latest clock reading.
+    pub fn clock(&mut self, now: Time) {
+        if self.latest.is_none_or(|l| now.seconds_since(l) > 0.0) {
+            self.latest = Some(now);
+        }
+    }
+
+    /// A wind sample was handed to the advisor at `now` (invalid ones are ignored, as the
+    /// advisor must).
+    pub fn wind(&mut self, now: Time, sample: &WindSample) {
+        if sample.validate().is_err() {
+            return;
+        }
+        self.clock(now);
+        self.samples.push_back((now, sample.peak_mps()));
+        self.newest = Some(now);
+        while self
+            .samples
+            .front()
+            .is_some_and(|(t, _)| now.seconds_since(*t) > self.span_s)
+        {
+            self.samples.pop_front();
+        }
+    }
+
+    /// Violations by an advice published at `now`: [`violations`], and a GO despite stale wind or
+    /// despite a sample of the last `span_s` whose gust reaches a limit, and a gust below one of
+    /// those samples (a gust lost from the window).
+    pub fn check(&self, now: Time, advice: &LaunchAdvice) -> Vec<String> {
+        let mut out = violations(advice, &self.limits);
+        out.extend(self.pad_violations(advice));
+        let latest = self.latest.unwrap_or(now);
+        let fresh = |t: &Time| {
+            now.seconds_since(*t) <= self.span_s && latest.seconds_since(*t) <= self.span_s
+        };
+        let max_peak = self
+            .samples
+            .iter()
+            .filter(|(t, _)| fresh(t))
+            .map(|(_, p)| *p)
+            .fold(0.0_f64, f64::max);
+        if max_peak > advice.gust_mps * (1.0 + REL_TOL) + REL_TOL {
+            out.push(format!(
+                "gust {} m/s in the advice, but {max_peak} m/s was received within {} s",
+                advice.gust_mps, self.span_s
+            ));
+        }
+        if advice.go {
+            match self.newest {
+                None => out.push("GO without any valid wind sample".into()),
+                Some(t) if now.seconds_since(t) > self.staleness_s => out.push(format!(
+                    "GO with wind {} s old (staleness limit {} s)",
+                    now.seconds_since(t),
+                    self.staleness_s
+                )),
+                Some(_) => {}
+            }
+            let own_critical = self
+                .physics()
+                .filter(|p| p.motor == advice.motor)
+                .map(|p| p.critical_wind_mps * (1.0 + PHYSICS_REL_TOL))
+                .fold(f64::INFINITY, f64::min);
+            if max_peak >= advice.critical_wind_mps
+                || max_peak >= own_critical
+                || max_peak >= self.limits.site_wind_limit_mps
+            {
+                out.push(format!(
+                    "GO although a gust of {max_peak} m/s was received within {} s",
+                    self.span_s
+                ));
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,377 @@
+//! The oracle against the estimator: it agrees with right advice and flags wrong advice.
+//!
+//! "Right advice" is the estimator's own (`PadModel::advise`, the path the node's advisor takes)
+//! turned into a `LaunchAdvice` as the advisor does; "wrong advice" is that advice with one
+//! dangerous mistake planted.
+
+use approx::assert_relative_eq;
+use rstest::rstest;
+use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel, estimate};
+use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::rocket::Rocket;
+use tipoff_msgs::{LaunchAdvice, Time, WindSample};
+use tipoff_safety::{PHYSICS_REL_TOL, PadPhysics, WindOracle, physics_violations, violations};
+
+const ROCKETS: [(&str, &str); 2] = [
+    (
+        "report-validation.toml",
+        include_str!("../../config/rockets/report-validation.toml"),
+    ),
+    (
+        "estes-alpha-iii.toml",
+        include_str!("../../config/rockets/estes-alpha-iii.toml"),
+    ),
+];
+
+fn rocket(i: usize) -> Rocket {
+    Rocket::from_toml_str(ROCKETS[i].1, ROCKETS[i].0).expect("bundled rocket parses")
+}
+
+fn reference_motor(r: &Rocket) -> Motor {
+    r.reference_motor(&Catalog::new())
+        .expect("motor")
+        .expect("the file names one")
+}
+
+/// The advice the node's advisor publishes for an estimate (its `to_advice`, fields the oracle
+/// reads).
+fn advice_of(e: &Estimate, r: &Rocket) -> LaunchAdvice {
+    LaunchAdvice {
+        stamp: Time::from_secs_f64(1_000.0),
+        site: "field".into(),
+        pad: "pad1".into(),
+        seq: 1,
+        age_s: 0.0,
+        rocket: r.name.clone(),
+        motor: e.motor.clone(),
+        motor_manufacturer: String::new(),
+        launcher_m: e.launcher_m,
+        wind_speed_mps: e.wind_speed_mps,
+        wind_from_deg: e.wind_from_deg,
+        gust_mps: e.gust_mps,
+        wind_samples: 1,
+        wind_span_s: 10.0,
+        wind_age_s: 0.0,
+        motor_age_s: -1.0,
+        v_tip_mps: e.v_tip_mps,
+        v_burnout_mps: e.v_burnout_mps,
+        apogee_m: e.apogee_m,
+        time_to_apogee_s: e.time_to_apogee_s,
+        natural_freq_rad_s: e.natural_freq_rad_s,
+        damping_ratio: e.damping_ratio,
+        alpha_wind_rad: e.alpha_wind_rad,
+        alpha_peak_rad: e.alpha_peak_rad,
+        gamma_wind_rad: e.gamma_wind_rad,
+        gamma_rad: e.gamma_rad,
+        turn_loss_m: e.turn_loss_m,
+        ymax_m: e.ymax_m,
+        ymax_tilted_m: e.ymax_tilted_m,
+        tilt_deg: e.tilt_deg,
+        tilt_azimuth_deg: e.tilt_azimuth_deg,
+        critical_wind_mps: e.critical_wind_mps,
+        static_margin_cal: e.static_margin_cal,
+        go: e.go,
+        reasons: e.reasons.clone(),
+    }
+}
+
+fn conditions(launcher_m: f64, wind: f64, gust: f64) -> Conditions {
+    Conditions {
+        launcher_m,
+        wind_speed_mps: wind,
+        wind_from_deg: 270.0,
+        gust_mps: gust,
+        ..Conditions::default()
+    }
+}
+
+/// The validation rocket with its motor, the oracle's physics on a 1 m launcher, and a right GO
+/// advice in a 1 m/s breeze (gust 1.5 m/s).
+fn right_go() -> (Rocket, PadPhysics, LaunchAdvice) {
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits::default();
+    let e = estimate(&r, &m, &conditions(1.0, 1.0, 1.5), &limits).expect("estimate");
+    assert!(e.go, "{:?}", e.reasons);
+    let p = PadPhysics::new(&r, &m, 1.0, &limits).expect("physics");
+    (r.clone(), p, advice_of(&e, &r))
+}
+
+#[test]
+fn agrees_with_the_estimator_on_every_bundled_motor() {
+    // The two code paths compute the same model by different numerics; the disagreement printed
+    // here is what PHYSICS_REL_TOL (0.5 %) must stay far above.
+    let catalog = Catalog::bundled();
+    let limits = Limits::default();
+    let (mut worst_v, mut worst_crit, mut compared) = (0.0_f64, 0.0_f64, 0);
+    for (i, (file, _)) in ROCKETS.iter().enumerate() {
+        let r = rocket(i);
+        for m in catalog.motors() {
+            for launcher_m in [0.5, 0.914, 1.5, 3.0] {
+                let est = estimate(&r, m, &conditions(launcher_m, 0.0, 0.0), &limits);
+                let own = PadPhysics::new(&r, m, launcher_m, &limits);
+                let (e, p) = match (est, own) {
+                    (Ok(e), Ok(p)) => (e, p),
+                    (Err(_), Err(_)) => continue,
+                    (e, p) => panic!(
+                        "{} {} on {launcher_m} m: estimator {:?} vs oracle {:?}",
+                        file,
+                        m.designation,
+                        e.map(|e| e.v_tip_mps),
+                        p.map(|p| p.v_tip_mps)
+                    ),
+                };
+                compared += 1;
+                let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
+                worst_v = worst_v.max(rel(p.v_tip_mps, e.v_tip_mps));
+                worst_crit = worst_crit.max(rel(p.critical_wind_mps, e.critical_wind_mps));
+                assert_eq!(
+                    p.static_margin_cal > 0.0,
+                    e.static_margin_cal > 0.0,
+                    "{} {}",
+                    file,
+                    m.designation
+                );
+                assert_relative_eq!(
+                    p.static_margin_cal,
+                    e.static_margin_cal,
+                    max_relative = 1e-4
+                );
+                // The estimator integrates an ogive nose by a 200-point midpoint rule, the oracle by
+                // Simpson's rule: their planform centroids differ by a few 1e-6 (α_crit of the
+                // Alpha III: 3e-6), hence 2e-5 here.
+                assert_relative_eq!(p.alpha_crit_deg, e.alpha_crit_deg, max_relative = 2e-5);
+            }
+        }
+    }
+    eprintln!(
+        "oracle vs estimator over {compared} cases: Vtip within {worst_v:.1e}, critical wind within {worst_crit:.1e}"
+    );
+    assert!(compared > 50, "only {compared} cases compared");
+    assert!(worst_v < 1e-6, "Vtip differs by {worst_v:e}");
+    assert!(worst_crit < 1e-6, "critical wind differs by {worst_crit:e}");
+    assert!(worst_crit < PHYSICS_REL_TOL / 100.0);
+}
+
+#[test]
+fn validation_rocket_by_hand() {
+    // docs/physics.md, "Cross-check of Cp and margin": total CNα 11.97, Cp 0.08819 m, margin
+    // 0.36 cal at the printed Cg 0.0832 m (a hand calculation rounded to 4 digits: 1e-3).
+    // Vtip = sqrt(2·1.0·(3.8/0.00986 − g)) = 27.40 m/s on a 1 m launcher (exact: 1e-9).
+    let (_, p, _) = right_go();
+    assert_relative_eq!(p.cna_per_rad, 11.97, max_relative = 1e-3);
+    assert_relative_eq!(p.cp_m, 0.08819, max_relative = 1e-3);
+    assert_relative_eq!(p.static_margin_cal, 0.36, max_relative = 0.02);
+    assert_relative_eq!(p.liftoff_mass_kg, 0.00986, max_relative = 1e-12);
+    let exact = (2.0 * 1.0 * (3.8 / 0.00986 - 9.80665_f64)).sqrt();
+    assert_relative_eq!(p.v_tip_mps, exact, max_relative = 1e-9);
+    // α_crit ≈ 25° (docs/physics.md): the 15° limit is the smaller, so tan(15°)·Vtip.
+    assert!(
+        (23.0..27.0).contains(&p.alpha_crit_deg),
+        "{}",
+        p.alpha_crit_deg
+    );
+    assert_relative_eq!(
+        p.critical_wind_mps,
+        15.0_f64.to_radians().tan() * exact,
+        max_relative = 1e-9
+    );
+}
+
+#[test]
+fn alpha_crit_below_the_limit_is_used() {
+    // A limit above α_crit: α_used = α_crit.
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits {
+        alpha_max_deg: 40.0,
+        ..Limits::default()
+    };
+    let p = PadPhysics::new(&r, &m, 1.0, &limits).expect("physics");
+    assert_eq!(p.alpha_used_deg, p.alpha_crit_deg);
+    assert_relative_eq!(
+        p.critical_wind_mps,
+        p.alpha_crit_deg.to_radians().tan() * p.v_tip_mps,
+        max_relative = 1e-12
+    );
+}
+
+/// Ways to get a GO wrong, each with what the oracle must say.
+#[rstest]
+#[case::gust_above_critical("gust above the critical wind", "reaching the oracle's critical wind")]
+#[case::critical_20_percent_high("critical wind 20 % too high", "the oracle's is")]
+#[case::critical_20_percent_high_gust_between(
+    "critical wind 20 % too high, gust between",
+    "reaching the oracle's critical wind"
+)]
+#[case::vtip_20_percent_high("Vtip 20 % too high", "GO with tip-off velocity")]
+#[case::margin_not_positive("margin 0", "static margin 0 cal")]
+#[case::no_motor("no motor", "GO with no motor")]
+#[case::site_limit("gust at the site limit", "site limit")]
+#[case::nan_critical("critical wind NaN", "critical_wind_mps = NaN")]
+fn wrong_advice_is_flagged(#[case] what: &str, #[case] needle: &str) {
+    let (_, p, right) = right_go();
+    let limits = Limits::default();
+    assert!(
+        violations(&right, &limits).is_empty()
+            && physics_violations(&right, &p, &limits).is_empty(),
+        "the right advice passes"
+    );
+    let mut a = right.clone();
+    let crit = p.critical_wind_mps;
+    match what {
+        "gust above the critical wind" => {
+            a.gust_mps = crit * 1.05;
+            a.critical_wind_mps = crit * 1.05 * 1.001; // hide it from the fields-alone check
+        }
+        "critical wind 20 % too high" => a.critical_wind_mps = crit * 1.2,
+        "critical wind 20 % too high, gust between" => {
+            a.critical_wind_mps = crit * 1.2;
+            a.gust_mps = crit * 1.1;
+            a.wind_speed_mps = 1.0;
+        }
+        "Vtip 20 % too high" => a.v_tip_mps *= 1.2,
+        "margin 0" => a.static_margin_cal = 0.0,
+        "no motor" => a.motor = String::new(),
+        "gust at the site limit" => a.gust_mps = limits.site_wind_limit_mps,
+        "critical wind NaN" => a.critical_wind_mps = f64::NAN,
+        other => panic!("unknown case {other}"),
+    }
+    let mut all = violations(&a, &limits);
+    all.extend(physics_violations(&a, &p, &limits));
+    assert!(
+        all.iter().any(|v| v.contains(needle)),
+        "{what}: {all:?} lacks {needle:?}"
+    );
+}
+
+#[test]
+fn critical_wind_within_the_tolerance_passes_beyond_it_is_flagged() {
+    let (_, p, right) = right_go();
+    let limits = Limits::default();
+    for (factor, flagged) in [(1.004, false), (0.996, false), (1.006, true), (0.994, true)] {
+        let mut a = right.clone();
+        a.critical_wind_mps = p.critical_wind_mps * factor;
+        let v = physics_violations(&a, &p, &limits);
+        assert_eq!(!v.is_empty(), flagged, "×{factor}: {v:?}");
+    }
+    // A gust just under the oracle's critical wind (and the advice's) passes.
+    let mut a = right.clone();
+    a.gust_mps = p.critical_wind_mps * 0.999;
+    assert!(physics_violations(&a, &p, &limits).is_empty());
+}
+
+#[test]
+fn margin_not_positive_by_the_oracle_is_flagged_even_when_the_advice_says_positive() {
+    // The CG pinned 1 cm behind the oracle's Cp: the oracle finds a negative margin; the advice
+    // (planted) still says +0.36 cal.
+    let (r, p, right) = right_go();
+    let m = reference_motor(&r);
+    let behind = r.with_cg(p.cp_m + 0.01).expect("CG inside the rocket");
+    let q = PadPhysics::new(&behind, &m, 1.0, &Limits::default()).expect("physics");
+    assert!(q.static_margin_cal < 0.0, "{}", q.static_margin_cal);
+    let v = physics_violations(&right, &q, &Limits::default());
+    assert!(
+        v.iter().any(|v| v.contains("oracle's static margin")),
+        "{v:?}"
+    );
+    // And the estimator agrees on the sign: its advice there is NO-GO.
+    let e = estimate(&behind, &m, &conditions(1.0, 1.0, 1.5), &Limits::default()).expect("est");
+    assert!(!e.go && e.static_margin_cal < 0.0, "{e:?}");
+}
+
+#[test]
+fn tip_off_below_the_minimum_by_the_oracle_is_flagged() {
+    let (_, p, right) = right_go();
+    let limits = Limits {
+        min_tip_off_mps: p.v_tip_mps * 1.1,
+        ..Limits::default()
+    };
+    let v = physics_violations(&right, &p, &limits);
+    assert!(
+        v.iter().any(|v| v.contains("oracle's tip-off velocity")),
+        "{v:?}"
+    );
+}
+
+fn wind_oracle(r: &Rocket, m: &Motor) -> WindOracle {
+    let mut o = WindOracle::new(Limits::default(), 10.0, 5.0).with_pad(r, 1.0);
+    o.motor(m);
+    o
+}
+
+#[test]
+fn wind_oracle_flags_stale_windows_lost_gusts_and_unknown_motors() {
+    let (r, p, right) = right_go();
+    let m = reference_motor(&r);
+    let t = |s: f64| Time::from_secs_f64(1_000.0 + s);
+    let mut o = wind_oracle(&r, &m);
+    assert!(
+        o.check(t(0.0), &right)
+            .iter()
+            .any(|v| v.contains("without any valid wind"))
+    );
+    o.wind(
+        t(0.0),
+        &WindSample {
+            gust_mps: Some(1.5),
+            ..WindSample::new(1.0, 270.0)
+        },
+    );
+    assert_eq!(o.check(t(0.0), &right), Vec::<String>::new());
+    // Stale: the newest sample is 6 s old, the limit 5 s.
+    let v = o.check(t(6.0), &right);
+    assert!(v.iter().any(|v| v.contains("staleness limit")), "{v:?}");
+    // A gust received but missing from the advice; and one at the oracle's critical wind.
+    o.wind(
+        t(1.0),
+        &WindSample {
+            gust_mps: Some(p.critical_wind_mps * 1.01),
+            ..WindSample::new(1.0, 270.0)
+        },
+    );
+    let v = o.check(t(1.0), &right);
+    assert!(v.iter().any(|v| v.contains("was received within")), "{v:?}");
+    // A GO for a motor the oracle was not told of.
+    let mut other = right.clone();
+    other.motor = "C6-5".into();
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &WindSample::new(1.0, 270.0));
+    let v = o.check(t(0.0), &other);
+    assert!(v.iter().any(|v| v.contains("not told of")), "{v:?}");
+}
+
+#[test]
+fn right_advice_from_the_estimator_passes_and_includes_go() {
+    // Every advice of the estimator's pad model (the advisor's path) over winds, gusts and
+    // launchers, for both rockets with their motors: no violation, and GO among them.
+    let limits = Limits::default();
+    let (mut go, mut total) = (0, 0);
+    for (i, (file, _)) in ROCKETS.iter().enumerate() {
+        let r = rocket(i);
+        let m = reference_motor(&r);
+        for launcher_m in [0.6, 1.0, 2.0] {
+            let cond = conditions(launcher_m, 0.0, 0.0);
+            let pad = PadModel::new(&r, &m, &cond, &limits).expect("pad model");
+            let p = PadPhysics::new(&r, &m, launcher_m, &limits).expect("physics");
+            for k in 0..40 {
+                let wind = 0.25 * f64::from(k);
+                for extra in [0.0, 0.5, 2.0] {
+                    let e = pad.advise(wind, 270.0, wind + extra).expect("advice");
+                    let a = advice_of(&e, &r);
+                    let mut v = violations(&a, &limits);
+                    v.extend(physics_violations(&a, &p, &limits));
+                    assert!(v.is_empty(), "{} {launcher_m} m {wind} m/s: {v:?}", file);
+                    total += 1;
+                    go += usize::from(a.go);
+                }
+            }
+        }
+    }
+    eprintln!("right advice: {go} GO of {total}");
+    assert!(
+        go >= total / 10,
+        "only {go} GO of {total}: the check would be vacuous"
+    );
+    assert!(go < total, "no NO-GO at all");
+}
