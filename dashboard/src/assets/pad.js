@@ -43,28 +43,36 @@
       const [x, y] = polar(R - 30, d);
       g.appendChild(S("text", { x, y: y + 7, "text-anchor": "middle", class: "cardinal" }, name));
     }
-    // Tilt rings: 5, 10, 15, 20 degrees of lean.
-    const maxTilt = 20;
-    for (const t of [5, 10, 15]) {
-      g.appendChild(S("circle", { cx: 0, cy: 0, r: (t / maxTilt) * (R - 36), class: "grid-line" }));
+    // Tilt rings: 2.5, 5, 7.5 and 10 degrees of lean (a lean past 10 degrees reaches the rim).
+    const maxTilt = 10;
+    const rMax = R - 40;
+    for (const t of [2.5, 5, 7.5, 10]) {
+      const r = (t / maxTilt) * rMax;
+      g.appendChild(S("circle", { cx: 0, cy: 0, r, class: "grid-line" }));
+      const [tx, ty] = polar(r + 2, 135);
+      g.appendChild(S("text", { x: tx, y: ty + 9, class: "small" }, t + "°"));
     }
     if (T.num(p.wind_from_deg)) {
       // Wind: an arrow from outside the rim toward the centre, from where it blows.
       const from = p.wind_from_deg;
       const [x1, y1] = polar(R + 16, from);
-      const [x2, y2] = polar(R - 38, from);
+      const [x2, y2] = polar(R - 22, from);
       g.appendChild(S("line", { x1, y1, x2, y2, class: "wind-arrow", id: "wind-arrow" }));
-      const [hx, hy] = polar(R - 50, from);
-      const [lx, ly] = polar(R - 30, from - 9);
-      const [rx, ry] = polar(R - 30, from + 9);
+      const [hx, hy] = polar(R - 40, from);
+      const [lx, ly] = polar(R - 18, from - 10);
+      const [rx, ry] = polar(R - 18, from + 10);
       g.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "wind-arrow" }));
     }
     if (T.num(p.tilt_deg) && T.num(p.tilt_azimuth_deg)) {
       // The launcher's lean: from the pad toward the azimuth, its length the tilt.
-      const len = Math.min(1, p.tilt_deg / maxTilt) * (R - 36);
-      const [x, y] = polar(len, p.tilt_azimuth_deg);
+      const len = Math.max(12, Math.min(1, p.tilt_deg / maxTilt) * rMax);
+      const az = p.tilt_azimuth_deg;
+      const [x, y] = polar(len - 8, az);
       g.appendChild(S("line", { x1: 0, y1: 0, x2: x, y2: y, class: "lean-line", id: "lean-line" }));
-      g.appendChild(S("circle", { cx: x, cy: y, r: 8, class: "lean-head" }));
+      const [hx, hy] = polar(len + 8, az);
+      const [lx, ly] = polar(len - 10, az - 900 / Math.max(len, 20));
+      const [rx, ry] = polar(len - 10, az + 900 / Math.max(len, 20));
+      g.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "lean-head" }));
     }
     g.appendChild(S("circle", { cx: 0, cy: 0, r: 5, fill: "#000" }));
     document.getElementById("wind-from").textContent = T.bearing(p.wind_from_deg);
@@ -131,24 +139,28 @@
     if (T.num(d.critical_wind_mps)) ymax = Math.max(ymax, d.critical_wind_mps);
     if (T.num(d.site_limit_mps)) ymax = Math.max(ymax, d.site_limit_mps);
     ymax = Math.ceil(ymax * 1.1);
-    const xr = [-600, 0];
-    xr.step = 120;
-    xr.fmt = (v) => (v === 0 ? "now" : (v / 60).toFixed(0) + " min");
-    const [X, Y] = axes(g, [56, 12, 570, 176], xr, [0, ymax], "time", "m/s");
+    // The last 10 minutes at most; a shorter history fills the width (whole minutes).
+    let oldest = 60;
+    for (const b of hist) oldest = Math.max(oldest, b.ago_s);
+    const spanS = Math.min(600, Math.ceil(oldest / 60) * 60);
+    const xr = [-spanS, 0];
+    xr.step = spanS <= 60 ? 10 : spanS <= 180 ? 30 : 60;
+    xr.fmt = (v) => (v === 0 ? "now" : spanS <= 180 ? v.toFixed(0) + " s" : (v / 60).toFixed(0) + " min");
+    const [X, Y] = axes(g, [64, 12, 916, 228], xr, [0, ymax], "time", "m/s");
     const line = (key, cls, id) => {
-      const pts = hist.map((b) => `${X(-b.ago_s).toFixed(1)},${Y(b[key]).toFixed(1)}`).join(" ");
+      const pts = hist.filter((b) => b.ago_s <= spanS).map((b) => `${X(-b.ago_s).toFixed(1)},${Y(b[key]).toFixed(1)}`).join(" ");
       if (hist.length > 0) g.appendChild(S("polyline", { points: pts, class: cls, id }));
     };
     const hline = (v, cls, text) => {
       if (!T.num(v)) return;
-      g.appendChild(S("line", { x1: X(-600), y1: Y(v), x2: X(0), y2: Y(v), class: cls }));
-      g.appendChild(S("text", { x: X(-595), y: Y(v) - 5, class: "label" }, text + " " + v.toFixed(1)));
+      g.appendChild(S("line", { x1: X(-spanS), y1: Y(v), x2: X(0), y2: Y(v), class: cls }));
+      g.appendChild(S("text", { x: X(-spanS) + 6, y: Y(v) - 5, class: "label" }, text + " " + v.toFixed(1)));
     };
     hline(d.critical_wind_mps, "critical", "critical");
     hline(d.site_limit_mps, "limit", "site limit");
     line("speed_mps", "speed", "chart-speed");
     line("gust_mps", "gust", "chart-gust");
-    g.appendChild(S("text", { x: 630, y: 232, "text-anchor": "end", class: "label" }, "blue: mean, orange: gust (1 s bins)"));
+    g.appendChild(S("text", { x: 980, y: 292, "text-anchor": "end", class: "label" }, "blue: mean, orange: gust (1 s bins)"));
   }
 
   function drawTrajectory(d) {
@@ -163,11 +175,11 @@
     let xmin = 0, xmax = 1, ymax = 1;
     for (const s of p.points) { xmin = Math.min(xmin, s.x_m); xmax = Math.max(xmax, s.x_m); ymax = Math.max(ymax, s.y_m); }
     // Equal metres on both axes where the box allows, so the lean reads true.
-    const W = 560, H = 240;
+    const W = 900, H = 290;
     const span = Math.max((xmax - xmin) * (H / W), ymax) * 1.05;
     const xspan = span * (W / H);
     const xc = (xmin + xmax) / 2;
-    const [X, Y] = axes(g, [64, 8, W, H], [xc - xspan / 2, xc + xspan / 2], [0, span], "downrange (m, + downwind)", "altitude (m)");
+    const [X, Y] = axes(g, [80, 10, W, H], [xc - xspan / 2, xc + xspan / 2], [0, span], "downrange (m, + downwind)", "altitude (m)");
     g.appendChild(S("polyline", { points: p.points.map((s) => `${X(s.x_m).toFixed(1)},${Y(s.y_m).toFixed(1)}`).join(" "), class: "path", id: "trajectory-path" }));
     const apex = p.points.reduce((a, b) => (b.y_m > a.y_m ? b : a));
     g.appendChild(S("circle", { cx: X(apex.x_m), cy: Y(apex.y_m), r: 6, fill: "#b00000" }));

@@ -66,6 +66,7 @@
     const j = T.judge(p, receivedAt, link);
     parts.root.className = "tile " + j.state;
     parts.root.dataset.state = j.state;
+    parts.root.dataset.seq = p.seq === null || p.seq === undefined ? "" : String(p.seq);
     parts.verdict.textContent = T.LABEL[j.state];
     T.setReasons(parts.reasons, j.state === "go" ? [] : j.reasons);
     parts.age.textContent = j.age === null ? "no advice" : "advice " + j.age.toFixed(1) + " s old";

@@ -1,0 +1,336 @@
+#!/usr/bin/env python3
+"""The dashboard in a real browser: Debian's chromium driven by its chromedriver over WebDriver
+(Selenium, with the driver's path given: Selenium Manager never downloads anything).
+
+Starts two `tipoff run` nodes (pad1 with the report's rocket, pad2 with a rocket named
+`<img src=x onerror=...>`) and `tipoff dashboard`, each its own process on loopback; this script
+is the anemometer (eclipse-zenoh, listening so the dashboard reads the wind too). Checks:
+  1. the range page loads with no console error and both tiles show GO;
+  2. the tilt and azimuth shown equal the node's advice of the seq the tile shows;
+  3. pad2's rocket name is shown as text (no <img> element anywhere, no alert);
+  4. the pad page draws its chart, compass (wind arrow and lean) and trajectory;
+  5. a gust above the critical wind turns pad1's tile GO -> NO-GO;
+  6. pad1's node killed (SIGKILL) -> its tile shows NO DATA within 2 s;
+  7. the dashboard killed -> the page shows NO DATA on every tile within 2 s (its own clock).
+With --screenshots DIR it also writes the range view at phone size and a pad view at desktop
+size. Every wait is bounded. Exit code 0 when every check passes.
+
+Usage: dashboard_browser.py --tipoff target/debug/tipoff [--config config/node.toml]
+                            [--chromium /usr/bin/chromium] [--chromedriver /usr/bin/chromedriver]
+                            [--screenshots docs/img]
+"""
+
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import zenoh
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+
+SITE = "field"
+XSS = "<img src=x onerror=alert(1)>"
+WAIT_S = 30.0
+NO_DATA_WITHIN_S = 2.0
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for(what, poll, timeout=WAIT_S, period=0.05):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = poll()
+        if value is not None and value is not False:
+            return value
+        time.sleep(period)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+def wait_http(port, what):
+    def poll():
+        try:
+            with socket.create_connection(("127.0.0.1", port), timeout=0.5):
+                return True
+        except OSError:
+            return None
+
+    wait_for(what, poll)
+
+
+class Wind(threading.Thread):
+    """Publishes wind on every pad at 5 Hz; `gust` can be changed while it runs."""
+
+    def __init__(self, session, pads):
+        super().__init__(daemon=True)
+        self.pubs = {
+            p: session.declare_publisher(
+                f"tipoff/{SITE}/{p}/wind", encoding=zenoh.Encoding.APPLICATION_JSON
+            )
+            for p in pads
+        }
+        self.gust = {p: 2.6 for p in pads}
+        self.stop = threading.Event()
+
+    def run(self):
+        t0 = time.monotonic()
+        while not self.stop.is_set():
+            t = time.monotonic() - t0
+            for pad, pub in self.pubs.items():
+                # A steady mean (the advice stays put) with a little gust texture for the chart.
+                gust = self.gust[pad] + 0.3 * ((int(t * 5) * 7919) % 11) / 10
+                sample = {
+                    "speed_mps": 2.0,
+                    "direction_from_deg": 250.0,
+                    "gust_mps": gust,
+                    "source": "browser-test-anemometer",
+                }
+                pub.put(json.dumps(sample))
+            time.sleep(0.2)
+
+
+def tile_state(driver, pad):
+    return driver.execute_script(
+        "const t = document.querySelector(`article.tile[data-pad='${arguments[0]}']`);"
+        "return t ? t.dataset.state : null;",
+        pad,
+    )
+
+
+def console_errors(driver):
+    return [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tipoff", required=True)
+    ap.add_argument("--config", default="config/node.toml")
+    ap.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
+    ap.add_argument(
+        "--chromedriver", default=shutil.which("chromedriver") or "/usr/bin/chromedriver"
+    )
+    ap.add_argument("--screenshots", help="folder for the README's screenshots")
+    args = ap.parse_args()
+    for tool in (args.chromium, args.chromedriver):
+        if not os.access(tool, os.X_OK):
+            raise SystemExit(f"missing {tool}: apt-get install chromium chromium-driver")
+
+    tmp = tempfile.mkdtemp(prefix="tipoff-browser-")
+    config_text = open(args.config).read()
+    config_dir = os.path.dirname(os.path.abspath(args.config))
+    rocket_rel = re.search(r'^rocket = "([^"]+)"', config_text, re.M).group(1)
+    rocket_path = os.path.join(config_dir, rocket_rel)
+    rocket_text = open(rocket_path).read()
+    xss_rocket = os.path.join(tmp, "xss.toml")
+    with open(xss_rocket, "w") as f:
+        f.write(re.sub(r"^name = .*$", "name = " + json.dumps(XSS), rocket_text, count=1, flags=re.M))
+    configs = {}
+    for pad, rocket in (("pad1", rocket_path), ("pad2", xss_rocket)):
+        path = os.path.join(tmp, f"{pad}.toml")
+        with open(path, "w") as f:
+            f.write(config_text.replace(f'rocket = "{rocket_rel}"', f"rocket = {json.dumps(rocket)}"))
+        configs[pad] = path
+
+    procs = {}
+    logs = {}
+    env = {**os.environ, "RUST_LOG": os.environ.get("RUST_LOG", "info")}
+
+    def spawn(name, argv):
+        logs[name] = tempfile.TemporaryFile(mode="w+")
+        procs[name] = subprocess.Popen(argv, stdout=logs[name], stderr=subprocess.STDOUT, env=env)
+
+    ports = {pad: free_port() for pad in configs}
+    for pad, path in configs.items():
+        spawn(pad, [args.tipoff, "run", "--config", path, "--pad", pad,
+                    "--listen", f"tcp/127.0.0.1:{ports[pad]}"])
+    wind_port = free_port()
+    conf = zenoh.Config()
+    conf.insert_json5("mode", '"peer"')
+    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{wind_port}"]))
+    conf.insert_json5(
+        "connect/endpoints", json.dumps([f"tcp/127.0.0.1:{p}" for p in ports.values()])
+    )
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    session = None
+    driver = None
+    wind = None
+    checks = []
+    try:
+        session = zenoh.open(conf)
+        http_port = free_port()
+        connect = []
+        for p in list(ports.values()) + [wind_port]:
+            connect += ["--connect", f"tcp/127.0.0.1:{p}"]
+        spawn("dashboard", [args.tipoff, "dashboard", "--site", SITE, "--config", configs["pad1"],
+                            "--http", f"127.0.0.1:{http_port}", *connect])
+        wait_http(http_port, "the dashboard's HTTP port")
+        advices = {}
+        lock = threading.Lock()
+
+        def on_advice(sample):
+            a = json.loads(sample.payload.to_bytes())
+            with lock:
+                advices[(a["pad"], a["seq"])] = a
+
+        advice_sub = session.declare_subscriber(f"tipoff/{SITE}/*/advice", on_advice)
+        wind = Wind(session, list(configs))
+        wind.start()
+
+        opts = webdriver.ChromeOptions()
+        opts.binary_location = args.chromium
+        for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                  "--hide-scrollbars", "--force-device-scale-factor=1"):
+            opts.add_argument(a)
+        opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+        driver = webdriver.Chrome(service=Service(executable_path=args.chromedriver), options=opts)
+        driver.set_window_size(412, 915)
+        base = f"http://127.0.0.1:{http_port}"
+
+        # 1. The range page, GO on both tiles, no console error.
+        driver.get(base + "/")
+        for pad in configs:
+            wait_for(f"{pad} GO", lambda pad=pad: tile_state(driver, pad) == "go")
+        errors = console_errors(driver)
+        assert not errors, f"console errors: {errors}"
+        checks.append("range page loads with no console error; both tiles GO")
+
+        # 2. Tilt and azimuth as the node's advice of the seq shown.
+        def shown():
+            return driver.execute_script(
+                "const t = document.querySelector(\"article.tile[data-pad='pad1']\");"
+                "return [t.dataset.seq, t.querySelector('.tilt').dataset.value,"
+                " t.querySelector('.tilt').textContent, t.querySelector('.azimuth').dataset.value,"
+                " t.querySelector('.azimuth').textContent];"
+            )
+
+        def matched():
+            seq, tilt, tilt_text, az, az_text = shown()
+            with lock:
+                a = advices.get(("pad1", int(seq))) if seq else None
+            return (a, tilt, tilt_text, az, az_text) if a else None
+
+        a, tilt, tilt_text, az, az_text = wait_for("the advice of the seq shown", matched)
+        assert float(tilt) == a["tilt_deg"], (tilt, a["tilt_deg"])
+        assert float(az) == a["tilt_azimuth_deg"], (az, a["tilt_azimuth_deg"])
+        assert tilt_text == f"{a['tilt_deg']:.1f}°", (tilt_text, a["tilt_deg"])
+        assert az_text.startswith(f"{a['tilt_azimuth_deg']:.0f}° "), (az_text, a["tilt_azimuth_deg"])
+        assert abs(a["tilt_azimuth_deg"] - 70.0) < 1e-6, "wind from 250 -> lean toward 70"
+        checks.append(f"tilt {tilt_text} and azimuth {az_text} shown = the node's advice #{a['seq']}")
+        critical = a["critical_wind_mps"]
+
+        # 3. The rocket named like markup is text.
+        rocket = driver.execute_script(
+            "return document.querySelector(\"article.tile[data-pad='pad2'] .rocket\").textContent;"
+        )
+        assert rocket == XSS, rocket
+        assert driver.find_elements(By.TAG_NAME, "img") == [], "an <img> element was created"
+        alert = driver.execute_script("try { return !!window.__alerted; } catch (e) { return true; }")
+        assert not alert
+        checks.append("a rocket named <img src=x onerror=...> is shown as text")
+
+        # 4. The pad page draws its chart, compass and trajectory.
+        driver.set_window_size(1366, 1100)
+        driver.get(base + "/pad/pad1")
+
+        def drawn():
+            return driver.execute_script(
+                "const q = (s) => document.querySelector(s);"
+                "const pts = (s) => (q(s) && q(s).getAttribute('points') || '').trim().split(' ').length;"
+                "return q('#banner').dataset.state === 'go' && pts('#chart-speed') >= 3"
+                " && pts('#chart-gust') >= 3 && !!q('#wind-arrow') && !!q('#lean-line')"
+                " && pts('#trajectory-path') >= 10 && q('#compass').getBBox().width > 100;"
+            )
+
+        wait_for("the pad page's chart, compass and trajectory", drawn)
+        errors = console_errors(driver)
+        assert not errors, f"console errors on the pad page: {errors}"
+        checks.append("pad page draws its chart, compass (wind, lean) and trajectory")
+        if args.screenshots:
+            time.sleep(8.0)  # a little more history in the chart
+            height = driver.execute_script(
+                "return document.documentElement.scrollHeight + window.outerHeight - window.innerHeight"
+            )
+            driver.set_window_size(1366, height)
+            time.sleep(0.5)
+            os.makedirs(args.screenshots, exist_ok=True)
+            path = os.path.join(args.screenshots, "dashboard-pad-desktop.png")
+            driver.save_screenshot(path)
+            checks.append(f"screenshot {path}")
+
+        # 5. GO -> NO-GO on a gust above the critical wind.
+        driver.set_window_size(412, 915)
+        driver.get(base + "/")
+        wait_for("pad1 GO again", lambda: tile_state(driver, "pad1") == "go")
+        wind.gust["pad1"] = critical + 1.0
+        t0 = time.monotonic()
+        wait_for("pad1 NO-GO after the gust", lambda: tile_state(driver, "pad1") == "no-go")
+        reasons = driver.execute_script(
+            "return document.querySelector(\"article.tile[data-pad='pad1'] .reasons\").textContent;"
+        )
+        assert "critical" in reasons, reasons
+        checks.append(f"gust {critical + 1.0:.2f} m/s > critical {critical:.2f} m/s: GO -> NO-GO"
+                      f" in {time.monotonic() - t0:.2f} s ({reasons})")
+        if args.screenshots:
+            time.sleep(1.0)
+            path = os.path.join(args.screenshots, "dashboard-range-phone.png")
+            driver.save_screenshot(path)
+            checks.append(f"screenshot {path}")
+
+        # 6. The node killed -> NO DATA within 2 s.
+        procs["pad1"].send_signal(signal.SIGKILL)
+        procs["pad1"].wait(timeout=10)
+        t0 = time.monotonic()
+        wait_for("pad1 NO DATA", lambda: tile_state(driver, "pad1") == "no-data",
+                 timeout=NO_DATA_WITHIN_S, period=0.02)
+        took = time.monotonic() - t0
+        assert tile_state(driver, "pad2") == "go", "pad2 is unaffected"
+        checks.append(f"pad1's node killed: NO DATA after {took:.2f} s (limit {NO_DATA_WITHIN_S} s)")
+
+        # 7. The dashboard killed -> every tile NO DATA within 2 s, by the page's own clock.
+        procs["dashboard"].send_signal(signal.SIGKILL)
+        procs["dashboard"].wait(timeout=10)
+        t0 = time.monotonic()
+        wait_for("pad2 NO DATA", lambda: tile_state(driver, "pad2") == "no-data",
+                 timeout=NO_DATA_WITHIN_S, period=0.02)
+        checks.append(f"dashboard killed: the page shows NO DATA after {time.monotonic() - t0:.2f} s")
+        del advice_sub
+    except Exception:
+        for name, log in logs.items():
+            log.seek(0)
+            sys.stderr.write(f"--- {name} log ---\n{log.read()[-4000:]}\n")
+        raise
+    finally:
+        if wind:
+            wind.stop.set()
+        if driver:
+            driver.quit()
+        for p in procs.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        if session:
+            session.close()
+        shutil.rmtree(tmp, ignore_errors=True)
+    for c in checks:
+        print("ok:", c)
+    print(f"dashboard_browser: {len(checks)} checks passed")
+
+
+if __name__ == "__main__":
+    main()
