@@ -178,6 +178,10 @@ def tipoff(binary: Path, rocket: Path, wind_mps: float, rail_m: float, repeat: i
         "0",
         "--thrust-misalignment",
         "0",
+        # The ascent only, in RocketPy's constant wind (this script predates the landing).
+        "--wind-profile",
+        "uniform",
+        "--to-apogee",
         "--json",
         "--repeat",
         str(repeat),

@@ -295,6 +295,7 @@ impl Setup {
             } else {
                 vec![RANGE_SAFETY.to_string()]
             },
+            landing: Default::default(),
         };
         Some(Setup {
             rocket,

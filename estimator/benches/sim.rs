@@ -12,7 +12,9 @@ use tipoff_estimator::estimates::{Scenario, TABLE_2, estimate_flight};
 use tipoff_estimator::montecarlo::{self, MonteCarloConfig};
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
-use tipoff_estimator::sim::{Integrator, Launch, SimConfig, preview, simulate};
+use tipoff_estimator::sim::{
+    End, Integrator, LandingOptions, Launch, SimConfig, WindProfile, preview, simulate,
+};
 
 fn validation() -> (Rocket, Motor) {
     let r = Rocket::from_toml_str(
@@ -65,8 +67,32 @@ fn flights(c: &mut Criterion) {
         wind_from_deg: 270.0,
         ..Conditions::default()
     };
+    let landing = LandingOptions::default();
     g.bench_function("preview_200_samples", |b| {
-        b.iter(|| preview(black_box(&r), &m, &cond, 3.0, 90.0, 200).expect("preview"))
+        b.iter(|| preview(black_box(&r), &m, &cond, 3.0, 90.0, &landing, 200).expect("preview"))
+    });
+    // Issue 16's goal: one flight to the ground ≤ 1 ms (the Alpha III on a C6-5 under its
+    // parachute, 5 m/s at 3 m with the 1/7 power law: ≈ 100 s of flight, 330 m up).
+    let alpha = Rocket::from_toml_str(
+        include_str!("../../config/rockets/estes-alpha-iii.toml"),
+        "a.toml",
+    )
+    .expect("Alpha III");
+    let c6 = alpha
+        .reference_motor(&Catalog::bundled())
+        .expect("motor")
+        .expect("reference motor");
+    let mut launch = Launch::from_scenario(&scenario(0.0), 0.0);
+    launch.wind_mps = 5.0;
+    launch.tilt_azimuth_deg = 90.0;
+    launch.wind_profile = WindProfile::default();
+    launch.ejection_delay_s = alpha.reference_delay_s();
+    let ground = SimConfig {
+        end: End::Ground,
+        ..SimConfig::default()
+    };
+    g.bench_function("to_ground_alpha_iii_wind_5", |b| {
+        b.iter(|| simulate(black_box(&alpha), &c6, &launch, &ground).expect("sim"))
     });
     g.bench_function("estimate_flight", |b| {
         b.iter(|| estimate_flight(black_box(&r), &m, &scenario(5.0)).expect("est"))

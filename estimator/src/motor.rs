@@ -297,6 +297,19 @@ impl Motor {
     }
 }
 
+/// The ejection delay (s) a motor name carries after its last `-`: `C6-5` → 5, `A3-4T` → 4,
+/// `C6-0` → 0 (a booster: the charge fires at burnout). None when the name has no delay
+/// (`C6`), is plugged (`-P`) or the suffix is not a number.
+pub fn ejection_delay_from_name(name: &str) -> Option<f64> {
+    let (_, suffix) = name.trim().rsplit_once('-')?;
+    let digits: String = suffix
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.')
+        .collect();
+    let d: f64 = digits.parse().ok()?;
+    (d.is_finite() && (0.0..=60.0).contains(&d)).then_some(d)
+}
+
 /// The report's validation motor: a ½A3 taken as constant thrust, 3.8 N for 0.325 s
 /// (1.235 N·s), with the masses and size of the Estes ½A3T data file (6.6 g loaded, 2.0 g
 /// propellant, 13 × 45 mm). See the reading notes, "Inputs the report leaves unstated".
@@ -308,6 +321,21 @@ pub fn report_validation_motor() -> Motor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn delays_from_names() {
+        for (name, d) in [
+            ("C6-5", Some(5.0)),
+            ("A3-4T", Some(4.0)),
+            ("C6-0", Some(0.0)),
+            ("C6", None),
+            ("C6-P", None),
+            ("1/2A3-const", None),
+            ("H128W-14A", Some(14.0)),
+        ] {
+            assert_eq!(ejection_delay_from_name(name), d, "{name}");
+        }
+    }
 
     #[test]
     fn common_name_rule_cases() {

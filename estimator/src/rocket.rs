@@ -234,6 +234,127 @@ pub struct ConstantMotorSpec {
     pub length_m: f64,
 }
 
+/// Most recovery devices a rocket file may list.
+pub const MAX_RECOVERY_DEVICES: usize = 8;
+
+/// Kind of recovery device.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RecoveryKind {
+    /// A parachute: area from `diameter_m` (`π d²/4`, the nominal canopy) or `area_m2`.
+    Parachute,
+    /// A streamer: area from `length_m × width_m` or `area_m2`.
+    Streamer,
+}
+
+/// When a recovery device comes out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DeployEvent {
+    /// The motor's ejection charge: its delay after burnout (`C6-5`: 5 s); at apogee when
+    /// no delay is known (and the flight says so).
+    #[default]
+    Ejection,
+    /// At apogee (electronics).
+    Apogee,
+    /// Descending through `deploy_altitude_m` above the pad (electronics, dual deploy's main).
+    Altitude,
+}
+
+/// One recovery device: its drag coefficient and the area it refers to, and its event.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecoveryDevice {
+    /// Parachute or streamer.
+    pub kind: RecoveryKind,
+    /// Drag coefficient on `area_m2()`.
+    pub cd: f64,
+    /// Reference area (m²); else from the dimensions below.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area_m2: Option<f64>,
+    /// Parachute nominal diameter (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// Streamer length (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Streamer width (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// When it deploys.
+    #[serde(default)]
+    pub deploy: DeployEvent,
+    /// Altitude above the pad for `deploy = "altitude"` (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deploy_altitude_m: Option<f64>,
+}
+
+impl RecoveryDevice {
+    /// Reference area (m²): `area_m2`, else `π d²/4` (parachute) or `length × width`
+    /// (streamer); 0 when neither is given (validation refuses that).
+    pub fn area(&self) -> f64 {
+        if let Some(a) = self.area_m2 {
+            return a;
+        }
+        match self.kind {
+            RecoveryKind::Parachute => self
+                .diameter_m
+                .map_or(0.0, |d| std::f64::consts::PI * d * d / 4.0),
+            RecoveryKind::Streamer => match (self.length_m, self.width_m) {
+                (Some(l), Some(w)) => l * w,
+                _ => 0.0,
+            },
+        }
+    }
+
+    /// `Cd·A` (m²).
+    pub fn cd_area_m2(&self) -> f64 {
+        self.cd * self.area()
+    }
+
+    fn validate(&self, i: usize, errs: &mut Vec<Error>) {
+        let f = |name: &str| format!("recovery[{i}].{name}");
+        check_positive(errs, &f("cd"), "", self.cd);
+        if self.cd.is_finite() && self.cd > 3.0 {
+            errs.push(Error::out_of_range(f("cd"), "must be ≤ 3", self.cd));
+        }
+        for (name, unit, v) in [
+            ("area_m2", "m²", self.area_m2),
+            ("diameter_m", "m", self.diameter_m),
+            ("length_m", "m", self.length_m),
+            ("width_m", "m", self.width_m),
+        ] {
+            if let Some(v) = v {
+                check_positive(errs, &f(name), unit, v);
+            }
+        }
+        let a = self.area();
+        if !(a.is_finite() && a > 0.0) {
+            errs.push(Error::invalid(
+                f("area_m2"),
+                match self.kind {
+                    RecoveryKind::Parachute => "give area_m2 or diameter_m",
+                    RecoveryKind::Streamer => "give area_m2 or length_m and width_m",
+                },
+            ));
+        }
+        match (self.deploy, self.deploy_altitude_m) {
+            (DeployEvent::Altitude, None) => errs.push(Error::invalid(
+                f("deploy_altitude_m"),
+                "is required with deploy = \"altitude\"",
+            )),
+            (DeployEvent::Altitude, Some(h)) => {
+                check_positive(errs, &f("deploy_altitude_m"), "m", h)
+            }
+            (_, Some(_)) => errs.push(Error::invalid(
+                f("deploy_altitude_m"),
+                "is only read with deploy = \"altitude\"",
+            )),
+            _ => {}
+        }
+    }
+}
+
 /// A validated rocket.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -256,6 +377,10 @@ pub struct Rocket {
     /// Reference motor.
     #[serde(default)]
     pub motor: Option<MotorSpec>,
+    /// Recovery devices (`[[recovery]]`), in the order listed; none: the rocket lands
+    /// ballistically.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub recovery: Vec<RecoveryDevice>,
     /// Loaded CG override (m) for every motor (the `--cg` flag); not read from files.
     #[serde(skip)]
     pub cg_override_m: Option<f64>,
@@ -529,6 +654,16 @@ impl Rocket {
                 _ => {}
             }
         }
+        if self.recovery.len() > MAX_RECOVERY_DEVICES {
+            errs.push(Error::out_of_range(
+                "recovery",
+                format!("at most {MAX_RECOVERY_DEVICES} devices"),
+                self.recovery.len() as f64,
+            ));
+        }
+        for (i, d) in self.recovery.iter().enumerate() {
+            d.validate(i, &mut errs);
+        }
         if let Some(cg) = self.cg_override_m
             && !(cg.is_finite() && cg > 0.0 && cg < total)
         {
@@ -640,6 +775,14 @@ impl Rocket {
                     .cloned()
             })?;
         Ok(Some(found))
+    }
+
+    /// The ejection delay (s) the reference motor's name carries (`C6-5` → 5), if any.
+    pub fn reference_delay_s(&self) -> Option<f64> {
+        self.motor
+            .as_ref()
+            .and_then(|m| m.name.as_deref())
+            .and_then(crate::motor::ejection_delay_from_name)
     }
 
     /// The cache, if it was resolved from the current mass and motor fields.

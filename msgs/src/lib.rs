@@ -197,6 +197,13 @@ message!(
         ("vx_burnout_mps", "float64"),
         ("gamma_burnout_rad", "float64"),
         ("outcome", "string"),
+        ("deploy_time_s", "float64"),
+        ("landing_time_s", "float64"),
+        ("landing_speed_mps", "float64"),
+        ("landing_east_m", "float64"),
+        ("landing_north_m", "float64"),
+        ("landing_distance_m", "float64"),
+        ("landing_bearing_deg", "float64"),
     ],
     |s| {
         let p = TrajectoryPreview {

@@ -53,8 +53,29 @@ pub struct TrajectorySummary {
     pub vx_burnout_mps: f64,
     /// Flight-path angle at burnout, from vertical (rad).
     pub gamma_burnout_rad: f64,
-    /// How the simulation ended, e.g. `apogee`.
+    /// How the simulation ended: `landed`, `apogee`, `tumble`, `truncated`.
     pub outcome: String,
+    /// First recovery device out, after ignition (s); 0 when none.
+    #[serde(default)]
+    pub deploy_time_s: f64,
+    /// Ground hit after ignition (s); 0 unless landed.
+    #[serde(default)]
+    pub landing_time_s: f64,
+    /// Ground-frame speed at the ground hit (m/s).
+    #[serde(default)]
+    pub landing_speed_mps: f64,
+    /// Landing point east of the pad (m).
+    #[serde(default)]
+    pub landing_east_m: f64,
+    /// Landing point north of the pad (m).
+    #[serde(default)]
+    pub landing_north_m: f64,
+    /// Landing distance from the pad (m).
+    #[serde(default)]
+    pub landing_distance_m: f64,
+    /// Landing bearing from the pad, deg clockwise from north.
+    #[serde(default)]
+    pub landing_bearing_deg: f64,
 }
 
 /// A 3DOF preview of the flight under one advice. Field order as in `TrajectoryPreview.msg`.
@@ -98,6 +119,13 @@ impl TrajectoryPreview {
             ("summary.t_alpha_peak_s", s.t_alpha_peak_s),
             ("summary.vx_burnout_mps", s.vx_burnout_mps),
             ("summary.gamma_burnout_rad", s.gamma_burnout_rad),
+            ("summary.deploy_time_s", s.deploy_time_s),
+            ("summary.landing_time_s", s.landing_time_s),
+            ("summary.landing_speed_mps", s.landing_speed_mps),
+            ("summary.landing_east_m", s.landing_east_m),
+            ("summary.landing_north_m", s.landing_north_m),
+            ("summary.landing_distance_m", s.landing_distance_m),
+            ("summary.landing_bearing_deg", s.landing_bearing_deg),
         ] {
             check_finite(field, v)?;
         }

@@ -27,8 +27,9 @@ use std::sync::Arc;
 
 use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel};
 use tipoff_estimator::atmosphere::Site;
-use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::motor::{Catalog, Motor, ejection_delay_from_name};
 use tipoff_estimator::rocket::Rocket;
+use tipoff_estimator::sim::{LandingOptions, WindProfile};
 use tipoff_msgs::{LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, WindSample};
 
 /// Slots of the wind window per `span_s` (bounds its memory under a flood of samples).
@@ -63,6 +64,20 @@ pub struct AdvisorSettings {
     pub preview: bool,
     /// `source` names a motor selection must carry to be accepted; empty: any.
     pub allowed_motor_sources: Vec<String>,
+    /// The flight to the ground: wind profile, ejection delay.
+    #[serde(default)]
+    pub landing: LandingSettings,
+}
+
+/// The node's settings for the flight to the ground.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct LandingSettings {
+    /// The wind's change with height above the anemometer.
+    pub wind_profile: WindProfile,
+    /// Ejection delay of the configured default motor (s): from its name (`C6-5`), else the
+    /// rocket file's reference motor's; a selected motor's comes from the selection's name.
+    pub default_delay_s: Option<f64>,
 }
 
 /// Counters reported in [`NodeStatus`].
@@ -101,6 +116,8 @@ pub struct PreviewRequest {
     pub limits: Limits,
     /// The estimate (tilt, azimuth and the rest).
     pub estimate: Estimate,
+    /// Wind profile and ejection delay of the flight to the ground.
+    pub landing: LandingOptions,
 }
 
 /// What to publish after an event.
@@ -171,6 +188,8 @@ struct ActiveMotor {
     model: Arc<PadModel>,
     /// When the selection arrived; none for the configured default.
     selected_at: Option<Time>,
+    /// Ejection delay (s) from the motor's name, if it carries one.
+    delay_s: Option<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -221,7 +240,8 @@ impl Advisor {
             counters: Counters::default(),
         };
         if let Some(m) = motor {
-            advisor.motor = Some(advisor.activate(m, None)?);
+            let delay = advisor.settings.landing.default_delay_s;
+            advisor.motor = Some(advisor.activate(m, None, delay)?);
         }
         Ok(advisor)
     }
@@ -243,6 +263,7 @@ impl Advisor {
         &self,
         motor: Motor,
         selected_at: Option<Time>,
+        delay_s: Option<f64>,
     ) -> tipoff_estimator::Result<ActiveMotor> {
         let cond = self.calm_conditions();
         let limits = self.settings.limits;
@@ -259,6 +280,7 @@ impl Advisor {
             motor: Arc::new(motor),
             model: Arc::new(model),
             selected_at,
+            delay_s,
         })
     }
 
@@ -384,7 +406,8 @@ impl Advisor {
             .cloned();
         let active = found.and_then(|motor| {
             let name = motor.designation.clone();
-            self.activate(motor, Some(now)).map_err(|e| {
+            let delay = ejection_delay_from_name(&selection.motor);
+            self.activate(motor, Some(now), delay).map_err(|e| {
                 tipoff_estimator::Error::invalid(
                     "motor",
                     format!("{name} does not fit this rocket: {e}"),
@@ -606,6 +629,10 @@ impl Advisor {
                 conditions: conditions.clone(),
                 limits,
                 estimate: est.clone(),
+                landing: LandingOptions {
+                    wind_profile: self.settings.landing.wind_profile,
+                    ejection_delay_s: active.delay_s,
+                },
             });
         }
         self.current = Some(Current {
@@ -733,6 +760,7 @@ mod tests {
             limits: Limits::default(),
             preview: true,
             allowed_motor_sources: Vec::new(),
+            landing: LandingSettings::default(),
         }
     }
 

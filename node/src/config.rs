@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::sim::WindProfile;
 use tipoff_msgs::{Encoding, keys};
 
 use crate::error::{Error, Result};
@@ -297,6 +298,10 @@ pub struct RawConfig {
     /// Wind window.
     #[serde(default)]
     pub wind: WindSection,
+    /// The wind's change with height above the anemometer (the 3DOF's; the closed-form
+    /// estimate keeps the report's uniform wind).
+    #[serde(default)]
+    pub wind_profile: WindProfile,
     /// Heartbeat.
     #[serde(default)]
     pub publish: PublishSection,
@@ -346,6 +351,8 @@ pub struct NodeConfig {
     pub limits: Limits,
     /// Wind window.
     pub wind: WindSection,
+    /// Wind profile of the 3DOF.
+    pub wind_profile: WindProfile,
     /// Heartbeat.
     pub publish: PublishSection,
     /// Encodings per topic.
@@ -421,6 +428,9 @@ impl NodeConfig {
         }
         check_positive(&mut errors, "wind.span_s", raw.wind.span_s, "s");
         check_positive(&mut errors, "wind.staleness_s", raw.wind.staleness_s, "s");
+        if let Err(e) = raw.wind_profile.validate() {
+            errors.push(e.to_string());
+        }
         check_positive(
             &mut errors,
             "publish.heartbeat_s",
@@ -464,6 +474,7 @@ impl NodeConfig {
             atmosphere: raw.atmosphere,
             limits: raw.limits,
             wind: raw.wind,
+            wind_profile: raw.wind_profile,
             publish: raw.publish,
             encoding: raw.encoding,
             preview: raw.preview,
@@ -490,6 +501,7 @@ impl NodeConfig {
             atmosphere: Site::default(),
             limits: Limits::default(),
             wind: WindSection::default(),
+            wind_profile: WindProfile::default(),
             publish: PublishSection::default(),
             encoding: EncodingSection::default(),
             preview: PreviewSection::default(),

@@ -94,6 +94,13 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
         limits: config.limits,
         preview: config.preview.enabled,
         allowed_motor_sources: config.motor_selection.allowed_sources.clone(),
+        landing: crate::advisor::LandingSettings {
+            wind_profile: config.wind_profile,
+            default_delay_s: match config.motor.as_deref() {
+                Some(name) => tipoff_estimator::motor::ejection_delay_from_name(name),
+                None => rocket.reference_delay_s(),
+            },
+        },
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
 }

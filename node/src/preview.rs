@@ -69,6 +69,7 @@ impl Previewer for SimPreviewer {
             &request.conditions,
             e.tilt_deg,
             e.tilt_azimuth_deg,
+            &request.landing,
             PREVIEW_SAMPLES,
         )
         .map_err(|err| format!("preview: {err}"))?;
@@ -85,6 +86,13 @@ impl Previewer for SimPreviewer {
             vx_burnout_mps: s.vx_burnout_mps.unwrap_or(0.0),
             gamma_burnout_rad: s.gamma_burnout_rad.unwrap_or(0.0),
             outcome: s.outcome.label().to_string(),
+            deploy_time_s: s.deploy_time_s.unwrap_or(0.0),
+            landing_time_s: s.landing_time_s.unwrap_or(0.0),
+            landing_speed_mps: s.landing_speed_mps.unwrap_or(0.0),
+            landing_east_m: s.landing_east_m.unwrap_or(0.0),
+            landing_north_m: s.landing_north_m.unwrap_or(0.0),
+            landing_distance_m: s.landing_distance_m.unwrap_or(0.0),
+            landing_bearing_deg: s.landing_bearing_deg.unwrap_or(0.0),
         };
         let samples = result
             .samples
@@ -165,10 +173,14 @@ mod tests {
             conditions,
             limits,
             estimate: e.clone(),
+            landing: tipoff_estimator::sim::LandingOptions::default(),
         };
         let previewer = default_previewer().expect("the binary has a 3DOF");
         let (summary, samples) = previewer.preview(&request).expect("preview");
-        assert_eq!(summary.outcome, "apogee");
+        assert_eq!(summary.outcome, "landed");
+        assert!(summary.landing_time_s > summary.time_to_apogee_s);
+        // 4 m/s from the west: the streamer drifts east.
+        assert!(summary.landing_east_m > 10.0, "{summary:?}");
         assert!(samples.len() > 50 && samples.len() <= PREVIEW_SAMPLES + 2);
         // Tilted downwind by |γ_wind|, the rocket weathercocks and flies close to straight up:
         // its apogee is near the estimate's tilted Ymax (the estimate is loose, and the 3DOF

@@ -1,13 +1,13 @@
 //! Single steps of the integrators and the cubic Hermite interpolant used for events and
 //! samples.
 
-use super::model::{Model, Phase, State};
+use super::model::{Model, N, Phase, State};
 
 /// `a + k·b`, component-wise.
 #[inline]
 fn axpy(a: &State, k: f64, b: &State) -> State {
     let mut out = *a;
-    for i in 0..6 {
+    for i in 0..N {
         out[i] += k * b[i];
     }
     out
@@ -28,7 +28,7 @@ pub(crate) fn rk4_step(
     let k3 = m.deriv(phase, t + 0.5 * h, &axpy(y, 0.5 * h, &k2));
     let k4 = m.deriv(phase, t + h, &axpy(y, h, &k3));
     let mut out = *y;
-    for i in 0..6 {
+    for i in 0..N {
         out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
     out
@@ -67,9 +67,12 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-/// Scale of each state component for the error norm (m, m, m/s, m/s, rad, rad/s): the error
-/// allowed in a component is `rtol·(scale + |value|)`.
-const ERROR_SCALE: State = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+/// Scale of each state component for the error norm (m, m, m/s, m/s, rad, rad/s, m, m/s): the
+/// error allowed in a component is `rtol·(scale + |value|)`.
+const ERROR_SCALE: State = [1.0; N];
+/// Components that move in any one phase (the ascent's six, or the point mass's six: the
+/// frozen ones add no error), the divisor of the RMS error.
+const ACTIVE: f64 = 6.0;
 
 /// One Dormand–Prince 5(4) step. Returns `(y1, f1, err)`: the fifth-order solution, the
 /// derivative there (first stage of the next step, FSAL), and the scaled RMS error estimate
@@ -83,39 +86,39 @@ pub(crate) fn dopri_step(
     h: f64,
     rtol: f64,
 ) -> (State, State, f64) {
-    let mut s = [0.0; 6];
-    for i in 0..6 {
+    let mut s = [0.0; N];
+    for i in 0..N {
         s[i] = y[i] + h * A21 * k1[i];
     }
     let k2 = m.deriv(phase, t + C2 * h, &s);
-    for i in 0..6 {
+    for i in 0..N {
         s[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
     }
     let k3 = m.deriv(phase, t + C3 * h, &s);
-    for i in 0..6 {
+    for i in 0..N {
         s[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
     }
     let k4 = m.deriv(phase, t + C4 * h, &s);
-    for i in 0..6 {
+    for i in 0..N {
         s[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
     }
     let k5 = m.deriv(phase, t + C5 * h, &s);
-    for i in 0..6 {
+    for i in 0..N {
         s[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
     }
     let k6 = m.deriv(phase, t + h, &s);
-    let mut y1 = [0.0; 6];
-    for i in 0..6 {
+    let mut y1 = [0.0; N];
+    for i in 0..N {
         y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
     }
     let k7 = m.deriv(phase, t + h, &y1);
     let mut sum = 0.0;
-    for i in 0..6 {
+    for i in 0..N {
         let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         let tol = rtol * (ERROR_SCALE[i] + y[i].abs().max(y1[i].abs()));
         sum += (e / tol) * (e / tol);
     }
-    (y1, k7, (sum / 6.0).sqrt())
+    (y1, k7, (sum / ACTIVE).sqrt())
 }
 
 /// One interval of the solution: end points and derivatives, for cubic Hermite interpolation

@@ -1,5 +1,6 @@
 //! The 3DOF flight simulation of the report's Appendix A: pitch, downrange `x` and altitude `y`
-//! (zero roll), from ignition to apogee.
+//! (zero roll), from ignition to apogee, and on to the ground under the recovery devices
+//! ([`End::Ground`]).
 //!
 //! # Model
 //! - **Launcher.** The rocket waits on the pad until the thrust exceeds the weight component
@@ -38,14 +39,32 @@
 //! exactly on the thrust curve's points (so burnout is a step boundary) and locate tip-off and
 //! apogee by bisection on a cubic Hermite interpolant.
 //!
+//! # Recovery and landing ([`End::Ground`])
+//! - **Events.** Each recovery device of the rocket file deploys at its event: the motor's
+//!   ejection charge at [`Launch::ejection_delay_s`] after burnout (a curve knot, so a step
+//!   boundary; at apogee when no delay is known, and the summary's `notes` say so), apogee, or
+//!   descending through an altitude (at apogee when the apogee is below it). Events are located
+//!   on the step's interpolant like apogee. Inflation is instantaneous (no lag, no opening
+//!   shock model); a deployment before apogee is reported with its air speed.
+//! - **Until deployment** the airframe's own drag: the 3DOF above until apogee; after apogee a
+//!   point mass falling nose-first along its air velocity with `Cdo·Sref` ([`End::Ground`] with
+//!   no device: the ballistic landing, said so in `notes`).
+//! - **Under the devices** a point mass with their summed `Cd·A` (the airframe's own share,
+//!   under 1 % of a parachute's for the bundled rockets, is neglected, as RocketPy does).
+//! - **Wind** with height through [`WindProfile`]; from apogee (or deployment) on, the point
+//!   mass also drifts with the cross-plane component ([`Launch::wind_cross_mps`]), which the
+//!   ascent's 3DOF neglects. The landing is where `y` returns to 0 (the pad's level).
+//!
 //! # Outcomes
-//! A flight ends at apogee ([`Outcome::Nominal`]), at a tumble ([`Outcome::Tumble`]: the
+//! A flight ends at apogee ([`Outcome::Nominal`]), on the ground ([`Outcome::Landed`]), at a
+//! tumble ([`Outcome::Tumble`]: the
 //! effective |α| passes 90°, or the pitching moment does not restore at small angles at
 //! tip-off, i.e. no positive static margin), or when the time or step cap is reached
 //! ([`Outcome::Truncated`]). It never hangs.
 
 mod integrate;
 mod model;
+pub mod wind;
 
 use serde::{Deserialize, Serialize};
 
@@ -54,10 +73,11 @@ use crate::atmosphere::Site;
 use crate::error::{Error, Result, require_finite, require_positive};
 use crate::estimates::Scenario;
 use crate::motor::Motor;
-use crate::rocket::Rocket;
+use crate::rocket::{DeployEvent, Rocket};
 
 use integrate::{Segment, dopri_step, rk4_step};
-use model::{Model, OM, Phase, State, TH, VX, VY, X, Y};
+use model::{Model, N, OM, Phase, State, TH, VX, VY, VZ, X, Y, Z};
+pub use wind::WindProfile;
 
 /// Default step of the report's Euler integration (s). The report gives none; 0.5 ms resolves
 /// the validation rocket's ≈ 10 Hz weathercocking with 200 steps a cycle and reproduces the
@@ -70,8 +90,8 @@ pub const DEFAULT_RK4_DT_S: f64 = 0.001;
 pub const DEFAULT_RTOL: f64 = 1e-6;
 /// Default largest Dormand–Prince step (s).
 pub const DEFAULT_MAX_STEP_S: f64 = 0.5;
-/// Default cap on simulated time (s).
-pub const DEFAULT_MAX_TIME_S: f64 = 600.0;
+/// Default cap on simulated time (s): an hour, long enough for a high-power descent.
+pub const DEFAULT_MAX_TIME_S: f64 = 3600.0;
 /// Default cap on integration steps.
 pub const DEFAULT_MAX_STEPS: usize = 5_000_000;
 /// Largest launcher tilt accepted (deg from vertical).
@@ -168,11 +188,24 @@ impl Integrator {
     }
 }
 
+/// Where a simulation ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum End {
+    /// At apogee (the report's 3DOF; the Monte Carlo and the design sweeps).
+    #[default]
+    Apogee,
+    /// On the ground, through deployment and descent.
+    Ground,
+}
+
 /// Settings of one simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimConfig {
     /// Integration method.
     pub integrator: Integrator,
+    /// Where the flight ends.
+    pub end: End,
     /// Number of samples, evenly spaced in time from ignition to the end (0: none).
     pub samples: usize,
     /// Cap on simulated time (s).
@@ -185,6 +218,7 @@ impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
             integrator: Integrator::default(),
+            end: End::Apogee,
             samples: 0,
             max_time_s: DEFAULT_MAX_TIME_S,
             max_steps: DEFAULT_MAX_STEPS,
@@ -207,6 +241,15 @@ pub struct Launch {
     pub thrust_misalignment_rad: f64,
     /// Launch site.
     pub site: Site,
+    /// Wind across the plane (m/s), toward the azimuth + 90° (+z); felt from apogee or
+    /// deployment on.
+    pub wind_cross_mps: f64,
+    /// How `wind_mps` and `wind_cross_mps` (the anemometer's) change with height.
+    pub wind_profile: WindProfile,
+    /// Compass azimuth of +x (deg clockwise from north), for the landing's east/north.
+    pub tilt_azimuth_deg: f64,
+    /// Ejection delay after burnout (s); none: unknown (ejection devices deploy at apogee).
+    pub ejection_delay_s: Option<f64>,
 }
 
 impl Launch {
@@ -219,6 +262,10 @@ impl Launch {
             airframe_error_rad: s.airframe_error_rad,
             thrust_misalignment_rad: s.thrust_misalignment_rad,
             site: s.site,
+            wind_cross_mps: 0.0,
+            wind_profile: WindProfile::Uniform,
+            tilt_azimuth_deg: 0.0,
+            ejection_delay_s: None,
         }
     }
 
@@ -234,6 +281,15 @@ impl Launch {
             ));
         }
         require_finite("wind_mps", self.wind_mps)?;
+        require_finite("wind_cross_mps", self.wind_cross_mps)?;
+        require_finite("tilt_azimuth_deg", self.tilt_azimuth_deg)?;
+        if let Some(d) = self.ejection_delay_s {
+            crate::error::require_non_negative("ejection_delay_s", "s", d)?;
+            if d > 60.0 {
+                return Err(Error::out_of_range("ejection_delay_s", "must be ≤ 60 s", d));
+            }
+        }
+        self.wind_profile.validate()?;
         for (f, v) in [
             ("airframe_error_rad", self.airframe_error_rad),
             ("thrust_misalignment_rad", self.thrust_misalignment_rad),
@@ -257,12 +313,34 @@ pub fn wind_in_plane_mps(speed_mps: f64, wind_from_deg: f64, tilt_azimuth_deg: f
             .cos()
 }
 
+/// The component across the tilt azimuth (toward azimuth + 90°) of a wind of `speed_mps`
+/// blowing from `wind_from_deg` (m/s): `speed·sin(heading − azimuth)`.
+pub fn wind_cross_plane_mps(speed_mps: f64, wind_from_deg: f64, tilt_azimuth_deg: f64) -> f64 {
+    speed_mps
+        * (wind_from_deg + 180.0 - tilt_azimuth_deg)
+            .to_radians()
+            .sin()
+}
+
+/// East and north (m) of a point `x_m` along and `z_m` across (toward +90°) the azimuth.
+pub fn east_north_m(x_m: f64, z_m: f64, azimuth_deg: f64) -> (f64, f64) {
+    let (s, c) = azimuth_deg.to_radians().sin_cos();
+    (x_m * s + z_m * c, x_m * c - z_m * s)
+}
+
+/// Bearing (deg clockwise from north, 0–360) of a point east/north of the pad.
+pub fn bearing_deg(east_m: f64, north_m: f64) -> f64 {
+    east_m.atan2(north_m).to_degrees().rem_euclid(360.0)
+}
+
 /// How a simulation ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Outcome {
     /// Reached apogee.
     Nominal,
+    /// Came back to the ground ([`End::Ground`]).
+    Landed,
     /// Tumbled at `t_s`: |α| passed 90°, or no restoring moment at tip-off.
     Tumble {
         /// Time (s).
@@ -284,14 +362,15 @@ impl Outcome {
     pub fn label(&self) -> &'static str {
         match self {
             Outcome::Nominal => "apogee",
+            Outcome::Landed => "landed",
             Outcome::Tumble { .. } => "tumble",
             Outcome::Truncated { .. } => "truncated",
         }
     }
 
-    /// Whether the flight reached apogee.
+    /// Whether the flight reached apogee (and, for [`Outcome::Landed`], the ground).
     pub fn is_nominal(&self) -> bool {
-        matches!(self, Outcome::Nominal)
+        matches!(self, Outcome::Nominal | Outcome::Landed)
     }
 }
 
@@ -331,6 +410,31 @@ pub struct SimSummary {
     pub steps: usize,
     /// Rejected steps (adaptive integrator only).
     pub rejected_steps: usize,
+    /// First deployment: time after ignition (s); none before landing or without devices.
+    pub deploy_time_s: Option<f64>,
+    /// Altitude of the first deployment (m).
+    pub deploy_altitude_m: Option<f64>,
+    /// Air speed at the first deployment (m/s): near zero at apogee, large when the ejection
+    /// comes before it.
+    pub deploy_speed_mps: Option<f64>,
+    /// Ground hit: time after ignition (s).
+    pub landing_time_s: Option<f64>,
+    /// Ground-frame speed at the ground hit (m/s).
+    pub landing_speed_mps: Option<f64>,
+    /// Vertical descent rate at the ground hit (m/s, positive down).
+    pub descent_rate_mps: Option<f64>,
+    /// Landing point east of the pad (m).
+    pub landing_east_m: Option<f64>,
+    /// Landing point north of the pad (m).
+    pub landing_north_m: Option<f64>,
+    /// Distance of the landing point from the pad (m).
+    pub landing_distance_m: Option<f64>,
+    /// Bearing of the landing point from the pad (deg clockwise from north).
+    pub landing_bearing_deg: Option<f64>,
+    /// What a reader should know about this flight's recovery ("ballistic: …", "deployed at
+    /// 38 m/s before apogee", "no ejection delay known …").
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// One sample of the trajectory.
@@ -352,6 +456,9 @@ pub struct Sample {
     pub alpha_rad: f64,
     /// Flight path angle `atan2(Vx, Vy)` from vertical (rad).
     pub gamma_rad: f64,
+    /// Across the plane (m), toward the azimuth + 90°; moves from apogee or deployment on.
+    #[serde(default)]
+    pub z_m: f64,
 }
 
 /// The result of one simulation.
@@ -376,6 +483,12 @@ pub fn simulate(
 ) -> Result<SimResult> {
     config.integrator.validate()?;
     require_positive("max_time_s", "s", config.max_time_s)?;
+    if config.end == End::Ground && matches!(config.integrator, Integrator::Euler { .. }) {
+        return Err(Error::invalid(
+            "integrator",
+            "euler (the report's) flies to apogee only; the flight to the ground needs rk4 or accurate",
+        ));
+    }
     let model = Model::new(rocket, motor, launch)?;
     let mut run = Run::new(&model, config);
     match config.integrator {
@@ -388,28 +501,59 @@ pub fn simulate(
     Ok(run.finish())
 }
 
+/// How the flight to the ground is set up beyond the pad conditions.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LandingOptions {
+    /// The wind's change with height above the anemometer's reading.
+    pub wind_profile: WindProfile,
+    /// Ejection delay after burnout (s); none: unknown.
+    pub ejection_delay_s: Option<f64>,
+}
+
 /// The flight the node previews: `rocket` with `motor` under the pad conditions `cond`
 /// (defaults and overrides applied as the estimator does, [`prepare`]), from a launcher tilted
 /// `tilt_deg` from vertical toward `tilt_azimuth_deg` (clockwise from north), the mean wind
-/// resolved into that plane, the accurate integrator, `samples` samples.
+/// resolved into that plane and across it, with the wind profile and ejection delay of
+/// `landing`, the accurate integrator, to the ground, `samples` samples.
 pub fn preview(
     rocket: &Rocket,
     motor: &Motor,
     cond: &Conditions,
     tilt_deg: f64,
     tilt_azimuth_deg: f64,
+    landing: &LandingOptions,
     samples: usize,
 ) -> Result<SimResult> {
+    let (r, launch) = ground_launch(rocket, motor, cond, tilt_deg, tilt_azimuth_deg, landing)?;
+    let config = SimConfig {
+        samples,
+        end: End::Ground,
+        ..SimConfig::default()
+    };
+    simulate(&r, motor, &launch, &config)
+}
+
+/// The rocket (overrides applied) and the launch of [`preview`].
+pub fn ground_launch(
+    rocket: &Rocket,
+    motor: &Motor,
+    cond: &Conditions,
+    tilt_deg: f64,
+    tilt_azimuth_deg: f64,
+    landing: &LandingOptions,
+) -> Result<(Rocket, Launch)> {
     require_finite("tilt_deg", tilt_deg)?;
     require_finite("tilt_azimuth_deg", tilt_azimuth_deg)?;
     let (r, scenario) = prepare(rocket, motor, cond)?;
     let mut launch = Launch::from_scenario(&scenario, tilt_deg.to_radians());
     launch.wind_mps = wind_in_plane_mps(cond.wind_speed_mps, cond.wind_from_deg, tilt_azimuth_deg);
-    let config = SimConfig {
-        samples,
-        ..SimConfig::default()
-    };
-    simulate(&r, motor, &launch, &config)
+    launch.wind_cross_mps =
+        wind_cross_plane_mps(cond.wind_speed_mps, cond.wind_from_deg, tilt_azimuth_deg);
+    launch.tilt_azimuth_deg = tilt_azimuth_deg;
+    launch.wind_profile = landing.wind_profile;
+    launch.ejection_delay_s = landing.ejection_delay_s;
+    Ok((r, launch))
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -440,6 +584,19 @@ struct Run<'m, 'a> {
     /// falls below the tip-off speed. Near apogee the air speed goes to zero and α swings
     /// freely (to 180° straight up) with no moment worth the name: that is not the turn.
     watching: bool,
+    /// Ejection time after ignition (s); NaN: none (unknown delay, or [`End::Apogee`]).
+    t_eject: f64,
+    /// The ejection time passed while on the launcher: deploy at tip-off.
+    eject_pending: bool,
+    /// Devices deployed (bit mask).
+    deployed: u8,
+    /// First deployment: time, state, air speed.
+    deploy: Option<(f64, State, f64)>,
+    /// Apogee reached (time).
+    apogee_at: Option<f64>,
+    /// Ground hit.
+    landed: Option<(f64, State)>,
+    notes: Vec<String>,
 }
 
 impl<'m, 'a> Run<'m, 'a> {
@@ -461,11 +618,78 @@ impl<'m, 'a> Run<'m, 'a> {
             rejected: 0,
             t_end: 0.0,
             watching: false,
+            t_eject: f64::NAN,
+            eject_pending: false,
+            deployed: 0,
+            deploy: None,
+            apogee_at: None,
+            landed: None,
+            notes: Vec::new(),
         }
     }
 
+    /// Deploys the devices of `mask` not yet out at `(t, y)`; returns the phase that follows
+    /// (unchanged when nothing new came out).
+    fn deploy_mask(&mut self, mask: u8, t: f64, y: &State, phase: Phase) -> Phase {
+        let new = mask & !self.deployed;
+        if new == 0 {
+            return phase;
+        }
+        self.deployed |= new;
+        if self.deploy.is_none() {
+            let v = self.m.air_speed_mps(y);
+            self.deploy = Some((t, *y, v));
+            match self.apogee_at {
+                None => self.notes.push(format!(
+                    "deployed at {v:.1} m/s air speed, {:.0} m up, while still climbing: the ejection \
+                     delay is shorter than the coast to apogee",
+                    y[Y]
+                )),
+                Some(ta) if t - ta > 0.5 => self.notes.push(format!(
+                    "deployed {:.1} s after apogee at {v:.1} m/s, {:.0} m up: the ejection delay is \
+                     longer than the coast to apogee",
+                    t - ta,
+                    y[Y]
+                )),
+                _ => {}
+            }
+        }
+        Phase::Descent(self.deployed)
+    }
+
+    /// The devices whose event is `event` (bit mask).
+    fn devices_with(&self, pred: impl Fn(DeployEvent, f64) -> bool) -> u8 {
+        self.m
+            .device_event
+            .iter()
+            .enumerate()
+            .filter(|(_, (e, h))| pred(*e, *h))
+            .fold(0u8, |acc, (i, _)| acc | (1 << i))
+    }
+
+    /// At apogee `(t, y)` in `phase`: ends the flight ([`End::Apogee`]: returns none) or
+    /// deploys what deploys there and returns the phase that follows.
+    fn at_apogee(&mut self, t: f64, y: &State, phase: Phase) -> Option<Phase> {
+        if self.config.end == End::Apogee {
+            return None;
+        }
+        self.apogee_at = Some(t);
+        let no_delay = self.t_eject.is_nan();
+        let h = y[Y];
+        let mask = self.devices_with(|e, alt| match e {
+            DeployEvent::Apogee => true,
+            DeployEvent::Ejection => no_delay,
+            DeployEvent::Altitude => alt >= h,
+        });
+        let after = self.deploy_mask(mask, t, y, phase);
+        Some(match after {
+            Phase::Free | Phase::Rail => Phase::Ballistic,
+            p => p,
+        })
+    }
+
     fn initial(&self) -> State {
-        let mut y = [0.0; 6];
+        let mut y = [0.0; N];
         y[TH] = self.m.tilt_rad;
         y
     }
@@ -509,6 +733,11 @@ impl<'m, 'a> Run<'m, 'a> {
         self.t_tip = t;
         self.v_tip = y[VX].hypot(y[VY]);
         self.watching = true;
+        if self.eject_pending {
+            self.notes.push(
+                "the ejection charge fired while the rocket was still on the launcher".to_string(),
+            );
+        }
         self.track_alpha(t, y);
         if !self.m.restores() {
             self.outcome = Some(Outcome::Tumble {
@@ -575,8 +804,8 @@ impl<'m, 'a> Run<'m, 'a> {
             y[TH] += y[OM] * dt;
             let t1 = t + dt;
             self.steps += 1;
-            let mut slope = [0.0; 6];
-            for i in 0..6 {
+            let mut slope = [0.0; N];
+            for i in 0..N {
                 slope[i] = (y[i] - y0[i]) / dt;
             }
             self.record(Segment {
@@ -617,6 +846,8 @@ impl<'m, 'a> Run<'m, 'a> {
                         self.update_watch(t, &y);
                     }
                 }
+                // Euler flies to apogee only (refused with End::Ground in `simulate`).
+                Phase::Ballistic | Phase::Descent(_) => return Ok(()),
             }
         }
     }
@@ -633,6 +864,26 @@ impl<'m, 'a> Run<'m, 'a> {
             .filter(|&t| t > 0.0)
             .collect();
         knots.push(m.burn_time_s);
+        if self.config.end == End::Ground {
+            if let Some(d) = m.ejection_delay_s {
+                self.t_eject = m.burn_time_s + d;
+                knots.push(self.t_eject);
+            }
+            if m.device_event.is_empty() {
+                self.notes
+                    .push("no recovery device: the rocket lands ballistically".to_string());
+            } else if self.t_eject.is_nan()
+                && m.device_event
+                    .iter()
+                    .any(|(e, _)| *e == DeployEvent::Ejection)
+            {
+                self.notes.push(format!(
+                    "no ejection delay known for motor '{}': the ejection devices deploy at \
+                     apogee (give --delay, or a motor name with its delay such as C6-5)",
+                    m.motor.designation
+                ));
+            }
+        }
         knots.sort_by(f64::total_cmp);
         knots.dedup();
         let mut k = 0;
@@ -717,6 +968,10 @@ impl<'m, 'a> Run<'m, 'a> {
                         if !self.tip_off(te, &mut ye) {
                             return Ok(());
                         }
+                        if self.eject_pending {
+                            let mask = self.devices_with(|e, _| e == DeployEvent::Ejection);
+                            phase = self.deploy_mask(mask, te, &ye, phase);
+                        }
                         t = te;
                         y = ye;
                         f = m.deriv(phase, t, &y);
@@ -758,8 +1013,52 @@ impl<'m, 'a> Run<'m, 'a> {
                             self.burnout = Some((te, ye));
                         }
                         self.top = (te, ye[X], ye[Y]);
-                        self.outcome = Some(Outcome::Nominal);
-                        return Ok(());
+                        let Some(next) = self.at_apogee(te, &ye, phase) else {
+                            self.outcome = Some(Outcome::Nominal);
+                            return Ok(());
+                        };
+                        phase = next;
+                        t = te;
+                        y = ye;
+                        f = m.deriv(phase, t + KNOT_NUDGE_S, &y);
+                        h = restart_step(stepper, h);
+                        continue;
+                    }
+                }
+                Phase::Ballistic | Phase::Descent(_) => {
+                    if let Some((te, ye, event)) = self.first_event(&seg) {
+                        seg.t1 = te;
+                        seg.y1 = ye;
+                        seg.f1 = m.deriv(phase, te, &ye);
+                        self.record(seg);
+                        if self.burnout.is_none() && te >= m.burn_time_s {
+                            self.burnout = Some((te, ye));
+                        }
+                        match event {
+                            Event::Ground => {
+                                self.landed = Some((te, ye));
+                                self.outcome = Some(Outcome::Landed);
+                                return Ok(());
+                            }
+                            Event::Apogee => {
+                                self.top = (te, ye[X], ye[Y]);
+                                match self.at_apogee(te, &ye, phase) {
+                                    Some(p) => phase = p,
+                                    None => {
+                                        self.outcome = Some(Outcome::Nominal);
+                                        return Ok(());
+                                    }
+                                }
+                            }
+                            Event::Altitude(mask) => {
+                                phase = self.deploy_mask(mask, te, &ye, phase);
+                            }
+                        }
+                        t = te;
+                        y = ye;
+                        f = m.deriv(phase, t + KNOT_NUDGE_S, &y);
+                        h = restart_step(stepper, h);
+                        continue;
                     }
                 }
             }
@@ -771,15 +1070,61 @@ impl<'m, 'a> Run<'m, 'a> {
                 if t >= m.burn_time_s && self.burnout.is_none() {
                     self.burnout = Some((t, y));
                 }
+                if (t - self.t_eject).abs() < 1e-9 {
+                    let mask = self.devices_with(|e, _| e == DeployEvent::Ejection);
+                    if phase == Phase::Rail {
+                        self.eject_pending = true;
+                    } else {
+                        let before = phase;
+                        phase = self.deploy_mask(mask, t, &y, phase);
+                        if phase != before {
+                            h = restart_step(stepper, h);
+                        }
+                    }
+                }
                 f = m.deriv(phase, t + KNOT_NUDGE_S, &y);
             }
         }
+    }
+
+    /// The earliest event inside a point-mass step: apogee (a climb after an early
+    /// deployment), an altitude device's height passed descending, the ground.
+    fn first_event(&self, seg: &Segment) -> Option<(f64, State, Event)> {
+        let (y0, y1) = (&seg.y0, &seg.y1);
+        let mut best: Option<(f64, State, Event)> = None;
+        let mut consider = |te: f64, ye: State, e: Event| {
+            if best.as_ref().is_none_or(|b| te < b.0) {
+                best = Some((te, ye, e));
+            }
+        };
+        if y0[VY] > 0.0 && y1[VY] <= 0.0 {
+            let (te, ye) = seg.locate(y0[VY], |s| s[VY]);
+            consider(te, ye, Event::Apogee);
+        }
+        for (i, (e, h)) in self.m.device_event.iter().enumerate() {
+            let bit = 1u8 << i;
+            if *e == DeployEvent::Altitude && self.deployed & bit == 0 && y0[Y] > *h && y1[Y] <= *h
+            {
+                let (te, ye) = seg.locate(y0[Y] - h, |s| s[Y] - h);
+                consider(te, ye, Event::Altitude(bit));
+            }
+        }
+        if y0[Y] > 0.0 && y1[Y] <= 0.0 {
+            let (te, ye) = seg.locate(y0[Y], |s| s[Y]);
+            consider(te, ye, Event::Ground);
+        }
+        best
     }
 
     fn finish(self) -> SimResult {
         let samples = self.resample();
         let (t_top, x_top, y_top) = self.top;
         let b = self.burnout;
+        let az = self.m.tilt_azimuth_deg;
+        let landing = self.landed.map(|(t, s)| {
+            let (e, n) = east_north_m(s[X], s[Z], az);
+            (t, s, e, n)
+        });
         SimResult {
             summary: SimSummary {
                 apogee_m: y_top,
@@ -798,6 +1143,18 @@ impl<'m, 'a> Run<'m, 'a> {
                 integrator: self.integrator.to_string(),
                 steps: self.steps,
                 rejected_steps: self.rejected,
+                deploy_time_s: self.deploy.map(|d| d.0),
+                deploy_altitude_m: self.deploy.map(|d| d.1[Y]),
+                deploy_speed_mps: self.deploy.map(|d| d.2),
+                landing_time_s: landing.map(|l| l.0),
+                landing_speed_mps: landing
+                    .map(|(_, s, _, _)| (s[VX] * s[VX] + s[VY] * s[VY] + s[VZ] * s[VZ]).sqrt()),
+                descent_rate_mps: landing.map(|(_, s, _, _)| -s[VY]),
+                landing_east_m: landing.map(|l| l.2),
+                landing_north_m: landing.map(|l| l.3),
+                landing_distance_m: landing.map(|l| l.2.hypot(l.3)),
+                landing_bearing_deg: landing.map(|l| bearing_deg(l.2, l.3)),
+                notes: self.notes,
             },
             samples,
         }
@@ -832,9 +1189,27 @@ impl<'m, 'a> Run<'m, 'a> {
                     theta_rad: s[TH],
                     alpha_rad: self.m.air(seg.phase, &s).alpha_rad,
                     gamma_rad: s[VX].atan2(s[VY]),
+                    z_m: s[Z],
                 }
             })
             .collect()
+    }
+}
+
+/// An event of the point-mass phases.
+#[derive(Debug, Clone, Copy)]
+enum Event {
+    Apogee,
+    /// Devices (bit mask) whose deployment altitude was passed.
+    Altitude(u8),
+    Ground,
+}
+
+/// The step to restart with after an event changed the equations (a parachute opening).
+fn restart_step(stepper: Stepper, h: f64) -> f64 {
+    match stepper {
+        Stepper::Rk4 { .. } => h,
+        Stepper::Dopri { max_step_s, .. } => max_step_s.min(1e-3),
     }
 }
 

@@ -1,7 +1,10 @@
 //! The equations of motion of the 3DOF (report Appendix A) for one prepared flight.
 //!
-//! State `[x, y, vx, vy, θ, θ̇]` in the launch plane: `x` downrange toward the tilt azimuth,
-//! `y` up from the pad, `θ` the body angle from vertical, positive toward +x.
+//! State `[x, y, vx, vy, θ, θ̇, z, vz]`: in the launch plane `x` downrange toward the tilt
+//! azimuth, `y` up from the pad, `θ` the body angle from vertical, positive toward +x; `z` the
+//! cross-plane position, positive toward the azimuth + 90° (to the right looking along +x from
+//! above). `z` moves only in the point-mass phases after apogee or deployment (the 3DOF of the
+//! ascent has no yaw: the cross wind is neglected there, as before).
 
 use std::cell::{Cell, RefCell};
 
@@ -10,13 +13,16 @@ use crate::atmosphere::Site;
 use crate::error::{Error, Result};
 use crate::large_angle::LargeAngleModel;
 use crate::motor::Motor;
-use crate::rocket::Rocket;
+use crate::rocket::{DeployEvent, Rocket};
 use crate::stability::{Stability, stability_at_cg};
 
 use super::Launch;
+use super::wind::WindProfile;
 
-/// The integrated state `[x, y, vx, vy, θ, θ̇]` (m, m, m/s, m/s, rad, rad/s).
-pub(crate) type State = [f64; 6];
+/// Components of [`State`].
+pub(crate) const N: usize = 8;
+/// The integrated state `[x, y, vx, vy, θ, θ̇, z, vz]` (m, m, m/s, m/s, rad, rad/s, m, m/s).
+pub(crate) type State = [f64; N];
 
 /// Index names of [`State`].
 pub(crate) const X: usize = 0;
@@ -25,6 +31,8 @@ pub(crate) const VX: usize = 2;
 pub(crate) const VY: usize = 3;
 pub(crate) const TH: usize = 4;
 pub(crate) const OM: usize = 5;
+pub(crate) const Z: usize = 6;
+pub(crate) const VZ: usize = 7;
 
 /// Which equations are in force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,6 +41,12 @@ pub(crate) enum Phase {
     Rail,
     /// Free flight with ψ and β switched on.
     Free,
+    /// After apogee with nothing deployed: a point mass falling nose-first along its air
+    /// velocity with the airframe's own drag `Cdo·Sref` (attitude no longer integrated).
+    Ballistic,
+    /// Under the recovery devices of the bit mask (bit `i`: `rocket.recovery[i]`): a point
+    /// mass with their summed `Cd·A`.
+    Descent(u8),
 }
 
 /// Wraps an angle into (−π, π].
@@ -188,12 +202,26 @@ pub(crate) struct Model<'a> {
     pub sin_tilt: f64,
     pub cos_tilt: f64,
     pub launcher_m: f64,
-    /// Wind along +x (m/s).
+    /// Wind along +x at the anemometer (m/s).
     pub wind_mps: f64,
+    /// Wind along +z at the anemometer (m/s), felt only in the point-mass phases.
+    pub wind_cross_mps: f64,
+    /// The wind's change with height.
+    pub profile: WindProfile,
+    /// `Cdo·Sref` (m²), the airframe's drag area in the ballistic phase.
+    pub cd0_area_m2: f64,
+    /// `Cd·A` of each recovery device (m²).
+    pub device_cda_m2: Vec<f64>,
+    /// Event of each recovery device, with its altitude (m; NaN unless `Altitude`).
+    pub device_event: Vec<(DeployEvent, f64)>,
     pub psi_rad: f64,
     /// `Ln·tan β` (m), the report's `miss`.
     pub miss_m: f64,
     pub burn_time_s: f64,
+    /// Compass azimuth of +x (deg).
+    pub tilt_azimuth_deg: f64,
+    /// Ejection delay after burnout (s).
+    pub ejection_delay_s: Option<f64>,
     /// `sin ψ`, `cos ψ`.
     pub sin_psi: f64,
     pub cos_psi: f64,
@@ -249,9 +277,20 @@ impl<'a> Model<'a> {
             cos_tilt,
             launcher_m: launch.launcher_m,
             wind_mps: launch.wind_mps,
+            wind_cross_mps: launch.wind_cross_mps,
+            profile: launch.wind_profile,
+            cd0_area_m2: rocket.cd0() * rocket.reference_area_m2(),
+            device_cda_m2: rocket.recovery.iter().map(|d| d.cd_area_m2()).collect(),
+            device_event: rocket
+                .recovery
+                .iter()
+                .map(|d| (d.deploy, d.deploy_altitude_m.unwrap_or(f64::NAN)))
+                .collect(),
             psi_rad: launch.airframe_error_rad,
             miss_m: ln_m * launch.thrust_misalignment_rad.tan(),
             burn_time_s: motor.burn_time_s(),
+            tilt_azimuth_deg: launch.tilt_azimuth_deg,
+            ejection_delay_s: launch.ejection_delay_s,
             sin_psi: launch.airframe_error_rad.sin(),
             cos_psi: launch.airframe_error_rad.cos(),
             cos_stall: model.stall_rad.cos(),
@@ -267,9 +306,21 @@ impl<'a> Model<'a> {
         y[X] * self.sin_tilt + y[Y] * self.cos_tilt
     }
 
-    /// Angles of one state.
+    /// Wind along +x at the height of `y` (m/s).
+    #[inline]
+    pub fn wind_x(&self, y: &State) -> f64 {
+        match self.profile {
+            WindProfile::Uniform => self.wind_mps,
+            p => self.wind_mps * p.factor(y[Y]),
+        }
+    }
+
+    /// Angles of one state (α = 0 in the point-mass phases: nose along the air velocity).
     pub fn air(&self, phase: Phase, y: &State) -> Air {
-        let vrx = y[VX] - self.wind_mps;
+        if matches!(phase, Phase::Ballistic | Phase::Descent(_)) {
+            return Air { alpha_rad: 0.0 };
+        }
+        let vrx = y[VX] - self.wind_x(y);
         let vry = y[VY];
         let alpha = if vrx == 0.0 && vry == 0.0 {
             0.0
@@ -277,8 +328,8 @@ impl<'a> Model<'a> {
             wrap_pi(y[TH] - vrx.atan2(vry))
         };
         let alpha = match phase {
-            Phase::Rail => alpha,
             Phase::Free => wrap_pi(alpha + self.psi_rad),
+            _ => alpha,
         };
         Air { alpha_rad: alpha }
     }
@@ -287,7 +338,7 @@ impl<'a> Model<'a> {
     /// `atan2`: |α| grows as it falls, and |α| > 90° exactly when it is negative.
     #[inline]
     pub fn cos_alpha_free(&self, y: &State) -> f64 {
-        let vrx = y[VX] - self.wind_mps;
+        let vrx = y[VX] - self.wind_x(y);
         let vry = y[VY];
         let vt = (vrx * vrx + vry * vry).sqrt();
         if vt == 0.0 {
@@ -311,7 +362,51 @@ impl<'a> Model<'a> {
         match phase {
             Phase::Rail => self.deriv_rail(t_s, y),
             Phase::Free => self.deriv_free(t_s, y),
+            Phase::Ballistic => self.deriv_point(t_s, y, self.cd0_area_m2),
+            Phase::Descent(mask) => self.deriv_point(t_s, y, self.cda_of(mask)),
         }
+    }
+
+    /// Summed `Cd·A` of the devices in `mask` (m²).
+    pub fn cda_of(&self, mask: u8) -> f64 {
+        self.device_cda_m2
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| mask & (1 << i) != 0)
+            .map(|(_, c)| c)
+            .sum()
+    }
+
+    /// Air speed of a state in the point-mass frame (m/s), both wind components.
+    pub fn air_speed_mps(&self, y: &State) -> f64 {
+        let k = self.profile.factor(y[Y]);
+        let vrx = y[VX] - self.wind_mps * k;
+        let vrz = y[VZ] - self.wind_cross_mps * k;
+        (vrx * vrx + y[VY] * y[VY] + vrz * vrz).sqrt()
+    }
+
+    /// A point mass with drag area `cda_m2` in the three-dimensional wind: drag
+    /// `½ρ|Vr|Vr·CdA` against the air velocity `Vr`, any thrust left along it (nose-first),
+    /// gravity. The attitude is frozen.
+    #[inline]
+    fn deriv_point(&self, t_s: f64, y: &State, cda_m2: f64) -> State {
+        let (f, burnt, _) = self.thrust.at(t_s);
+        let m = self.liftoff_mass_kg - burnt;
+        let k = self.profile.factor(y[Y]);
+        let vrx = y[VX] - self.wind_mps * k;
+        let vry = y[VY];
+        let vrz = y[VZ] - self.wind_cross_mps * k;
+        let vt = (vrx * vrx + vry * vry + vrz * vrz).sqrt();
+        let (mut ax, mut ay, mut az) = (0.0, -G0_MPS2, 0.0);
+        if vt > 1e-9 {
+            let rho = self.density.at(y[Y]);
+            // Acceleration per unit air velocity: thrust along it, drag against it.
+            let c = (f / vt - 0.5 * rho * vt * cda_m2) / m;
+            ax += c * vrx;
+            ay += c * vry;
+            az += c * vrz;
+        }
+        [y[VX], y[VY], ax, ay, 0.0, 0.0, y[VZ], az]
     }
 
     /// On the launcher: thrust, axial drag and the gravity component along the rail; the rail
@@ -320,7 +415,7 @@ impl<'a> Model<'a> {
     fn deriv_rail(&self, t_s: f64, y: &State) -> State {
         let (f, burnt, _) = self.thrust.at(t_s);
         let m = self.liftoff_mass_kg - burnt;
-        let vrx = y[VX] - self.wind_mps;
+        let vrx = y[VX] - self.wind_x(y);
         let vry = y[VY];
         let vt = (vrx * vrx + vry * vry).sqrt();
         let rho = self.density.at(y[Y]);
@@ -333,7 +428,16 @@ impl<'a> Model<'a> {
         if s <= 0.0 && v <= 0.0 && a < 0.0 {
             a = 0.0;
         }
-        [y[VX], y[VY], a * self.sin_tilt, a * self.cos_tilt, 0.0, 0.0]
+        [
+            y[VX],
+            y[VY],
+            a * self.sin_tilt,
+            a * self.cos_tilt,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ]
     }
 
     /// Free flight, Appendix A with the large-angle model:
@@ -347,7 +451,7 @@ impl<'a> Model<'a> {
     fn deriv_free(&self, t_s: f64, y: &State) -> State {
         let (f, burnt, mdot) = self.thrust.at(t_s);
         let m = self.liftoff_mass_kg - burnt;
-        let vrx = y[VX] - self.wind_mps;
+        let vrx = y[VX] - self.wind_x(y);
         let vry = y[VY];
         let vt2 = vrx * vrx + vry * vry;
         let vt = vt2.sqrt();
@@ -380,7 +484,16 @@ impl<'a> Model<'a> {
             // Q/Vt·DMC = ½ρ·Vt·DMC.
             moment += qs * mhat - 0.5 * rho * vt * self.dmc_m4 * y[OM];
         }
-        [y[VX], y[VY], ax, ay, y[OM], moment / self.inertia_kg_m2]
+        [
+            y[VX],
+            y[VY],
+            ax,
+            ay,
+            y[OM],
+            moment / self.inertia_kg_m2,
+            0.0,
+            0.0,
+        ]
     }
 }
 
@@ -414,6 +527,10 @@ mod tests {
             airframe_error_rad: 0.0,
             thrust_misalignment_rad: 0.0,
             site: Site::default(),
+            wind_cross_mps: 0.0,
+            wind_profile: crate::sim::WindProfile::Uniform,
+            tilt_azimuth_deg: 0.0,
+            ejection_delay_s: None,
         };
         let m = Model::new(&r, &motor, &launch).expect("model");
         let lo = r.liftoff(&motor).expect("liftoff");

@@ -439,9 +439,13 @@ fn preview_resolves_the_wind_into_the_launch_plane() {
         thrust_misalignment_rad: Some(0.0),
         ..Conditions::default()
     };
-    let downwind = preview(&r, &m, &cond, 0.0, 90.0, 20).expect("preview");
-    let upwind = preview(&r, &m, &cond, 0.0, 270.0, 20).expect("preview");
-    let cross = preview(&r, &m, &cond, 0.0, 0.0, 20).expect("preview");
+    let uniform = LandingOptions {
+        wind_profile: WindProfile::Uniform,
+        ..LandingOptions::default()
+    };
+    let downwind = preview(&r, &m, &cond, 0.0, 90.0, &uniform, 20).expect("preview");
+    let upwind = preview(&r, &m, &cond, 0.0, 270.0, &uniform, 20).expect("preview");
+    let cross = preview(&r, &m, &cond, 0.0, 0.0, &uniform, 20).expect("preview");
     assert_eq!(downwind.samples.len(), 20);
     assert!(
         downwind.summary.downrange_m < 0.0,
@@ -457,7 +461,7 @@ fn preview_resolves_the_wind_into_the_launch_plane() {
     let tilt_deg = crate::advice::estimate(&r, &m, &cond, &crate::advice::Limits::default())
         .expect("advice")
         .tilt_deg;
-    let advised = preview(&r, &m, &cond, tilt_deg, 90.0, 0).expect("preview");
+    let advised = preview(&r, &m, &cond, tilt_deg, 90.0, &uniform, 0).expect("preview");
     assert!(
         advised.summary.gamma_burnout_rad.expect("bo").abs()
             < downwind.summary.gamma_burnout_rad.expect("bo").abs()
@@ -604,4 +608,168 @@ fn json_has_the_contract_fields() {
     }
     let back: SimResult = serde_json::from_value(v).expect("round trip");
     assert_eq!(back, res);
+}
+
+// ---- The flight to the ground ----
+
+fn alpha_iii() -> (Rocket, Motor) {
+    let r = Rocket::from_toml_str(
+        include_str!("../../../config/rockets/estes-alpha-iii.toml"),
+        "estes-alpha-iii.toml",
+    )
+    .expect("Alpha III");
+    let m = r
+        .reference_motor(&Catalog::bundled())
+        .expect("motor")
+        .expect("reference motor");
+    (r, m)
+}
+
+/// The Alpha III to the ground: wind `wind_mps` from the west (blowing east), the launcher
+/// vertical (its plane toward the east), no ψ or β, the given profile and delay.
+fn to_ground(
+    r: &Rocket,
+    m: &Motor,
+    wind_mps: f64,
+    profile: WindProfile,
+    delay_s: Option<f64>,
+) -> SimSummary {
+    let mut launch = Launch::from_scenario(&scenario(0.914, 0.0, 0.0, 0.0), 0.0);
+    launch.wind_mps = wind_mps;
+    launch.tilt_azimuth_deg = 90.0;
+    launch.wind_profile = profile;
+    launch.ejection_delay_s = delay_s;
+    let config = SimConfig {
+        end: End::Ground,
+        ..SimConfig::default()
+    };
+    simulate(r, m, &launch, &config).expect("flight").summary
+}
+
+#[test]
+fn calm_air_lands_at_the_pad_under_the_parachute() {
+    let (r, m) = alpha_iii();
+    assert_eq!(r.reference_delay_s(), Some(5.0), "C6-5 carries its delay");
+    let s = to_ground(&r, &m, 0.0, WindProfile::default(), r.reference_delay_s());
+    assert_eq!(s.outcome, Outcome::Landed);
+    let d = s.landing_distance_m.expect("landed");
+    assert!(d < 1.0, "no wind: {d} m from the pad");
+    // Ejection 5 s after burnout.
+    let td = s.deploy_time_s.expect("deployed");
+    assert!((td - (m.burn_time_s() + 5.0)).abs() < 1e-9, "{td}");
+    // Under the canopy the descent settles at the terminal velocity sqrt(2mg/(ρ·Cd·A)) at the
+    // pad's density (coast mass; Cd·A of the file's 0.305 m parachute, Cd 0.8).
+    let mass = r.liftoff(&m).expect("mass").mass_kg - m.propellant_mass_kg;
+    let cda = r.recovery[0].cd_area_m2();
+    let rho = Site::default().at(0.0).density_kg_m3;
+    let vt = (2.0 * mass * crate::G0_MPS2 / (rho * cda)).sqrt();
+    let vd = s.descent_rate_mps.expect("landed");
+    assert!(rel(vd, vt) < 0.002, "descent {vd} vs terminal {vt}");
+    assert!(s.landing_time_s.expect("t") > s.time_to_apogee_s + s.apogee_m / vt * 0.9);
+    // The C6-5's 5 s ends a little before this model's apogee: a gentle deployment, noted.
+    assert!(s.deploy_speed_mps.expect("v") < 15.0);
+    assert!(
+        s.notes.iter().all(|n| n.contains("still climbing")),
+        "{:?}",
+        s.notes
+    );
+}
+
+#[test]
+fn drift_grows_with_the_wind_and_with_the_deployment_altitude() {
+    let (r, m) = alpha_iii();
+    let delay = r.reference_delay_s();
+    let drift = |w: f64, r: &Rocket| {
+        let s = to_ground(r, &m, w, WindProfile::default(), delay);
+        (s.landing_east_m.expect("e"), s.landing_north_m.expect("n"))
+    };
+    let (e2, n2) = drift(2.0, &r);
+    let (e4, n4) = drift(4.0, &r);
+    let (e6, _) = drift(6.0, &r);
+    // A west wind carries it east; the cross-plane part is zero.
+    assert!(e2 > 10.0 && e4 > e2 && e6 > e4, "{e2} {e4} {e6}");
+    assert!(n2.abs() < 1e-6 && n4.abs() < 1e-6);
+    // The same parachute opened lower (dual-deploy style, at 100 m) drifts less.
+    let mut low = r.clone();
+    low.recovery[0].deploy = crate::rocket::DeployEvent::Altitude;
+    low.recovery[0].deploy_altitude_m = Some(100.0);
+    let (e_low, _) = drift(4.0, &low);
+    assert!(e_low < 0.6 * e4, "at 100 m {e_low} vs at ejection {e4}");
+    let s = to_ground(&low, &m, 4.0, WindProfile::default(), delay);
+    assert!((s.deploy_altitude_m.expect("deployed") - 100.0).abs() < 1e-6);
+    // The power law carries it further than the uniform reading (the descent is above 3 m).
+    let u = to_ground(&r, &m, 4.0, WindProfile::Uniform, delay);
+    assert!(
+        e4 > 1.3 * u.landing_east_m.expect("e"),
+        "{e4} vs uniform {:?}",
+        u.landing_east_m
+    );
+}
+
+#[test]
+fn a_short_delay_deploys_at_speed_and_says_so() {
+    let (r, m) = alpha_iii();
+    let nominal = to_ground(&r, &m, 0.0, WindProfile::default(), Some(5.0));
+    let early = to_ground(&r, &m, 0.0, WindProfile::default(), Some(1.0));
+    let v = early.deploy_speed_mps.expect("deployed");
+    let v_nominal = nominal.deploy_speed_mps.expect("deployed");
+    assert!(v > 30.0 && v > 5.0 * v_nominal, "at {v} m/s vs {v_nominal}");
+    assert!(early.deploy_time_s.expect("t") < nominal.time_to_apogee_s);
+    assert!(
+        early.notes.iter().any(|n| n.contains("still climbing")),
+        "{:?}",
+        early.notes
+    );
+    assert!(early.apogee_m < nominal.apogee_m);
+}
+
+#[test]
+fn no_recovery_device_lands_ballistically_and_says_so() {
+    let (mut r, m) = alpha_iii();
+    r.recovery.clear();
+    let s = to_ground(&r, &m, 3.0, WindProfile::default(), Some(5.0));
+    assert_eq!(s.outcome, Outcome::Landed);
+    assert!(s.deploy_time_s.is_none());
+    assert!(
+        s.notes.iter().any(|n| n.contains("ballistically")),
+        "{:?}",
+        s.notes
+    );
+    let (rp, _) = alpha_iii();
+    let chute = to_ground(&rp, &m, 3.0, WindProfile::default(), Some(5.0));
+    assert!(s.landing_speed_mps.expect("v") > 3.0 * chute.landing_speed_mps.expect("v"));
+    assert!(s.landing_time_s.expect("t") < chute.landing_time_s.expect("t"));
+}
+
+#[test]
+fn unknown_delay_deploys_at_apogee_and_cross_wind_moves_the_landing() {
+    let (r, m) = alpha_iii();
+    let s = to_ground(&r, &m, 0.0, WindProfile::default(), None);
+    assert!((s.deploy_time_s.expect("t") - s.time_to_apogee_s).abs() < 1e-6);
+    assert!(
+        s.notes.iter().any(|n| n.contains("no ejection delay")),
+        "{:?}",
+        s.notes
+    );
+    // A wind from the south across a plane leaning east: the landing moves north.
+    let mut launch = Launch::from_scenario(&scenario(0.914, 0.0, 0.0, 0.0), 0.0);
+    launch.tilt_azimuth_deg = 90.0;
+    launch.wind_mps = wind_in_plane_mps(4.0, 180.0, 90.0);
+    launch.wind_cross_mps = wind_cross_plane_mps(4.0, 180.0, 90.0);
+    launch.ejection_delay_s = Some(5.0);
+    let config = SimConfig {
+        end: End::Ground,
+        ..SimConfig::default()
+    };
+    let s = simulate(&r, &m, &launch, &config).expect("flight").summary;
+    let (e, n) = (s.landing_east_m.expect("e"), s.landing_north_m.expect("n"));
+    assert!(n > 20.0 && e.abs() < 1e-6, "east {e} north {n}");
+    assert!((s.landing_bearing_deg.expect("b") - 0.0).abs() < 1e-6);
+    // Euler stays the report's flight to apogee.
+    let euler = SimConfig {
+        integrator: Integrator::from_name("euler", None).expect("euler"),
+        ..config
+    };
+    let err = simulate(&r, &m, &launch, &euler).expect_err("euler to the ground");
+    assert!(err.to_string().contains("integrator"), "{err}");
 }

@@ -2,9 +2,15 @@
 //! from a launcher tilted `--tilt-deg` toward `--tilt-azimuth-deg`.
 //!
 //! The mean wind (`--wind`, `--wind-from`) is resolved into the vertical plane of the tilt
-//! azimuth, by default downwind; the cross component is neglected (a 3DOF has no yaw). To fly
-//! a gust, give it as `--wind`. `--gust` and `--alpha-max` are accepted for symmetry with
-//! `estimate` and do not change the flight.
+//! azimuth, by default downwind; the cross component is neglected on the way up (a 3DOF has no
+//! yaw) and carries the rocket from apogee on. To fly a gust, give it as `--wind`. `--gust` and
+//! `--alpha-max` are accepted for symmetry with `estimate` and do not change the flight.
+//!
+//! The flight goes on to the ground (the accurate and rk4 integrators; the report's euler stops
+//! at apogee) under the rocket file's `[[recovery]]` devices: ejection at `--delay` after
+//! burnout, else the delay in the motor's name (`--motor C6-5`), else the reference motor's;
+//! the wind changes with height by `--wind-profile` (power law 1/7 from an anemometer at
+//! `--anemometer-height`, by default).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -12,8 +18,10 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use tipoff_estimator::advice::prepare;
+use tipoff_estimator::motor::ejection_delay_from_name;
 use tipoff_estimator::sim::{
-    Integrator, Launch, Outcome, SimConfig, SimResult, simulate, wind_in_plane_mps,
+    End, Integrator, Launch, Outcome, SimConfig, SimResult, WindProfile, simulate,
+    wind_cross_plane_mps, wind_in_plane_mps,
 };
 
 use super::scenario::{ConditionArgs, RocketArgs, flag_names, print_json};
@@ -60,6 +68,25 @@ pub struct SimulateArgs {
     /// Print one JSON object (`summary`, and `samples` with --samples) instead of a summary.
     #[arg(long)]
     json: bool,
+    /// Ejection delay after burnout (s); default: the delay in the motor's name (C6-5: 5 s).
+    #[arg(long = "delay", value_name = "S")]
+    delay_s: Option<f64>,
+    /// Wind change with height: `power` (exponent --wind-exponent), `log` (roughness
+    /// --roughness) or `uniform` (the report's constant wind).
+    #[arg(long = "wind-profile", value_name = "LAW", default_value = "power", value_parser = ["power", "log", "uniform"])]
+    wind_profile: String,
+    /// Height of the anemometer above the pad (m), where the profile equals --wind.
+    #[arg(long = "anemometer-height", value_name = "M")]
+    anemometer_height_m: Option<f64>,
+    /// Exponent of the power law (default 1/7).
+    #[arg(long = "wind-exponent", value_name = "P")]
+    wind_exponent: Option<f64>,
+    /// Roughness length of the log law (m; default 0.03, open grass).
+    #[arg(long = "roughness", value_name = "M")]
+    roughness_m: Option<f64>,
+    /// Stop at apogee (the report's 3DOF) instead of flying to the ground.
+    #[arg(long = "to-apogee")]
+    to_apogee: bool,
     /// Fly the same flight N times and report the time per flight (JSON `timing`), measured in
     /// the process (for the side-by-side timing in bench/rocketpy_compare.py).
     #[arg(long, value_name = "N", default_value_t = 1)]
@@ -92,6 +119,10 @@ fn sim_flag_names(message: &str) -> String {
         ("tilt_deg", "--tilt-deg"),
         ("dt_s", "--dt"),
         ("integrator", "--integrator"),
+        ("ejection_delay_s", "--delay"),
+        ("wind_profile.reference_height_m", "--anemometer-height"),
+        ("wind_profile.exponent", "--wind-exponent"),
+        ("wind_profile.roughness_m", "--roughness"),
     ] {
         if let Some(rest) = message.strip_prefix(field) {
             return format!("{flag}{rest}");
@@ -114,8 +145,27 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
     let mut launch = Launch::from_scenario(&scenario, args.tilt_deg.to_radians());
     launch.wind_mps = wind_in_plane_mps(cond.wind_speed_mps, cond.wind_from_deg, azimuth_deg);
+    launch.wind_cross_mps =
+        wind_cross_plane_mps(cond.wind_speed_mps, cond.wind_from_deg, azimuth_deg);
+    launch.tilt_azimuth_deg = azimuth_deg;
+    let parameter = match args.wind_profile.as_str() {
+        "log" => args.roughness_m,
+        _ => args.wind_exponent,
+    };
+    launch.wind_profile =
+        WindProfile::from_name(&args.wind_profile, args.anemometer_height_m, parameter)
+            .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    launch.ejection_delay_s = args.delay_s.or_else(|| match &args.rocket.motor {
+        Some(name) => ejection_delay_from_name(name),
+        None => loaded.rocket.reference_delay_s(),
+    });
     let integrator = Integrator::from_name(&args.integrator, args.dt_s)
         .map_err(|e| anyhow::anyhow!(sim_flag_names(&e.to_string())))?;
+    let end = if args.to_apogee || matches!(integrator, Integrator::Euler { .. }) {
+        End::Apogee
+    } else {
+        End::Ground
+    };
     let samples = args.samples.unwrap_or(if args.csv.is_some() {
         DEFAULT_CSV_SAMPLES
     } else {
@@ -123,6 +173,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     });
     let config = SimConfig {
         integrator,
+        end,
         samples,
         ..SimConfig::default()
     };
@@ -170,12 +221,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         result.summary.integrator
     );
     println!(
-        "wind {:.1} m/s from {:.0}°: {:+.2} m/s along the launch plane (+ toward {:.0}°), {:.2} m/s across neglected",
+        "wind {:.1} m/s from {:.0}°: {:+.2} m/s along the launch plane (+ toward {:.0}°), {:.2} m/s across (neglected until apogee); profile {}",
         cond.wind_speed_mps,
         cond.wind_from_deg,
         launch.wind_mps,
         azimuth_deg,
-        cross.abs()
+        cross.abs(),
+        launch.wind_profile.describe()
     );
     println!(
         "airframe error {:+.4} rad, thrust misalignment {:+.4} rad",
@@ -199,6 +251,7 @@ pub fn print_summary(result: &SimResult) {
     let s = &result.summary;
     match &s.outcome {
         Outcome::Nominal => println!("  outcome    apogee reached"),
+        Outcome::Landed => println!("  outcome    landed"),
         Outcome::Tumble { t_s, reason } => println!("  outcome    TUMBLE at {t_s:.3} s: {reason}"),
         Outcome::Truncated { t_s, reason } => {
             println!("  outcome    stopped at {t_s:.3} s: {reason}")
@@ -231,6 +284,26 @@ pub fn print_summary(result: &SimResult) {
         "  apogee     {:.1} m at {:.2} s, {:+.1} m downrange",
         s.apogee_m, s.time_to_apogee_s, s.downrange_m
     );
+    if let (Some(t), Some(h), Some(v)) = (s.deploy_time_s, s.deploy_altitude_m, s.deploy_speed_mps)
+    {
+        println!("  deployed   at {t:.2} s, {h:.1} m up, {v:.1} m/s air speed");
+    }
+    if let (Some(t), Some(v), Some(vd), Some(d), Some(b), Some(e), Some(n)) = (
+        s.landing_time_s,
+        s.landing_speed_mps,
+        s.descent_rate_mps,
+        s.landing_distance_m,
+        s.landing_bearing_deg,
+        s.landing_east_m,
+        s.landing_north_m,
+    ) {
+        println!(
+            "  landing    at {t:.1} s, {v:.1} m/s ({vd:.1} m/s down), {d:.1} m from the pad toward {b:.0}° ({e:+.1} m east, {n:+.1} m north)"
+        );
+    }
+    for note in &s.notes {
+        println!("  note       {note}");
+    }
     println!("  steps      {} ({} rejected)", s.steps, s.rejected_steps);
 }
 

@@ -107,6 +107,7 @@ fn setup(
             } else {
                 Vec::new()
             },
+            landing: Default::default(),
         },
     })
 }

@@ -9,4 +9,13 @@ float64 alpha_peak_rad          # largest |angle of attack| after launcher exit 
 float64 t_alpha_peak_s
 float64 vx_burnout_mps
 float64 gamma_burnout_rad
-string outcome                  # how the simulation ended, e.g. "apogee"
+string outcome                  # how the simulation ended: "landed", "apogee", "tumble", "truncated"
+
+# Recovery and landing (0 when outcome is not "landed"; deploy_time_s 0 when nothing deployed)
+float64 deploy_time_s           # first recovery device out, after ignition (s)
+float64 landing_time_s          # ground hit after ignition (s)
+float64 landing_speed_mps       # ground-frame speed at the ground hit (m/s)
+float64 landing_east_m          # landing point east of the pad (m)
+float64 landing_north_m         # landing point north of the pad (m)
+float64 landing_distance_m      # from the pad (m)
+float64 landing_bearing_deg     # from the pad, deg clockwise from north
