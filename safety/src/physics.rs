@@ -77,37 +77,47 @@ impl PadPhysics {
         launcher_m: f64,
         limits: &Limits,
     ) -> Result<Self, String> {
-        if !(launcher_m.is_finite() && launcher_m > 0.0) {
-            return Err(format!("launcher_m must be > 0 m, got {launcher_m}"));
-        }
-        let mass = rocket.mass.airframe_mass_kg + motor.total_mass_kg;
-        if !(mass.is_finite() && mass > 0.0) {
-            return Err(format!("lift-off mass must be > 0 kg, got {mass}"));
-        }
-        let cg = rocket
-            .liftoff(motor)
-            .map_err(|e| format!("loaded CG: {e}"))?
-            .cg_m;
-        let aero = Aero::of(rocket);
-        let (cna, cp) = aero.total();
-        let margin = (cp - cg) / rocket.nose.diameter_m;
-        let (v_tip, t_tip) = tip_off(motor.curve.points(), mass, launcher_m)?;
-        let alpha_crit = aero.alpha_crit_rad(cg);
-        let alpha_used = limits.alpha_max_deg.to_radians().min(alpha_crit);
-        Ok(PadPhysics {
-            motor: motor.designation.clone(),
-            liftoff_mass_kg: mass,
-            cg_m: cg,
-            cna_per_rad: cna,
-            cp_m: cp,
-            static_margin_cal: margin,
-            v_tip_mps: v_tip,
-            t_tip_s: t_tip,
-            alpha_crit_deg: alpha_crit.to_degrees(),
-            alpha_used_deg: alpha_used.to_degrees(),
-            critical_wind_mps: alpha_used.tan() * v_tip,
-        })
+        pad_physics(rocket, motor, launcher_m, limits)
     }
+}
+
+/// [`PadPhysics::new`] (a function of its own so that mutation testing reaches it).
+fn pad_physics(
+    rocket: &Rocket,
+    motor: &Motor,
+    launcher_m: f64,
+    limits: &Limits,
+) -> Result<PadPhysics, String> {
+    if !(launcher_m.is_finite() && launcher_m > 0.0) {
+        return Err(format!("launcher_m must be > 0 m, got {launcher_m}"));
+    }
+    let mass = rocket.mass.airframe_mass_kg + motor.total_mass_kg;
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(format!("lift-off mass must be > 0 kg, got {mass}"));
+    }
+    let cg = rocket
+        .liftoff(motor)
+        .map_err(|e| format!("loaded CG: {e}"))?
+        .cg_m;
+    let aero = Aero::of(rocket);
+    let (cna, cp) = aero.total();
+    let margin = (cp - cg) / rocket.nose.diameter_m;
+    let (v_tip, t_tip) = tip_off(motor.curve.points(), mass, launcher_m)?;
+    let alpha_crit = aero.alpha_crit_rad(cg);
+    let alpha_used = limits.alpha_max_deg.to_radians().min(alpha_crit);
+    Ok(PadPhysics {
+        motor: motor.designation.clone(),
+        liftoff_mass_kg: mass,
+        cg_m: cg,
+        cna_per_rad: cna,
+        cp_m: cp,
+        static_margin_cal: margin,
+        v_tip_mps: v_tip,
+        t_tip_s: t_tip,
+        alpha_crit_deg: alpha_crit.to_degrees(),
+        alpha_used_deg: alpha_used.to_degrees(),
+        critical_wind_mps: alpha_used.tan() * v_tip,
+    })
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -375,3 +375,27 @@ fn right_advice_from_the_estimator_passes_and_includes_go() {
     );
     assert!(go < total, "no NO-GO at all");
 }
+
+#[test]
+fn unusable_pads_are_refused_with_the_reason() {
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits::default();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = PadPhysics::new(&r, &m, bad, &limits).expect_err("bad launcher");
+        assert!(e.contains("launcher_m"), "{e}");
+    }
+    let mut weightless = r.clone();
+    weightless.mass.airframe_mass_kg = -m.total_mass_kg;
+    let e = PadPhysics::new(&weightless, &m, 1.0, &limits).expect_err("zero mass");
+    assert!(e.contains("lift-off mass"), "{e}");
+    weightless.mass.airframe_mass_kg = f64::NAN;
+    assert!(PadPhysics::new(&weightless, &m, 1.0, &limits).is_err());
+    // Too heavy to leave the pad, and a launcher longer than the burn carries it.
+    let mut heavy = r.clone();
+    heavy.mass.airframe_mass_kg = 1.0;
+    let e = PadPhysics::new(&heavy, &m, 1.0, &limits).expect_err("too heavy");
+    assert!(e.contains("never lifts"), "{e}");
+    let e = PadPhysics::new(&r, &m, 50.0, &limits).expect_err("too long");
+    assert!(e.contains("at burnout"), "{e}");
+}
