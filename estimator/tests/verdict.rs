@@ -26,12 +26,21 @@ const EPS: f64 = 1e-9;
 
 #[rstest]
 #[case::go("go", None)]
-#[case::gust_at_critical("gust = critical", Some("gust 7.0 m/s reaches the critical wind speed 7.0 m/s"))]
+#[case::gust_at_critical(
+    "gust = critical",
+    Some("gust 7.0 m/s reaches the critical wind speed 7.0 m/s")
+)]
 #[case::gust_below_critical("gust just below critical", None)]
 #[case::gust_above_critical("gust above critical", Some("reaches the critical wind speed"))]
-#[case::wind_at_site_limit("wind = site limit", Some("wind 8.9 m/s reaches the site limit 8.94 m/s"))]
+#[case::wind_at_site_limit(
+    "wind = site limit",
+    Some("wind 8.9 m/s reaches the site limit 8.94 m/s")
+)]
 #[case::wind_below_site_limit("wind just below site limit", None)]
-#[case::gust_at_site_limit("gust = site limit", Some("gust 8.9 m/s reaches the site limit 8.94 m/s"))]
+#[case::gust_at_site_limit(
+    "gust = site limit",
+    Some("gust 8.9 m/s reaches the site limit 8.94 m/s")
+)]
 #[case::gust_below_site_limit("gust just below site limit", None)]
 #[case::v_tip_at_minimum("v_tip = minimum", None)]
 #[case::v_tip_below_minimum(
@@ -42,7 +51,10 @@ const EPS: f64 = 1e-9;
 #[case::margin_negative("margin -0.5", Some("static margin -0.50 cal is not positive"))]
 #[case::margin_tiny("margin just above 0", None)]
 #[case::tilt_at_max("tilt = max", None)]
-#[case::tilt_above_max("tilt just above max", Some("tilt needed 20.0° exceeds the site maximum 20.0°"))]
+#[case::tilt_above_max(
+    "tilt just above max",
+    Some("tilt needed 20.0° exceeds the site maximum 20.0°")
+)]
 #[case::stale("stale", Some("wind data stale"))]
 #[case::no_motor("no motor", Some("no motor selected"))]
 #[case::nan_gust("gust NaN", Some("reaches the critical wind speed"))]
@@ -93,7 +105,10 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
             assert!(!ok, "{what}: GO");
             // Exactly one reason, the expected one: a mistake elsewhere adds another.
             assert_eq!(reasons.len(), 1, "{what}: {reasons:?}");
-            assert!(reasons[0].contains(needle), "{what}: {reasons:?} lacks {needle:?}");
+            assert!(
+                reasons[0].contains(needle),
+                "{what}: {reasons:?} lacks {needle:?}"
+            );
         }
     }
 }
@@ -118,7 +133,9 @@ fn verdict_lists_every_reason_in_order() {
         .collect();
     assert_eq!(
         heads,
-        ["no", "wind", "gust", "wind", "gust", "tip-off", "static", "tilt"],
+        [
+            "no", "wind", "gust", "wind", "gust", "tip-off", "static", "tilt"
+        ],
         "{reasons:?}"
     );
 }
@@ -147,4 +164,38 @@ fn tip_off_velocity_is_c1() {
     }
     assert!(rel(tip_off_velocity(1.0, 3.8, 0.00986), 27.40) < 1e-3);
     assert_eq!(tip_off_velocity(1.0, 0.05, 0.01), 0.0);
+}
+
+#[test]
+fn pad_model_advice_carries_the_wind_it_was_given() {
+    // The advisor's path: the wind-independent model, then one wind. The advice must be for
+    // that wind, gust and direction (a gust dropped here would be judged as calm air).
+    use tipoff_estimator::advice::{Conditions, PadModel};
+    use tipoff_estimator::motor::Catalog;
+    use tipoff_estimator::rocket::Rocket;
+    let r = Rocket::from_toml_str(
+        include_str!("../../config/rockets/report-validation.toml"),
+        "report-validation.toml",
+    )
+    .expect("rocket");
+    let m = r
+        .reference_motor(&Catalog::new())
+        .expect("motor")
+        .expect("reference motor");
+    let pad = PadModel::new(&r, &m, &Conditions::default(), &Limits::default()).expect("pad");
+    let e = pad.advise(5.0, 250.0, 7.5).expect("advice");
+    assert_eq!(
+        (e.wind_speed_mps, e.wind_from_deg, e.gust_mps),
+        (5.0, 250.0, 7.5)
+    );
+    assert_eq!(e.tilt_azimuth_deg, 70.0);
+    assert!(
+        !e.go,
+        "a 7.5 m/s gust reaches the critical wind: {:?}",
+        e.reasons
+    );
+    let err = pad
+        .advise(1.0, 400.0, 1.0)
+        .expect_err("direction out of range");
+    assert!(err.to_string().contains("wind_from_deg"), "{err}");
 }
