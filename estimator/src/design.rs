@@ -404,7 +404,8 @@ pub struct Sweep {
     pub points: Vec<DesignPoint>,
     /// Optimum of the estimator's Ymax over the feasible points.
     pub optimum: Option<Optimum>,
-    /// Optimum of the 3DOF apogee (nominal flights), when the 3DOF was asked for.
+    /// Optimum of the 3DOF apogee over the nominal flights of the feasible points, when the
+    /// 3DOF was asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimum_3dof: Option<Optimum>,
 }
@@ -537,14 +538,17 @@ pub fn sweep(
             let ys3: Vec<Option<f64>> = points
                 .iter()
                 .map(|p| match (&p.outcome_3dof, p.apogee_3dof_m) {
-                    (Some(o), Some(a)) if o == "apogee" => Some(a),
+                    (Some(o), Some(a)) if o == "apogee" && p.feasible => Some(a),
                     _ => None,
                 })
                 .collect();
+            // Over the points the estimate calls feasible (stable, α_peak within the limit):
+            // the flight judges the altitude, not the limits.
             locate_optimum(
                 &xs,
                 &ys3,
                 |x| {
+                    problem.feasible_ymax(x)?;
                     problem
                         .apogee_3dof(x, cfg)
                         .ok()
@@ -568,6 +572,193 @@ fn at_value(problem: &Problem, value: f64, e: Error) -> Error {
         problem.variable.key(),
         format!("at {} = {value}: {e}", problem.variable.label()),
     )
+}
+
+/// Default agreement of the estimate with the 3DOF, as a fraction of the 3DOF's best apogee:
+/// where the 3DOF flies the estimate's choice within 0.5 % of its own best, the two agree and
+/// the estimate's choice stands. 0.5 % is half the estimate's spread against the 3DOF over
+/// Table 3 (Ymax error std 3.0 m of 309 m, docs/validation.md): a smaller difference is not
+/// one the estimate can see.
+pub const DEFAULT_AGREEMENT_FRACTION: f64 = 0.005;
+
+/// Who decided a step's choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DecidedBy {
+    /// The estimate's optimum, which the 3DOF confirms (or no 3DOF was flown).
+    Estimate,
+    /// The 3DOF's optimum, where the flight disagrees with the estimate.
+    Flight,
+}
+
+/// A sweep's choice judged by what the flight does: the estimate's optimum, confirmed by the
+/// 3DOF, or the 3DOF's where the two disagree.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Judged {
+    /// The value chosen (the variable's unit).
+    pub value: f64,
+    /// Who decided it.
+    pub decided_by: DecidedBy,
+    /// Where the chosen optimum lies (interior, on a constraint, at an end of the range).
+    pub kind: OptimumKind,
+    /// The estimate's optimum.
+    pub estimate: Optimum,
+    /// The 3DOF's optimum over the feasible points, when flown.
+    pub flight: Option<Optimum>,
+    /// The 3DOF apogee at the estimate's optimum (m), when flown and nominal.
+    pub flight_at_estimate_m: Option<f64>,
+    /// The altitude curve of the decider still rises at the largest value tried: the range's
+    /// end is not an optimum ("longer is better up to the longest you would use").
+    pub rises_to_range_end: bool,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// The value with its display unit: mm for spans, m for launchers, g for masses.
+pub fn format_value(variable: &Variable, value: f64) -> String {
+    match variable {
+        Variable::FinSpan => format!("{:.2} mm", value * 1e3),
+        Variable::Launcher => format!("{value:.2} m"),
+        Variable::LiftoffMass { .. } => format!("{:.2} g", value * 1e3),
+    }
+}
+
+/// Judges a swept choice by the flight (the procedure's steps 4 and 5): the estimate's optimum
+/// stands where the 3DOF (nominal flights, vertical launcher) flies it within
+/// `agreement_fraction` of the 3DOF's own best; otherwise the 3DOF's optimum is taken. The
+/// estimate's choice is never left at the start of the range (the shortest launcher, the
+/// smallest span tried) when the flight is better elsewhere, whatever the difference. `sweep`
+/// must have been made with `sim` for the 3DOF to judge; `None` when no point is feasible.
+///
+/// `min_margin_cal`, when given, bounds the spans (or masses) the flight may choose: the 3DOF's
+/// optimum is sought over the feasible points whose static margin is at least that. Below
+/// about 0.25 cal the thrust estimates (12), (B20) diverge as `1/(Q·CMC)` while the 3DOF's
+/// large-angle model saturates (docs/validation.md, Monte Carlo), so a design the flight picked
+/// there would be checked against step 5's α limit by a number that means nothing.
+pub fn judge(
+    problem: &Problem,
+    sweep: &Sweep,
+    sim: Option<&SimConfig>,
+    agreement_fraction: f64,
+    min_margin_cal: Option<f64>,
+) -> Option<Judged> {
+    let est = sweep.optimum?;
+    let var = &problem.variable;
+    let tol = var.tolerance();
+    let first = sweep.points.first()?.value;
+    let last = sweep.points.last()?.value;
+    let near = |a: f64, b: f64| (a - b).abs() <= 2.0 * tol;
+    let flight = match (min_margin_cal, sim) {
+        (Some(floor), Some(cfg)) => {
+            let xs: Vec<f64> = sweep.points.iter().map(|p| p.value).collect();
+            let ys: Vec<Option<f64>> = sweep
+                .points
+                .iter()
+                .map(|p| match (&p.outcome_3dof, p.apogee_3dof_m) {
+                    (Some(o), Some(a))
+                        if o == "apogee" && p.feasible && p.static_margin_cal >= floor =>
+                    {
+                        Some(a)
+                    }
+                    _ => None,
+                })
+                .collect();
+            locate_optimum(
+                &xs,
+                &ys,
+                |x| {
+                    let p = problem.point(x).ok()?;
+                    if !(p.feasible && p.static_margin_cal >= floor) {
+                        return None;
+                    }
+                    problem
+                        .apogee_3dof(x, cfg)
+                        .ok()
+                        .filter(|(_, o)| o == "apogee")
+                        .map(|(a, _)| a)
+                },
+                tol,
+            )
+        }
+        _ => sweep.optimum_3dof,
+    };
+    let at_est = sim.and_then(|cfg| {
+        problem
+            .apogee_3dof(est.value, cfg)
+            .ok()
+            .filter(|(_, o)| o == "apogee")
+            .map(|(a, _)| a)
+    });
+    let f = |v: f64| format_value(var, v);
+    let (decided_by, chosen, mut reason) = match (flight, at_est) {
+        (Some(fl), Some(a)) => {
+            let lost = fl.ymax_m - a;
+            let at_start = near(est.value, first) && !near(fl.value, first);
+            if lost > agreement_fraction * fl.ymax_m || (at_start && lost > 0.0) {
+                (
+                    DecidedBy::Flight,
+                    fl,
+                    format!(
+                        "the estimate peaks at {} ({:.1} m), but the 3DOF flies {a:.1} m there and {:.1} m at {}: the flight decides",
+                        f(est.value),
+                        est.ymax_m,
+                        fl.ymax_m,
+                        f(fl.value)
+                    ),
+                )
+            } else {
+                (
+                    DecidedBy::Estimate,
+                    est,
+                    format!(
+                        "the estimate peaks at {} ({:.1} m); the 3DOF flies {a:.1} m there, within {:.1} m of its best {:.1} m at {}: they agree",
+                        f(est.value),
+                        est.ymax_m,
+                        lost.max(0.0),
+                        fl.ymax_m,
+                        f(fl.value)
+                    ),
+                )
+            }
+        }
+        _ => (
+            DecidedBy::Estimate,
+            est,
+            format!(
+                "the estimate peaks at {} ({:.1} m); no 3DOF flight to confirm it",
+                f(est.value),
+                est.ymax_m
+            ),
+        ),
+    };
+    let rises_to_range_end = chosen.kind == OptimumKind::RangeEnd && near(chosen.value, last);
+    if rises_to_range_end {
+        reason.push_str(&match var {
+            Variable::Launcher => format!(
+                "; the altitude still rises at {}: longer is better up to the longest you would use, not an optimum",
+                f(last)
+            ),
+            _ => format!(
+                "; the altitude still rises at {}, the end of the range tried: widen it",
+                f(last)
+            ),
+        });
+    } else if chosen.kind == OptimumKind::RangeEnd && near(chosen.value, first) {
+        reason.push_str(&format!(
+            "; the flight is best at {}, the start of the range tried",
+            f(first)
+        ));
+    }
+    Some(Judged {
+        value: chosen.value,
+        decided_by,
+        kind: chosen.kind,
+        estimate: est,
+        flight,
+        flight_at_estimate_m: at_est,
+        rises_to_range_end,
+        reason,
+    })
 }
 
 /// Step 5's constraint: the smallest launcher length in `[from_m, to_m]` that keeps the peak
@@ -705,6 +896,33 @@ impl Default for GridSpec {
     }
 }
 
+/// How steps 4 and 5 are judged by the flight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConfirmSpec {
+    /// Fly every point of the fin and launcher sweeps in the 3DOF (vertical launcher) and let
+    /// the flight decide where it disagrees with the estimate ([`judge`]).
+    pub with_3dof: bool,
+    /// Agreement of the estimate with the 3DOF, a fraction of the 3DOF's best apogee.
+    pub agreement_fraction: f64,
+    /// Least static margin (cal, nominal CG) of a fin span the flight may choose ([`judge`]).
+    pub min_margin_cal: f64,
+}
+
+/// Default least margin of a span the flight may choose (cal): where the estimates stay valid
+/// (the Monte Carlo's floor, [`crate::montecarlo::DEFAULT_MIN_STATIC_MARGIN_CAL`]).
+pub const DEFAULT_JUDGE_MIN_MARGIN_CAL: f64 = crate::montecarlo::DEFAULT_MIN_STATIC_MARGIN_CAL;
+
+impl Default for ConfirmSpec {
+    fn default() -> Self {
+        ConfirmSpec {
+            with_3dof: true,
+            agreement_fraction: DEFAULT_AGREEMENT_FRACTION,
+            min_margin_cal: DEFAULT_JUDGE_MIN_MARGIN_CAL,
+        }
+    }
+}
+
 /// A design specification: the inputs of the procedure's steps 1–5 (`config/design/*.toml`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -723,8 +941,11 @@ pub struct DesignSpec {
     pub launcher: LauncherSpec,
     /// Launch site.
     pub site: Site,
-    /// Fitted constants (Table 2 by default).
+    /// Fitted constants (Table 2 and the induced turn loss by default; `turn_loss =
+    /// "printed"` for the report's form).
     pub constants: Constants,
+    /// How the flight judges steps 4 and 5.
+    pub confirm: ConfirmSpec,
     /// Most step-4/step-5 passes.
     pub max_passes: Option<usize>,
 }
@@ -842,11 +1063,27 @@ impl DesignSpec {
         if let Err(e) = self.constants.validate() {
             errs.push(e);
         }
+        if let Err(e) = require_finite("confirm.min_margin_cal", self.confirm.min_margin_cal) {
+            errs.push(e);
+        }
+        let a = self.confirm.agreement_fraction;
+        if !(a.is_finite() && (0.0..1.0).contains(&a)) {
+            errs.push(Error::out_of_range(
+                "confirm.agreement_fraction",
+                "must be within [0, 1)",
+                a,
+            ));
+        }
         match errs.len() {
             0 => Ok(()),
             1 => Err(errs.remove(0)),
             _ => Err(Error::Many(errs)),
         }
+    }
+
+    /// The 3DOF configuration that judges steps 4 and 5, `None` when switched off.
+    pub fn confirm_sim(&self) -> Option<SimConfig> {
+        self.confirm.with_3dof.then(SimConfig::default)
     }
 
     /// The scenario of the specification at launcher length `launcher_m`.
@@ -902,6 +1139,12 @@ pub struct DesignOutcome {
     pub fin_sweep: Sweep,
     /// The final launcher sweep (at the chosen span).
     pub launcher_sweep: Sweep,
+    /// Step 4's choice as the flight judged it (the last pass).
+    pub fin_choice: Option<Judged>,
+    /// Step 5's choice as the flight judged it (the last pass), before the α limit.
+    pub launcher_choice: Option<Judged>,
+    /// The turn-loss reading of the estimates.
+    pub turn_loss: crate::estimates::TurnLoss,
     /// Passes of steps 4–5 done.
     pub passes: usize,
     /// Whether the chosen design meets every check.
@@ -946,6 +1189,12 @@ pub fn margin_at_cg(rocket: &Rocket, cg_m: f64) -> f64 {
 /// 5. the launcher length maximising Ymax, lengthened to the smallest one keeping α_peak within
 ///    the limit (or, past the longest launcher, a larger fin), then step 4 again at that
 ///    launcher until the choice settles.
+///
+/// Steps 4 and 5 are judged by the flight ([`judge`], with `spec.confirm`): each sweep is also
+/// flown in the 3DOF, and where the 3DOF flies the estimate's choice more than
+/// `agreement_fraction` below its own best, the 3DOF's choice is taken. A launcher curve that
+/// still rises at `launcher.to_m` is reported as such ("longer is better up to the longest you
+/// would use"), not as an optimum.
 pub fn design_procedure(
     rocket: &Rocket,
     motor: &Motor,
@@ -1010,6 +1259,27 @@ pub fn design_procedure(
     let mut min_span_margin = None;
     let mut smallest_launcher: Option<f64>;
     let mut meets = true;
+    let sim = spec.confirm_sim();
+    let agreement = spec.confirm.agreement_fraction;
+    let mut fin_choice: Option<Judged>;
+    let mut launcher_choice: Option<Judged> = None;
+    note(
+        3,
+        format!(
+            "turn loss (C9)–(C11) read as {}{}",
+            match spec.constants.turn_loss {
+                crate::estimates::TurnLoss::Induced =>
+                    "the turn's induced drag, Mt·Vtip²·α² (what the 3DOF supports)",
+                crate::estimates::TurnLoss::Printed =>
+                    "printed, Mt·Vtip²·(Cdo + CNα·α²)/CNα (the report's form; it grows with the launcher even at α = 0)",
+            },
+            if sim.is_some() {
+                "; every fin span and launcher length is also flown in the 3DOF, which decides where it disagrees"
+            } else {
+                "; no 3DOF confirmation"
+            }
+        ),
+    );
     loop {
         passes += 1;
         let (prev_span, prev_launcher) = (span, launcher);
@@ -1049,7 +1319,16 @@ pub fn design_procedure(
                 fin_pass = sweep(&fin_problem, &fin_grid, None, &mut noop)?;
             }
         }
-        let Some(fin_opt) = fin_pass.optimum else {
+        if sim.is_some() && fin_pass.optimum.is_some() {
+            fin_pass = sweep(&fin_problem, &fin_grid, sim.as_ref(), &mut noop)?;
+        }
+        let Some(fin_judged) = judge(
+            &fin_problem,
+            &fin_pass,
+            sim.as_ref(),
+            agreement,
+            Some(spec.confirm.min_margin_cal),
+        ) else {
             return Err(Error::invalid(
                 "fins",
                 format!(
@@ -1060,22 +1339,26 @@ pub fn design_procedure(
                 ),
             ));
         };
-        span = fin_opt.value;
-        let why = match fin_opt.kind {
-            OptimumKind::Interior => "the maximum of Ymax between drag and the turn losses",
+        span = fin_judged.value;
+        let why = match fin_judged.kind {
+            OptimumKind::Constraint if fin_judged.decided_by == DecidedBy::Flight => {
+                "the flight gains down to the smallest span it may choose (the margin floor confirm.min_margin_cal, or the stability and α limits)"
+            }
+            OptimumKind::Interior => "the maximum of the altitude between drag and the turn losses",
             OptimumKind::Constraint => {
                 "the smallest span that is stable with α_peak within the limit (smaller fins lose less to the disturbances)"
             }
-            OptimumKind::RangeEnd => "the end of the range tried: widen it",
+            OptimumKind::RangeEnd => "an end of the range tried",
         };
         note(
             4,
             format!(
-                "on a {launcher:.2} m launcher Ymax peaks at {:.1} m for a {:.2} mm span: {why}",
-                fin_opt.ymax_m,
+                "on a {launcher:.2} m launcher: {}; chosen {:.2} mm, {why}",
+                fin_judged.reason,
                 span * 1e3
             ),
         );
+        fin_choice = Some(fin_judged);
         // Margin at the worst-case CG, with the transonic addition.
         let fe = fin_problem.estimate(span)?;
         let speed_of_sound = spec.site.at(fe.y_burnout_m).speed_of_sound_mps;
@@ -1128,25 +1411,31 @@ pub fn design_procedure(
             variable: Variable::Launcher,
             alpha_max_rad,
         };
-        let launcher_pass = sweep(&launcher_problem, &launcher_grid, None, &mut noop)?;
-        let best_launcher = match launcher_pass.optimum {
-            Some(o) => {
+        let launcher_pass = sweep(&launcher_problem, &launcher_grid, sim.as_ref(), &mut noop)?;
+        let best_launcher = match judge(
+            &launcher_problem,
+            &launcher_pass,
+            sim.as_ref(),
+            agreement,
+            None,
+        ) {
+            Some(j) => {
                 note(
                     5,
                     format!(
-                        "Ymax peaks at {:.1} m on a {:.2} m launcher{}",
-                        o.ymax_m,
-                        o.value,
-                        match o.kind {
-                            OptimumKind::Interior => "",
+                        "with {:.2} mm fins: {}; chosen {:.2} m{}",
+                        span * 1e3,
+                        j.reason,
+                        j.value,
+                        match j.kind {
                             OptimumKind::Constraint => " (the shortest within the α limit)",
-                            OptimumKind::RangeEnd => {
-                                " (an end of the range tried: the estimate's turn loss Mt·Vtip²·Cdo/CNα grows with the launcher, so with little wind it favours the shortest one given)"
-                            }
+                            _ => "",
                         }
                     ),
                 );
-                o.value
+                let v = j.value;
+                launcher_choice = Some(j);
+                v
             }
             None => spec.launcher.to_m,
         };
@@ -1255,8 +1544,8 @@ pub fn design_procedure(
         variable: Variable::FinSpan,
         alpha_max_rad,
     };
-    let fin_sweep = sweep(&fin_problem, &fin_grid, None, &mut noop)?;
-    let launcher_sweep = sweep(&final_problem, &launcher_grid, None, &mut noop)?;
+    let fin_sweep = sweep(&fin_problem, &fin_grid, sim.as_ref(), &mut noop)?;
+    let launcher_sweep = sweep(&final_problem, &launcher_grid, sim.as_ref(), &mut noop)?;
     note(
         4,
         format!(
@@ -1292,6 +1581,9 @@ pub fn design_procedure(
         smallest_launcher_m: smallest_launcher,
         fin_sweep,
         launcher_sweep,
+        fin_choice,
+        launcher_choice,
+        turn_loss: spec.constants.turn_loss,
         passes,
         meets_spec: meets,
         notes,

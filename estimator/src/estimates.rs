@@ -22,7 +22,54 @@ use crate::motor::Motor;
 use crate::rocket::Rocket;
 use crate::stability::{RotationConstants, Stability, stability_at_cg};
 
-/// Fitted constants of the estimates, Table 2 by default.
+/// Which reading of the turn-loss energy (C9)–(C10) the estimate uses.
+///
+/// (C9) `E_T = Mt·Vtip²·α_peak/(L/D)` with (C10) `L/D = CNα·α/(Cdo + CNα·α²)` multiplies out to
+/// `Mt·Vtip²·Cdo/CNα + Mt·Vtip²·α²`. The first term does not vanish at α → 0 (the report: "will
+/// show constant energy loss even at zero α peak") and grows with `Vtip²`, so with the printed
+/// form a longer launcher always costs altitude. It is the zero-lift drag, which a straight
+/// flight pays as well and which (C2)–(C4) already charge to `Ya`. The second term is the drag
+/// the turn adds: the lift that turns the flight brings the induced drag `Q·Sref·CNα·α²` (the
+/// 3DOF's `CNα·sin²α` of Appendix A), whose ratio to the lift is α, so the kinetic energy the
+/// turn spends is `½·Mt·Vtip²·2α·α = Mt·Vtip²·α²`. The 3DOF supports the second reading
+/// (docs/validation.md, "Turn loss"), so it is the default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TurnLoss {
+    /// (C9)–(C10) as printed: `E_T = Mt·Vtip²·(Cdo + CNα·α²)/CNα`, for reproducing the report.
+    Printed,
+    /// The turn's added (induced) drag only: `E_T = Mt·Vtip²·α²`, zero at α = 0.
+    #[default]
+    Induced,
+}
+
+impl TurnLoss {
+    /// Every reading, printed first.
+    pub const ALL: [TurnLoss; 2] = [TurnLoss::Printed, TurnLoss::Induced];
+
+    /// The name used in configs, flags and JSON: `printed` or `induced`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TurnLoss::Printed => "printed",
+            TurnLoss::Induced => "induced",
+        }
+    }
+
+    /// Parses [`TurnLoss::name`]; the error names `field` and the bad value.
+    pub fn from_name(field: &str, name: &str) -> Result<TurnLoss> {
+        match name {
+            "printed" => Ok(TurnLoss::Printed),
+            "induced" => Ok(TurnLoss::Induced),
+            other => Err(Error::invalid(
+                field,
+                format!("must be \"printed\" or \"induced\", got {other:?}"),
+            )),
+        }
+    }
+}
+
+/// Fitted constants of the estimates: Table 2's, and the turn-loss reading (induced by
+/// default; [`REPORT_AS_PRINTED`] for the report's printed form).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Constants {
@@ -38,9 +85,11 @@ pub struct Constants {
     pub ka_a: f64,
     /// Scale factor of the thrust horizontal velocity (B18–B20).
     pub ka_t: f64,
+    /// Reading of the turn-loss energy (C9)–(C10).
+    pub turn_loss: TurnLoss,
 }
 
-/// Table 2 of the report.
+/// Table 2 of the report, with the turn-loss reading the 3DOF supports ([`TurnLoss::Induced`]).
 pub const TABLE_2: Constants = Constants {
     ke_w: 5.0,
     ke_a: 5.0,
@@ -48,6 +97,13 @@ pub const TABLE_2: Constants = Constants {
     ka_w: 0.896,
     ka_a: 0.909,
     ka_t: 1.288,
+    turn_loss: TurnLoss::Induced,
+};
+
+/// Table 2 with (C9)–(C10) as printed: the report's own estimate, Figure 7 included.
+pub const REPORT_AS_PRINTED: Constants = Constants {
+    turn_loss: TurnLoss::Printed,
+    ..TABLE_2
 };
 
 impl Default for Constants {
@@ -286,7 +342,7 @@ pub fn lift_to_drag(cna: f64, alpha_peak_rad: f64, cd0: f64) -> f64 {
     cna * alpha_peak_rad / (cd0 + cna * alpha_peak_rad * alpha_peak_rad)
 }
 
-/// Turn-loss energy `E_T = Mt·Vtip²·α/(L/D)` (J), eq. (C9), written as
+/// Turn-loss energy `E_T = Mt·Vtip²·α/(L/D)` (J), eq. (C9) with (C10) as printed, written as
 /// `Mt·Vtip²·(Cdo + CNα·α²)/CNα` so that it stays finite at α = 0, where it keeps the constant
 /// loss the report warns of ("will show constant energy loss even at zero α").
 pub fn turn_loss_energy(
@@ -297,6 +353,27 @@ pub fn turn_loss_energy(
     cd0: f64,
 ) -> f64 {
     liftoff_mass_kg * v_tip_mps * v_tip_mps * (cd0 + cna * alpha_peak_rad * alpha_peak_rad) / cna
+}
+
+/// Turn-loss energy of the turn's induced drag alone, `E_T = Mt·Vtip²·α²` (J): (C9) with the
+/// drag of (C10) cut to the part the turn adds, `CNα·α²` (see [`TurnLoss`]). Zero at α = 0.
+pub fn turn_loss_energy_induced(liftoff_mass_kg: f64, v_tip_mps: f64, alpha_peak_rad: f64) -> f64 {
+    liftoff_mass_kg * v_tip_mps * v_tip_mps * alpha_peak_rad * alpha_peak_rad
+}
+
+/// Turn-loss energy (J) of eq. (C9) under `reading`.
+pub fn turn_loss_energy_as(
+    reading: TurnLoss,
+    liftoff_mass_kg: f64,
+    v_tip_mps: f64,
+    alpha_peak_rad: f64,
+    cna: f64,
+    cd0: f64,
+) -> f64 {
+    match reading {
+        TurnLoss::Printed => turn_loss_energy(liftoff_mass_kg, v_tip_mps, alpha_peak_rad, cna, cd0),
+        TurnLoss::Induced => turn_loss_energy_induced(liftoff_mass_kg, v_tip_mps, alpha_peak_rad),
+    }
 }
 
 /// Turn-loss altitude `Y_L = E_T/(mc·g)` (m), eq. (C11).
@@ -434,7 +511,7 @@ pub struct FlightEstimate {
     pub gamma_rad: f64,
     /// Lift-to-drag ratio at α_peak, (C10).
     pub lift_to_drag: f64,
-    /// Turn-loss energy (J), (C9).
+    /// Turn-loss energy (J), (C9) under `constants.turn_loss`.
     pub turn_loss_energy_j: f64,
     /// Turn-loss altitude (m), (C11).
     pub turn_loss_m: f64,
@@ -483,7 +560,8 @@ impl FlightEstimate {
         self.gamma_rad = self.gamma_wind_rad + self.gamma_airframe_rad + self.gamma_thrust_rad;
         let cna = self.stability.cna_per_rad;
         self.lift_to_drag = lift_to_drag(cna, self.alpha_peak_rad, self.cd0);
-        self.turn_loss_energy_j = turn_loss_energy(
+        self.turn_loss_energy_j = turn_loss_energy_as(
+            self.constants.turn_loss,
             self.liftoff_mass_kg,
             self.v_tip_mps,
             self.alpha_peak_rad,
@@ -1004,6 +1082,53 @@ mod tests {
         assert_rel("Vb", e.v_burnout_mps, 128.809_113_19, 1e-5);
         assert_rel("Ya", e.apogee_m, 264.594_504_92, 1e-5);
         assert_eq!(e.gamma_rad, 0.0);
-        assert!(e.ymax_m < e.apogee_m);
+        // No disturbance, no turn: the induced turn loss is zero and Ymax is Ya; the printed
+        // form keeps Mt·Vtip²·Cdo/CNα ("constant energy loss even at zero α peak").
+        assert_eq!(e.turn_loss_m, 0.0);
+        assert_eq!(e.ymax_m, e.apogee_m);
+        let printed = estimate_flight(
+            &r,
+            &m,
+            &Scenario {
+                constants: REPORT_AS_PRINTED,
+                ..scenario(0.914, 0.0, 0.0, 0.0)
+            },
+        )
+        .expect("est");
+        assert!(printed.turn_loss_m > 0.0 && printed.ymax_m < printed.apogee_m);
+    }
+
+    #[test]
+    fn turn_loss_readings_differ_by_the_zero_lift_term() {
+        // (C9) with (C10) = Mt·Vtip²·Cdo/CNα + Mt·Vtip²·α²: the induced reading is the second
+        // term, zero at α = 0 and even in α.
+        let (mt, v, cna, cd0) = (0.00986, 26.2, 11.97, 0.38);
+        for a in [0.0, 0.05, 0.2, -0.2] {
+            let printed = turn_loss_energy_as(TurnLoss::Printed, mt, v, a, cna, cd0);
+            let induced = turn_loss_energy_as(TurnLoss::Induced, mt, v, a, cna, cd0);
+            assert_relative_eq!(
+                printed - induced,
+                mt * v * v * cd0 / cna,
+                max_relative = 1e-12
+            );
+            assert_relative_eq!(induced, mt * v * v * a * a, max_relative = 1e-12);
+            if a != 0.0 {
+                // (C9) as printed, through L/D.
+                assert_relative_eq!(
+                    printed,
+                    mt * v * v * a / lift_to_drag(cna, a, cd0),
+                    max_relative = 1e-12
+                );
+            }
+        }
+        assert_eq!(turn_loss_energy_induced(mt, v, 0.0), 0.0);
+        assert_eq!(TurnLoss::default(), TurnLoss::Induced);
+        for r in TurnLoss::ALL {
+            assert_eq!(TurnLoss::from_name("turn_loss", r.name()).expect("name"), r);
+        }
+        let err = TurnLoss::from_name("constants.turn_loss", "both").expect_err("bad name");
+        assert!(
+            err.to_string().contains("constants.turn_loss") && err.to_string().contains("both")
+        );
     }
 }

@@ -33,7 +33,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::Site;
 use crate::error::{Error, Result};
-use crate::estimates::{Constants, FlightEstimate, Scenario, TABLE_2, estimate_flight};
+use crate::estimates::{
+    Constants, FlightEstimate, Scenario, TABLE_2, TurnLoss, estimate_flight, turn_loss_altitude,
+    turn_loss_energy_as,
+};
 use crate::motor::{Catalog, Motor, report_validation_motor};
 use crate::rocket::{ConstantMotorSpec, MotorSpec, Rocket};
 use crate::sim::{Integrator, Launch, SimConfig, simulate};
@@ -290,6 +293,15 @@ pub struct RunRecord {
     pub sim_vx_airframe_only_mps: Option<f64>,
     /// 3DOF Vx with the thrust misalignment alone (m/s).
     pub sim_vx_thrust_only_mps: Option<f64>,
+    /// 3DOF apogee of the same rocket with no wind and no errors (m), the 3DOF's `Ya`.
+    pub sim_straight_apogee_m: Option<f64>,
+    /// The 3DOF's turn loss `Ya·cos γ − Ymax` (m), eq. (2) solved for `Y_L`, when both
+    /// flights reach apogee.
+    pub sim_turn_loss_m: Option<f64>,
+    /// Estimated turn loss (C9)–(C11) as printed (m).
+    pub est_turn_loss_printed_m: f64,
+    /// Estimated turn loss with the induced drag only (m).
+    pub est_turn_loss_induced_m: f64,
 }
 
 impl RunRecord {
@@ -407,6 +419,14 @@ pub struct MonteCarloReport {
     pub alpha_peak: Comparison,
     /// Ymax (m): estimate eq. (2) vs 3DOF apogee.
     pub ymax: Comparison,
+    /// Turn loss (m): (C9)–(C11) as printed vs the 3DOF's `Ya·cos γ − Ymax`.
+    pub turn_loss_printed: Comparison,
+    /// Turn loss (m): the induced reading vs the 3DOF's.
+    pub turn_loss_induced: Comparison,
+    /// Ymax (m) with the printed turn loss vs the 3DOF apogee.
+    pub ymax_printed: Comparison,
+    /// Ymax (m) with the induced turn loss vs the 3DOF apogee.
+    pub ymax_induced: Comparison,
     /// Vx with the jointly refitted Ka (m/s).
     pub vx_refit: Option<Comparison>,
     /// Joint least-squares refit on the combined runs.
@@ -487,6 +507,25 @@ pub fn run_one(
         inputs.airframe_error_rad,
         inputs.thrust_misalignment_rad,
     )?;
+    let straight = fly(0.0, 0.0, 0.0)?;
+    let sim_straight = straight.outcome.is_nominal().then_some(straight.apogee_m);
+    let sim_turn_loss = match (sim_straight, sim.gamma_burnout_rad) {
+        (Some(ya), Some(g)) if sim.outcome.is_nominal() => Some(ya * g.cos() - sim.apogee_m),
+        _ => None,
+    };
+    let est_turn_loss = |r: TurnLoss| {
+        turn_loss_altitude(
+            turn_loss_energy_as(
+                r,
+                est.liftoff_mass_kg,
+                est.v_tip_mps,
+                est.alpha_peak_rad,
+                est.stability.cna_per_rad,
+                est.cd0,
+            ),
+            est.coast_mass_kg,
+        )
+    };
     let only = |w: f64, psi: f64, beta: f64| -> Result<Option<f64>> {
         if !config.single_disturbance {
             return Ok(None);
@@ -518,6 +557,10 @@ pub fn run_one(
         sim_vx_wind_only_mps: only(inputs.wind_mps, 0.0, 0.0)?,
         sim_vx_airframe_only_mps: only(0.0, inputs.airframe_error_rad, 0.0)?,
         sim_vx_thrust_only_mps: only(0.0, 0.0, inputs.thrust_misalignment_rad)?,
+        sim_straight_apogee_m: sim_straight,
+        sim_turn_loss_m: sim_turn_loss,
+        est_turn_loss_printed_m: est_turn_loss(TurnLoss::Printed),
+        est_turn_loss_induced_m: est_turn_loss(TurnLoss::Induced),
     })
 }
 
@@ -581,6 +624,34 @@ fn summarize(config: &MonteCarloConfig, results: Vec<Result<RunRecord>>) -> Mont
     let gamma = Comparison::of(&pairs(&|r| (r.est_gamma_rad, r.sim_gamma_rad)));
     let alpha_peak = Comparison::of(&pairs(&|r| (r.est_alpha_peak_rad, r.sim_alpha_peak_rad)));
     let ymax = Comparison::of(&pairs(&|r| (r.est_ymax_m, r.sim_ymax_m)));
+    // The turn loss under each reading; Ymax under each differs from the estimate's only by
+    // its Y_L (eq. 2).
+    let with_loss: Vec<&RunRecord> = ok
+        .iter()
+        .copied()
+        .filter(|r| r.sim_turn_loss_m.is_some())
+        .collect();
+    let loss_pairs = |f: &dyn Fn(&RunRecord) -> f64| {
+        with_loss
+            .iter()
+            .map(|r| (f(r), r.sim_turn_loss_m.unwrap_or(f64::NAN)))
+            .collect::<Vec<_>>()
+    };
+    let turn_loss_printed = Comparison::of(&loss_pairs(&|r| r.est_turn_loss_printed_m));
+    let turn_loss_induced = Comparison::of(&loss_pairs(&|r| r.est_turn_loss_induced_m));
+    let used = |r: &RunRecord| match config.constants.turn_loss {
+        TurnLoss::Printed => r.est_turn_loss_printed_m,
+        TurnLoss::Induced => r.est_turn_loss_induced_m,
+    };
+    let ymax_as = |f: &dyn Fn(&RunRecord) -> f64| {
+        Comparison::of(
+            &ok.iter()
+                .map(|r| (r.est_ymax_m + used(r) - f(r), r.sim_ymax_m))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let ymax_printed = ymax_as(&|r| r.est_turn_loss_printed_m);
+    let ymax_induced = ymax_as(&|r| r.est_turn_loss_induced_m);
 
     let rows: Vec<([f64; 3], f64)> = ok
         .iter()
@@ -628,6 +699,10 @@ fn summarize(config: &MonteCarloConfig, results: Vec<Result<RunRecord>>) -> Mont
         gamma,
         alpha_peak,
         ymax,
+        turn_loss_printed,
+        turn_loss_induced,
+        ymax_printed,
+        ymax_induced,
         vx_refit,
         refit_joint,
         refit_single,

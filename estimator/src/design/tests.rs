@@ -1,5 +1,5 @@
 use super::*;
-use crate::estimates::TABLE_2;
+use crate::estimates::{REPORT_AS_PRINTED, TABLE_2, TurnLoss};
 use crate::motor::Catalog;
 use approx::assert_abs_diff_eq;
 
@@ -8,6 +8,7 @@ type Case<'a> = (&'a dyn Fn(f64) -> f64, [f64; 2], f64);
 const VALIDATION: &str = include_str!("../../../config/rockets/report-validation.toml");
 const SPEC_REPORT: &str = include_str!("../../../config/design/report-validation.toml");
 const SPEC_CLUB: &str = include_str!("../../../config/design/club-field.toml");
+const SPEC_CLUB_ALPHA: &str = include_str!("../../../config/design/club-field-alpha-iii.toml");
 
 fn validation() -> (Rocket, Motor) {
     let r = Rocket::from_toml_str(VALIDATION, "report-validation.toml").expect("rocket");
@@ -26,6 +27,14 @@ fn scenario(launcher_m: f64, wind: f64, psi: f64, beta: f64) -> Scenario {
         thrust_misalignment_rad: beta,
         site: Site::default(),
         constants: TABLE_2,
+    }
+}
+
+/// The report's own estimate: (C9)–(C10) as printed, for reproducing its figures.
+fn scenario_printed(launcher_m: f64, wind: f64, psi: f64, beta: f64) -> Scenario {
+    Scenario {
+        constants: REPORT_AS_PRINTED,
+        ..scenario(launcher_m, wind, psi, beta)
     }
 }
 
@@ -144,8 +153,9 @@ fn bisect_edge_finds_threshold() {
 fn thrust_error_alone_has_interior_fin_optimum() {
     // Figure 6: β = −0.011 rad, no wind, ψ = 0. The report's estimate peaks at 17 mm; with the
     // printed Cg our margin is ≈ 0.25 cal smaller at every span (READING-NOTES), which moves
-    // the peak a few mm up: accepted 17–24 mm.
-    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
+    // the peak a few mm up: accepted 17–24 mm. The report's figure is its own estimate, so the
+    // turn loss is read as printed here (the induced reading is held below).
+    let p = problem(Variable::FinSpan, scenario_printed(0.914, 0.0, 0.0, -0.011));
     let sw = sweep(&p, &spans(), None, &mut |_, _| {}).expect("sweep");
     let o = sw.optimum.expect("optimum");
     assert_eq!(o.kind, OptimumKind::Interior, "{o:?}");
@@ -221,7 +231,26 @@ fn launcher_sweep_behaviour() {
     let v = 5.0 / limit.tan();
     let expect = v * v / (2.0 * (3.8 / mt - crate::G0_MPS2));
     assert_abs_diff_eq!(shortest, expect, epsilon = 2e-3);
+    // With the induced turn loss (the default) the wind's loss Mt·Vtip²·α² ≈ Mt·Vw² hardly
+    // changes with the launcher while γ falls: longer is better, to the end of the range.
     let o = sw.optimum.expect("optimum");
+    assert_eq!(o.kind, OptimumKind::RangeEnd, "{o:?}");
+    assert_abs_diff_eq!(o.value, 3.0, epsilon = 2e-3);
+    assert!(
+        sw.points
+            .iter()
+            .filter(|p| p.feasible)
+            .collect::<Vec<_>>()
+            .windows(2)
+            .all(|w| w[1].ymax_m > w[0].ymax_m)
+    );
+    // The printed form's Mt·Vtip²·Cdo/CNα grows with Vtip² and makes the shortest launcher
+    // within the α limit the estimate's optimum: the behaviour issue 18 reports.
+    let printed = problem(Variable::Launcher, scenario_printed(0.914, 5.0, 0.0, 0.0));
+    let o = sweep(&printed, &grid, None, &mut |_, _| {})
+        .expect("sweep")
+        .optimum
+        .expect("optimum");
     assert_eq!(o.kind, OptimumKind::Constraint);
     assert_abs_diff_eq!(o.value, shortest, epsilon = 2e-3);
     // No launcher is long enough for a limit below the α of the longest one.
@@ -284,6 +313,7 @@ fn example_specs_parse() {
     for (name, text) in [
         ("report-validation.toml", SPEC_REPORT),
         ("club-field.toml", SPEC_CLUB),
+        ("club-field-alpha-iii.toml", SPEC_CLUB_ALPHA),
     ] {
         let spec = DesignSpec::from_toml_str(text, name).expect(name);
         assert!(spec.name.is_some());
@@ -358,6 +388,101 @@ fn procedure_on_the_report_case() {
     }
     assert_eq!(out.fin_sweep.points.len(), 29);
     assert_eq!(out.launcher_sweep.points.len(), 28);
+    holds_the_launcher_choice(&out, &spec, &r, &m);
+}
+
+/// Step 5 as the flight judges it: not the shortest launcher tried while the flight keeps
+/// gaining, the 3DOF at the choice within the agreement of the 3DOF's best over the grid, and a
+/// curve that rises to the end said to do so.
+fn holds_the_launcher_choice(
+    out: &DesignOutcome,
+    spec: &DesignSpec,
+    rocket: &Rocket,
+    motor: &Motor,
+) {
+    let j = out.launcher_choice.as_ref().expect("step 5 judged");
+    let flown: Vec<(f64, f64)> = out
+        .launcher_sweep
+        .points
+        .iter()
+        .filter(|p| p.feasible)
+        .filter_map(|p| p.apogee_3dof_m.map(|a| (p.value, a)))
+        .collect();
+    assert_eq!(
+        flown.len(),
+        out.launcher_sweep
+            .points
+            .iter()
+            .filter(|p| p.feasible)
+            .count(),
+        "every feasible launcher flown"
+    );
+    let (best_l, best) = flown
+        .iter()
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("flown");
+    // The flight keeps gaining beyond the range start, so the choice is not the range start.
+    assert!(best_l > spec.launcher.from_m + 0.05, "{flown:?}");
+    assert!(
+        out.launcher_m > spec.launcher.from_m + 0.05,
+        "{} m: {:#?}",
+        out.launcher_m,
+        out.notes
+    );
+    let p = Problem {
+        rocket: rocket.with_fin_span(out.fin_span_m).expect("chosen span"),
+        motor: motor.clone(),
+        scenario: spec.scenario(out.launcher_m),
+        variable: Variable::Launcher,
+        alpha_max_rad: spec.limits.alpha_max_deg.to_radians(),
+    };
+    let (at_choice, o) = p
+        .apogee_3dof(out.launcher_m, &SimConfig::default())
+        .expect("3DOF at the choice");
+    assert_eq!(o, "apogee");
+    assert!(
+        at_choice >= best * (1.0 - spec.confirm.agreement_fraction) - 1e-6,
+        "3DOF {at_choice} m at the choice, {best} m at {best_l} m"
+    );
+    let step5: Vec<&str> = out
+        .notes
+        .iter()
+        .filter(|n| n.step == 5)
+        .map(|n| n.text.as_str())
+        .collect();
+    let rises = flown.windows(2).all(|w| w[1].1 >= w[0].1);
+    if rises && j.decided_by == DecidedBy::Flight {
+        assert!(j.rises_to_range_end, "{j:?}");
+        assert!(
+            step5.iter().any(|t| t.contains("longer is better")),
+            "{step5:?}"
+        );
+    }
+    if j.rises_to_range_end {
+        assert!(step5.iter().any(|t| t.contains("longer is better")));
+    }
+}
+
+#[test]
+fn procedure_on_the_club_alpha_iii() {
+    // The club's rocket: 10 m/s over a C6 needs the report's 20° and a 2.75 m launcher; the
+    // flight keeps gaining to the longest launcher given.
+    let r = Rocket::from_toml_str(
+        include_str!("../../../config/rockets/estes-alpha-iii.toml"),
+        "estes-alpha-iii.toml",
+    )
+    .expect("rocket");
+    let m = r
+        .reference_motor(&Catalog::new())
+        .expect("motor")
+        .expect("the Alpha III names its C6");
+    let spec =
+        DesignSpec::from_toml_str(SPEC_CLUB_ALPHA, "club-field-alpha-iii.toml").expect("spec");
+    let out = design_procedure(&r, &m, &spec).expect("procedure");
+    assert!(out.meets_spec, "{:#?}", out.notes);
+    assert!(out.static_margin_worst_cal >= 1.0 - 1e-6);
+    holds_the_launcher_choice(&out, &spec, &r, &m);
 }
 
 #[test]
@@ -373,6 +498,95 @@ fn procedure_with_step_2_targets_lengthens_the_launcher() {
     let shortest = out.smallest_launcher_m.expect("a launcher is long enough");
     assert!(out.launcher_m >= shortest - 1e-9);
     assert!(out.launcher_m > 0.914, "{}", out.launcher_m);
+    holds_the_launcher_choice(&out, &spec, &r, &m);
+}
+
+#[test]
+fn printed_turn_loss_lands_on_the_shortest_launcher_unless_the_flight_judges() {
+    // Issue 18: with the printed turn loss and no 3DOF, the estimate alone picks the start of
+    // the range on the report's spec; with the 3DOF judging, the same reading does not.
+    let (r, m) = validation();
+    let mut spec = DesignSpec::from_toml_str(SPEC_REPORT, "report-validation.toml").expect("spec");
+    spec.constants.turn_loss = TurnLoss::Printed;
+    spec.confirm.with_3dof = false;
+    let alone = design_procedure(&r, &m, &spec).expect("procedure");
+    assert_abs_diff_eq!(alone.launcher_m, spec.launcher.from_m, epsilon = 2e-3);
+    spec.confirm.with_3dof = true;
+    let judged = design_procedure(&r, &m, &spec).expect("procedure");
+    assert_eq!(
+        judged.launcher_choice.as_ref().map(|j| j.decided_by),
+        Some(DecidedBy::Flight)
+    );
+    holds_the_launcher_choice(&judged, &spec, &r, &m);
+}
+
+#[test]
+fn judge_keeps_an_estimate_the_flight_confirms() {
+    // Figure 6's case: the 3DOF's fin curve is flat near the estimate's optimum, so the
+    // estimate's span stands unless the flight loses more than the agreement there.
+    let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
+    let cfg = SimConfig::default();
+    let sw = sweep(&p, &linspace(0.014, 0.034, 11), Some(&cfg), &mut |_, _| {}).expect("sweep");
+    let j = judge(&p, &sw, Some(&cfg), DEFAULT_AGREEMENT_FRACTION, None).expect("judged");
+    let flight = j.flight.expect("3DOF optimum");
+    let at = j.flight_at_estimate_m.expect("3DOF at the estimate");
+    match j.decided_by {
+        DecidedBy::Estimate => {
+            assert!(flight.ymax_m - at <= DEFAULT_AGREEMENT_FRACTION * flight.ymax_m);
+            assert_eq!(j.value, j.estimate.value);
+        }
+        DecidedBy::Flight => {
+            assert!(flight.ymax_m - at > DEFAULT_AGREEMENT_FRACTION * flight.ymax_m);
+            assert_eq!(j.value, flight.value);
+        }
+    }
+    // A zero agreement lets any gain of the flight decide.
+    let strict = judge(&p, &sw, Some(&cfg), 0.0, None).expect("judged");
+    if flight.ymax_m > at {
+        assert_eq!(strict.decided_by, DecidedBy::Flight);
+    }
+    assert!(j.reason.contains("3DOF"), "{}", j.reason);
+}
+
+#[test]
+fn turn_loss_readings_against_the_3dof() {
+    // docs/validation.md, "Turn loss": the 3DOF's Ya·cos γ − Ymax for the report's three
+    // disturbances alone on 0.914 and 1.83 m launchers. The induced reading is nearer it than
+    // the printed one in every case, and changes less with the launcher: the 3DOF's loss falls
+    // with the launcher, the printed one grows as Vtip² (by over 40 % here).
+    let (r, m) = validation();
+    for (w, psi, beta) in [(5.0, 0.0, 0.0), (0.0, 0.08, 0.0), (0.0, 0.0, -0.011)] {
+        let mut rows = Vec::new();
+        for l in [0.914, 1.83] {
+            let s = scenario(l, w, psi, beta);
+            let e = estimate_flight(&r, &m, &s).expect("estimate");
+            let printed = estimate_flight(&r, &m, &scenario_printed(l, w, psi, beta))
+                .expect("estimate")
+                .turn_loss_m;
+            let sim = crate::sim::measure_turn_loss(
+                &r,
+                &m,
+                &Launch::from_scenario(&s, 0.0),
+                &SimConfig::default(),
+            )
+            .expect("3DOF")
+            .expect("apogee");
+            assert!(
+                (e.turn_loss_m - sim.turn_loss_m).abs() < (printed - sim.turn_loss_m).abs(),
+                "{l} m, ({w}, {psi}, {beta}): induced {} printed {printed} 3DOF {}",
+                e.turn_loss_m,
+                sim.turn_loss_m
+            );
+            rows.push((e.turn_loss_m, printed, sim.turn_loss_m));
+        }
+        let (short, long) = (rows[0], rows[1]);
+        assert!(long.2 < short.2, "3DOF loss falls: {rows:?}");
+        assert!(long.1 > 1.4 * short.1, "printed grows: {rows:?}");
+        assert!(
+            (long.0 - short.0).abs() < (long.1 - short.1).abs(),
+            "{rows:?}"
+        );
+    }
 }
 
 #[test]
@@ -385,7 +599,8 @@ fn cg_forward_reproduces_figure_6() {
     let p = Problem {
         rocket: r.with_cg(0.0832 - 0.0035).expect("cg"),
         motor: m,
-        scenario: scenario(0.914, 0.0, 0.0, -0.011),
+        // The report's estimate: the printed turn loss.
+        scenario: scenario_printed(0.914, 0.0, 0.0, -0.011),
         variable: Variable::FinSpan,
         alpha_max_rad: DEFAULT_ALPHA_MAX_DEG.to_radians(),
     };
@@ -412,7 +627,9 @@ fn cg_forward_reproduces_figure_6() {
 fn docs_validation_design_figures() {
     // Every design optimum and procedure figure docs/validation.md prints ("The design
     // procedure"), held to the digits it prints (`Pins::printed`: half a unit of the last
-    // digit). These are our own figures: where they differ from the report's (17 mm, 1.5 m) the
+    // digit). Figures 6 and 7 are the report's own estimate, so the turn loss is read as
+    // printed there (issue 18); the five steps run with the default, induced, reading and the
+    // 3DOF judging steps 4 and 5. These are our own figures: where they differ from the report's (17 mm, 1.5 m) the
     // docs say why (the printed Cg; the turn-loss term of C9), and the report comparisons with
     // their tolerances are in the tests above.
     let mut pins = crate::pin::Pins::default();
@@ -443,7 +660,7 @@ fn docs_validation_design_figures() {
             ["17.75", "260.4", "0.36", "0.61", "0.6", "244.9", "1.18"],
         ),
     ] {
-        let p = fins(rocket, scenario(0.914, 0.0, 0.0, -0.011));
+        let p = fins(rocket, scenario_printed(0.914, 0.0, 0.0, -0.011));
         let o = optimum(&p, &spans());
         pins.printed(&format!("{label}: fin optimum (mm)"), o.value * 1e3, span);
         pins.printed(&format!("{label}: Ymax at the optimum (m)"), o.ymax_m, ymax);
@@ -478,7 +695,7 @@ fn docs_validation_design_figures() {
         );
     }
     // Wind alone: the smallest feasible fin.
-    let o = optimum(&fins(r.clone(), scenario(0.914, 5.0, 0.0, 0.0)), &spans());
+    let o = optimum(&fins(r.clone(), scenario_printed(0.914, 5.0, 0.0, 0.0)), &spans());
     pins.printed(
         "wind alone: smallest feasible fin (mm)",
         o.value * 1e3,
@@ -490,12 +707,12 @@ fn docs_validation_design_figures() {
         variable: Variable::Launcher,
         ..fins(r.clone(), sc)
     };
-    let combined = launcher(scenario(0.914, 5.0, 0.08, -0.011));
+    let combined = launcher(scenario_printed(0.914, 5.0, 0.08, -0.011));
     // The estimate's own optimum, with α_crit as the only limit (the 15° limit moves it to the
     // shortest launcher within 15°, below).
     let unlimited = Problem {
         alpha_max_rad: std::f64::consts::FRAC_PI_2,
-        ..launcher(scenario(0.914, 5.0, 0.08, -0.011))
+        ..launcher(scenario_printed(0.914, 5.0, 0.08, -0.011))
     };
     let o = optimum(&unlimited, &launchers);
     pins.printed(
@@ -524,27 +741,46 @@ fn docs_validation_design_figures() {
         combined.point(s).expect("at").alpha_peak_rad,
         "0.262",
     );
-    let wind = launcher(scenario(0.914, 5.0, 0.0, 0.0));
+    let wind = launcher(scenario_printed(0.914, 5.0, 0.0, 0.0));
     pins.printed(
         "wind alone: shortest launcher within 15° (m)",
         shortest(&wind),
         "0.464",
     );
-    let strong = launcher(scenario(0.914, 10.0, 0.018, -0.018));
+    let strong = launcher(scenario_printed(0.914, 10.0, 0.018, -0.018));
     let o = optimum(&strong, &launchers);
     pins.printed("10 m/s: launcher optimum (m)", o.value, "2.51");
     pins.printed("10 m/s: Ymax at the optimum (m)", o.ymax_m, "219.9");
+    // Figure 7 with the induced turn loss: an interior optimum from the burn-time correction
+    // of (B16), (B20), at the printed Cg and 3.5 mm forward.
+    for (label, rocket, [at, y]) in [
+        ("printed Cg", r.clone(), ["1.92", "241.5"]),
+        (
+            "Cg 3.5 mm forward",
+            r.with_cg(0.0832 - 0.0035).expect("cg"),
+            ["2.02", "243.6"],
+        ),
+    ] {
+        let p = Problem {
+            variable: Variable::Launcher,
+            ..fins(rocket, scenario(0.914, 5.0, 0.08, -0.011))
+        };
+        let o = optimum(&p, &linspace(0.3, 3.0, 28));
+        assert_eq!(o.kind, OptimumKind::Interior, "{label}: {o:?}");
+        pins.printed(&format!("{label}: induced launcher optimum (m)"), o.value, at);
+        pins.printed(&format!("{label}: induced Ymax there (m)"), o.ymax_m, y);
+    }
     // The five steps (`design report`).
     for (file, spec, [span, launcher_m, ymax, alpha, margin, worst]) in [
         (
             "report-validation.toml",
             SPEC_REPORT,
-            ["19.69", "0.30", "258.5", "8.2", "0.34", "0.32"],
+            ["18.60", "3.00", "259.4", "5.8", "0.25", "0.23"],
         ),
         (
             "club-field.toml",
             SPEC_CLUB,
-            ["22.56", "2.34", "222.3", "14.4", "0.54", "0.52"],
+            ["22.24", "3.00", "230.4", "12.9", "0.52", "0.50"],
         ),
     ] {
         let spec = DesignSpec::from_toml_str(spec, file).expect("spec");

@@ -556,6 +556,63 @@ pub fn ground_launch(
     Ok((r, launch))
 }
 
+/// The turn loss a 3DOF flight has: what eq. (2) calls `Y_L`, measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeasuredTurnLoss {
+    /// Apogee of the same rocket from the same launcher with no wind and no errors (m): the
+    /// 3DOF's `Ya`.
+    pub straight_apogee_m: f64,
+    /// Apogee of the disturbed flight (m).
+    pub apogee_m: f64,
+    /// Flight path angle at burnout of the disturbed flight (rad), eq. (7)'s γ.
+    pub gamma_burnout_rad: f64,
+    /// Peak angle of attack of the disturbed flight (rad).
+    pub alpha_peak_rad: f64,
+    /// Tip-off speed (m/s).
+    pub v_tip_mps: f64,
+    /// `Ya·cos γ − apogee` (m): the altitude the turn costs beyond the cosine loss, the
+    /// 3DOF's `Y_L` of eq. (2) = (C8).
+    pub turn_loss_m: f64,
+}
+
+/// Flies `launch` and the same launch with no wind and no errors, and returns the turn loss the
+/// 3DOF has, `Ya·cos γ − Ymax` (eq. 2 solved for `Y_L`). `Ok(None)` when either flight does not
+/// reach apogee (a tumble or a cap), which has no turn loss to speak of.
+pub fn measure_turn_loss(
+    rocket: &Rocket,
+    motor: &Motor,
+    launch: &Launch,
+    config: &SimConfig,
+) -> Result<Option<MeasuredTurnLoss>> {
+    let straight = Launch {
+        wind_mps: 0.0,
+        wind_cross_mps: 0.0,
+        airframe_error_rad: 0.0,
+        thrust_misalignment_rad: 0.0,
+        ..*launch
+    };
+    let config = SimConfig {
+        samples: 0,
+        ..*config
+    };
+    let a = simulate(rocket, motor, &straight, &config)?.summary;
+    let d = simulate(rocket, motor, launch, &config)?.summary;
+    if !(a.outcome.is_nominal() && d.outcome.is_nominal()) {
+        return Ok(None);
+    }
+    let Some(gamma) = d.gamma_burnout_rad else {
+        return Ok(None);
+    };
+    Ok(Some(MeasuredTurnLoss {
+        straight_apogee_m: a.apogee_m,
+        apogee_m: d.apogee_m,
+        gamma_burnout_rad: gamma,
+        alpha_peak_rad: d.alpha_peak_rad,
+        v_tip_mps: d.v_tip_mps,
+        turn_loss_m: a.apogee_m * gamma.cos() - d.apogee_m,
+    }))
+}
+
 #[derive(Debug, Clone, Copy)]
 enum Stepper {
     Rk4 { dt_s: f64 },

@@ -21,9 +21,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use tipoff_estimator::advice::prepare;
 use tipoff_estimator::design::{
-    DesignOutcome, DesignSpec, OptimumKind, Problem, Sweep, Variable, design_procedure, linspace,
-    margin_at_cg, sweep,
+    DecidedBy, DesignOutcome, DesignSpec, OptimumKind, Problem, Sweep, Variable, design_procedure,
+    linspace, margin_at_cg, sweep,
 };
+use tipoff_estimator::estimates::TurnLoss;
 use tipoff_estimator::sim::SimConfig;
 
 use super::scenario::{ConditionArgs, RocketArgs, flag_names, print_json};
@@ -113,9 +114,13 @@ pub struct ReportArgs {
     /// Report format.
     #[arg(long, value_enum, default_value_t = ReportFormat::Html)]
     format: ReportFormat,
-    /// Add the 3DOF apogee to the fin and launcher plots.
-    #[arg(long = "with-3dof")]
-    with_3dof: bool,
+    /// Reading of the turn loss (C9)–(C11), overriding the spec's `constants.turn_loss`:
+    /// `induced` (default) or `printed` (the report's form).
+    #[arg(long = "turn-loss", value_name = "READING", value_parser = ["induced", "printed"])]
+    turn_loss: Option<String>,
+    /// Also print the outcome as one JSON object on stdout (the report is still written).
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs a `tipoff design` command.
@@ -394,43 +399,14 @@ fn print_sweep(problem: &Problem, sweep: &Sweep) {
 // ---------------------------------------------------------------------------------------------
 // design report
 
-/// The report's figures: (file stem, caption, figure).
+/// The report's figures: (file stem, caption, figure). The sweeps carry the 3DOF apogees when
+/// the spec's `confirm.with_3dof` flew them.
 fn report_figures(
     outcome: &DesignOutcome,
-    spec: &DesignSpec,
     rocket: &tipoff_estimator::rocket::Rocket,
     motor: &tipoff_estimator::motor::Motor,
-    with_3dof: bool,
 ) -> anyhow::Result<Vec<(String, String, Figure)>> {
-    let alpha_max_rad = spec.limits.alpha_max_deg.to_radians();
-    let sim = with_3dof.then(SimConfig::default);
-    let mut noop = |_: usize, _: usize| {};
-    let (fin_sweep, launcher_sweep) = if with_3dof {
-        let fins = Problem {
-            rocket: rocket.clone(),
-            motor: motor.clone(),
-            scenario: spec.scenario(outcome.launcher_m),
-            variable: Variable::FinSpan,
-            alpha_max_rad,
-        };
-        let launchers = Problem {
-            rocket: rocket.with_fin_span(outcome.fin_span_m)?,
-            variable: Variable::Launcher,
-            ..fins.clone()
-        };
-        let f = linspace(spec.fins.from_m, spec.fins.to_m, spec.fins.steps);
-        let l = linspace(
-            spec.launcher.from_m,
-            spec.launcher.to_m,
-            spec.launcher.steps,
-        );
-        (
-            sweep(&fins, &f, sim.as_ref(), &mut noop)?,
-            sweep(&launchers, &l, sim.as_ref(), &mut noop)?,
-        )
-    } else {
-        (outcome.fin_sweep.clone(), outcome.launcher_sweep.clone())
-    };
+    let (fin_sweep, launcher_sweep) = (&outcome.fin_sweep, &outcome.launcher_sweep);
     let mut figs = Vec::new();
     let mut fin_fig = figures::sweep_figure(
         format!(
@@ -439,7 +415,7 @@ fn report_figures(
         ),
         &[Curve {
             label: "specification".into(),
-            sweep: &fin_sweep,
+            sweep: fin_sweep,
             color: Color::BLUE,
             sim_color: Color::ORANGE,
             mark_optimum: true,
@@ -456,7 +432,7 @@ fn report_figures(
         })
         .collect();
     fin_fig.panels.push(figures::margin_panel(
-        &fin_sweep,
+        fin_sweep,
         Some(&worst),
         Some(outcome.required_margin_cal),
     ));
@@ -481,7 +457,7 @@ fn report_figures(
         ),
         &[Curve {
             label: "specification".into(),
-            sweep: &launcher_sweep,
+            sweep: launcher_sweep,
             color: Color::BLUE,
             sim_color: Color::ORANGE,
             mark_optimum: true,
@@ -496,7 +472,7 @@ fn report_figures(
     }
     figs.push((
         "launcher".to_string(),
-        "Step 5: Ymax against launcher length (Figure 7); dashed where α_peak exceeds the limit."
+        "Step 5: Ymax against launcher length (Figure 7), the estimate and the 3DOF; dashed where α_peak exceeds the limit."
             .to_string(),
         launcher_fig,
     ));
@@ -553,10 +529,103 @@ fn summary_rows(o: &DesignOutcome) -> Vec<(&'static str, String)> {
                 .map_or("—".to_string(), |l| format!("{l:.2} m")),
         ),
         (
+            "turn loss (C9)–(C11)",
+            match o.turn_loss {
+                TurnLoss::Induced => "induced drag only, Mt·Vtip²·α²".to_string(),
+                TurnLoss::Printed => "as printed, Mt·Vtip²·(Cdo + CNα·α²)/CNα".to_string(),
+            },
+        ),
+        (
+            "fin span decided by",
+            match (&o.fin_choice, o.min_span_for_margin_m) {
+                (_, Some(s)) if (s - o.fin_span_m).abs() < 1e-9 => {
+                    "the static margin at the worst-case CG (step 4's check)".to_string()
+                }
+                (Some(j), _) => decided_words(j.decided_by).to_string(),
+                (None, _) => "—".to_string(),
+            },
+        ),
+        (
+            "launcher decided by",
+            o.launcher_choice.as_ref().map_or("—".to_string(), |j| {
+                format!(
+                    "{}{}",
+                    decided_words(j.decided_by),
+                    if j.rises_to_range_end {
+                        " (longer is better up to the longest you would use)"
+                    } else {
+                        ""
+                    }
+                )
+            }),
+        ),
+        (
             "meets the specification",
             if o.meets_spec { "yes" } else { "NO" }.to_string(),
         ),
     ]
+}
+
+fn decided_words(d: DecidedBy) -> &'static str {
+    match d {
+        DecidedBy::Estimate => "the estimate, confirmed by the 3DOF",
+        DecidedBy::Flight => "the 3DOF, where the estimate disagrees",
+    }
+}
+
+/// One row per swept value: the estimate and the 3DOF side by side.
+fn sweep_rows(sweep: &Sweep, chosen: f64) -> (Vec<String>, Vec<Vec<String>>) {
+    let (scale, unit) = shown(&sweep.variable);
+    let head = vec![
+        format!("{} ({unit})", sweep.variable.label()),
+        "estimate Ymax (m)".to_string(),
+        "3DOF apogee (m)".to_string(),
+        "3DOF − estimate (m)".to_string(),
+        "α_peak (°)".to_string(),
+        "limit (°)".to_string(),
+        "margin (cal)".to_string(),
+        "feasible".to_string(),
+    ];
+    // The grid point nearest the choice is marked.
+    let nearest = sweep
+        .points
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1.value - chosen)
+                .abs()
+                .total_cmp(&(b.1.value - chosen).abs())
+        })
+        .map(|(i, _)| i);
+    let rows = sweep
+        .points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let sim = match (&p.outcome_3dof, p.apogee_3dof_m) {
+                (Some(o), Some(a)) if o == "apogee" => {
+                    (format!("{a:.1}"), format!("{:+.1}", a - p.ymax_m))
+                }
+                (Some(o), _) => (o.clone(), "—".to_string()),
+                _ => ("—".to_string(), "—".to_string()),
+            };
+            vec![
+                format!(
+                    "{:.3}{}",
+                    p.value * scale,
+                    if Some(i) == nearest { " ◀" } else { "" }
+                ),
+                format!("{:.1}", p.ymax_m),
+                sim.0,
+                sim.1,
+                format!("{:.1}", p.alpha_peak_rad.to_degrees()),
+                format!("{:.1}", p.alpha_limit_rad.to_degrees()),
+                format!("{:.2}", p.static_margin_cal),
+                if p.feasible { "yes" } else { "no" }.to_string(),
+            ]
+        })
+        .collect();
+    (head, rows)
 }
 
 fn spec_rows(spec: &DesignSpec) -> Vec<(&'static str, String)> {
@@ -653,7 +722,35 @@ pub fn write_report(
                     html_escape(&n.text)
                 );
             }
-            text.push_str("</ol>\n<h2>Plots</h2>\n");
+            text.push_str("</ol>\n");
+            for (head, sweep, chosen) in [
+                (
+                    "Step 4: each fin span, the estimate and the 3DOF",
+                    &outcome.fin_sweep,
+                    outcome.fin_span_m,
+                ),
+                (
+                    "Step 5: each launcher length, the estimate and the 3DOF",
+                    &outcome.launcher_sweep,
+                    outcome.launcher_m,
+                ),
+            ] {
+                let (cols, rows) = sweep_rows(sweep, chosen);
+                let _ = write!(text, "<h2>{}</h2>\n<table>\n<tr>", html_escape(head));
+                for c in &cols {
+                    let _ = write!(text, "<th>{}</th>", html_escape(c));
+                }
+                text.push_str("</tr>\n");
+                for r in &rows {
+                    text.push_str("<tr>");
+                    for c in r {
+                        let _ = write!(text, "<td>{}</td>", html_escape(c));
+                    }
+                    text.push_str("</tr>\n");
+                }
+                text.push_str("</table>\n<p>◀ the grid point nearest the choice.</p>\n");
+            }
+            text.push_str("<h2>Plots</h2>\n");
             for (_, caption, fig) in figs {
                 let svg = plot::render_svg(fig)?;
                 let _ = write!(
@@ -684,6 +781,26 @@ pub fn write_report(
             for n in &outcome.notes {
                 let _ = writeln!(text, "- **Step {}**: {}", n.step, n.text);
             }
+            for (head, sweep, chosen) in [
+                (
+                    "Step 4: each fin span, the estimate and the 3DOF",
+                    &outcome.fin_sweep,
+                    outcome.fin_span_m,
+                ),
+                (
+                    "Step 5: each launcher length, the estimate and the 3DOF",
+                    &outcome.launcher_sweep,
+                    outcome.launcher_m,
+                ),
+            ] {
+                let (cols, rows) = sweep_rows(sweep, chosen);
+                let _ = writeln!(text, "\n## {head}\n\n| {} |", cols.join(" | "));
+                let _ = writeln!(text, "|{}", "---:|".repeat(cols.len()));
+                for r in &rows {
+                    let _ = writeln!(text, "| {} |", r.join(" | "));
+                }
+                text.push_str("\n◀ the grid point nearest the choice.\n");
+            }
             text.push_str("\n## Plots\n\n");
             for (stem, caption, fig) in figs {
                 let file = format!("{stem}.svg");
@@ -702,9 +819,12 @@ fn run_report(args: &ReportArgs) -> anyhow::Result<()> {
     let rocket = args.rocket.apply_overrides(&loaded.rocket)?;
     let text = std::fs::read_to_string(&args.spec)
         .with_context(|| format!("cannot read {}", args.spec.display()))?;
-    let spec = DesignSpec::from_toml_str(&text, &args.spec.display().to_string())?;
+    let mut spec = DesignSpec::from_toml_str(&text, &args.spec.display().to_string())?;
+    if let Some(r) = &args.turn_loss {
+        spec.constants.turn_loss = TurnLoss::from_name("--turn-loss", r)?;
+    }
     let outcome = design_procedure(&rocket, &loaded.motor, &spec)?;
-    let figs = report_figures(&outcome, &spec, &rocket, &loaded.motor, args.with_3dof)?;
+    let figs = report_figures(&outcome, &rocket, &loaded.motor)?;
     let title = format!(
         "Design report: {} with {}{}",
         rocket.name,
@@ -715,9 +835,19 @@ fn run_report(args: &ReportArgs) -> anyhow::Result<()> {
             .unwrap_or_default()
     );
     let path = write_report(&args.out, args.format, &title, &spec, &outcome, &figs)?;
+    if args.json {
+        return print_json(&json!({
+            "title": title,
+            "report": path.display().to_string(),
+            "outcome": outcome,
+        }));
+    }
     println!("{title}");
     for (k, v) in summary_rows(&outcome) {
         println!("  {k:<38} {v}");
+    }
+    for n in outcome.notes.iter().filter(|n| n.step >= 4) {
+        println!("  step {}: {}", n.step, n.text);
     }
     println!("  report: {}", path.display());
     Ok(())
@@ -828,6 +958,71 @@ mod tests {
         let md = std::fs::read_to_string(dir.join("design-report.md")).expect("md");
         assert!(md.contains("(fin-span.svg)") && md.contains("Step 5"));
         assert!(dir.join("fin-span.svg").exists() && dir.join("design.json").exists());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn report_judges_the_launcher_by_the_flight() {
+        // Issue 18: the report's spec does not end on the shortest launcher tried (0.30 m),
+        // and the report shows the estimate and the 3DOF side by side for each length.
+        let dir = std::env::temp_dir().join(format!("tipoff-design-judge-{}", std::process::id()));
+        let spec = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../config/design/report-validation.toml"
+        );
+        let out = dir.to_str().expect("utf-8 temp dir");
+        run(&parse(&[
+            "report", "--rocket", ROCKET, "--spec", spec, "--out", out, "--format", "md",
+        ]))
+        .expect("md");
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("design.json")).expect("json"))
+                .expect("JSON");
+        let l = v["launcher_m"].as_f64().expect("launcher");
+        assert!(l > 0.35, "{l} m: {}", v["notes"]);
+        assert_eq!(v["turn_loss"], "induced");
+        assert!(
+            v["launcher_choice"]["reason"]
+                .as_str()
+                .expect("reason")
+                .contains("3DOF")
+        );
+        let pts = v["launcher_sweep"]["points"].as_array().expect("points");
+        assert!(pts.iter().all(|p| p["apogee_3dof_m"].is_number()));
+        let md = std::fs::read_to_string(dir.join("design-report.md")).expect("md");
+        assert!(
+            md.contains("each launcher length, the estimate and the 3DOF"),
+            "{md}"
+        );
+        assert!(md.contains("3DOF apogee (m)"));
+        if v["launcher_choice"]["rises_to_range_end"] == true {
+            assert!(
+                md.contains("longer is better up to the longest you would use"),
+                "{md}"
+            );
+        }
+        // The printed reading is still there for reproducing the report.
+        run(&parse(&[
+            "report",
+            "--rocket",
+            ROCKET,
+            "--spec",
+            spec,
+            "--out",
+            out,
+            "--turn-loss",
+            "printed",
+        ]))
+        .expect("printed");
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("design.json")).expect("json"))
+                .expect("JSON");
+        assert_eq!(v["turn_loss"], "printed");
+        assert!(
+            v["launcher_m"].as_f64().expect("launcher") > 0.35,
+            "{}",
+            v["notes"]
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -132,6 +132,10 @@ pub fn print_report(rocket: &str, config: &MonteCarloConfig, r: &MonteCarloRepor
     row("γ at burnout (rad)", &r.gamma);
     row("α peak (rad)", &r.alpha_peak);
     row("Ymax (m)", &r.ymax);
+    row("turn loss, printed (m)", &r.turn_loss_printed);
+    row("turn loss, induced (m)", &r.turn_loss_induced);
+    row("Ymax, printed loss (m)", &r.ymax_printed);
+    row("Ymax, induced loss (m)", &r.ymax_induced);
     if let Some(c) = &r.vx_refit {
         row("Vx, joint refit Ka", c);
     }

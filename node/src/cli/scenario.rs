@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use tipoff_estimator::advice::{Conditions, Limits};
 use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::estimates::{Constants, TurnLoss};
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
 
@@ -88,6 +89,10 @@ pub struct ConditionArgs {
     /// Largest angle of attack to allow (deg).
     #[arg(long = "alpha-max", value_name = "DEG", default_value_t = tipoff_estimator::advice::DEFAULT_ALPHA_MAX_DEG)]
     pub alpha_max_deg: f64,
+    /// Reading of the turn loss (C9)–(C11): `induced` (the turn's induced drag, what the 3DOF
+    /// supports) or `printed` (the report's form, to reproduce its figures).
+    #[arg(long = "turn-loss", value_name = "READING", default_value = "induced", value_parser = ["induced", "printed"])]
+    pub turn_loss: String,
 }
 
 impl ConditionArgs {
@@ -108,7 +113,10 @@ impl ConditionArgs {
             },
             fin_span_m: rocket.fin_span_m,
             cg_m: rocket.cg_m,
-            ..Conditions::default()
+            constants: Constants {
+                turn_loss: TurnLoss::from_name("--turn-loss", &self.turn_loss)?,
+                ..Constants::default()
+            },
         };
         c.validate()
             .map_err(|e| anyhow::anyhow!(flag_names(&e.to_string())))?;

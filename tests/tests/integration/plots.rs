@@ -269,6 +269,61 @@ fn design_report_is_self_contained() {
 }
 
 #[test]
+fn design_report_json_holds_the_launcher_choice() {
+    // Issue 18: `design report --json` on the report's spec: the launcher is not the start of
+    // the range while the 3DOF keeps gaining, the 3DOF at the choice is within the agreement
+    // of its best over the grid, and each length carries the estimate and the 3DOF.
+    let dir = scratch("judge");
+    let out = ok(&[
+        "design",
+        "report",
+        "--rocket",
+        VALIDATION,
+        "--spec",
+        "config/design/report-validation.toml",
+        "--out",
+        dir.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    let v: Value = serde_json::from_slice(&out.stdout).expect("one JSON value");
+    let o = &v["outcome"];
+    let chosen = o["launcher_m"].as_f64().expect("launcher");
+    let pts = o["launcher_sweep"]["points"].as_array().expect("points");
+    let flown: Vec<(f64, f64)> = pts
+        .iter()
+        .filter(|p| p["feasible"] == true)
+        .map(|p| {
+            (
+                p["value"].as_f64().expect("value"),
+                p["apogee_3dof_m"]
+                    .as_f64()
+                    .expect("3DOF apogee at every length"),
+            )
+        })
+        .collect();
+    let (best_l, best) =
+        flown.iter().copied().fold(
+            (0.0, f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        );
+    assert!(best_l > 0.35, "{flown:?}");
+    assert!(chosen > 0.35, "{chosen} m: {}", o["notes"]);
+    // The grid point nearest the choice flies within 0.5 % (the agreement) plus the grid's
+    // own step of the best.
+    let near = flown
+        .iter()
+        .min_by(|a, b| (a.0 - chosen).abs().total_cmp(&(b.0 - chosen).abs()))
+        .expect("a point");
+    assert!(near.1 >= best * (1.0 - 0.005) - 2.0, "{near:?} vs {best}");
+    let reason = o["launcher_choice"]["reason"].as_str().expect("reason");
+    assert!(reason.contains("3DOF"), "{reason}");
+    if o["launcher_choice"]["rises_to_range_end"] == true {
+        assert!(reason.contains("longer is better"), "{reason}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn design_report_refuses_a_bad_spec() {
     let dir = scratch("badspec");
     let spec = dir.join("bad.toml");
