@@ -966,10 +966,27 @@ mod tests {
                 report.alpha_peak,
                 ["0.202", "0.200", "0.985", "1.000", "-0.002", "0.002"],
             ),
+            // The default turn loss is the induced reading since issue 18: Ymax rises by the
+            // printed form's zero-lift term (2.5 m on average); the printed row is kept.
             (
                 "Ymax",
                 report.ymax,
+                ["310.3", "309.0", "0.983", "1.000", "-1.34", "3.03"],
+            ),
+            (
+                "Ymax, printed turn loss",
+                report.ymax_printed,
                 ["307.9", "309.0", "0.988", "0.999", "1.12", "3.05"],
+            ),
+            (
+                "turn loss, printed",
+                report.turn_loss_printed,
+                ["7.60", "5.46", "0.778", "0.714", "-2.14", "2.32"],
+            ),
+            (
+                "turn loss, induced",
+                report.turn_loss_induced,
+                ["5.15", "5.46", "0.853", "0.781", "0.32", "1.95"],
             ),
             (
                 "Vx joint refit",

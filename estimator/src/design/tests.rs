@@ -695,7 +695,10 @@ fn docs_validation_design_figures() {
         );
     }
     // Wind alone: the smallest feasible fin.
-    let o = optimum(&fins(r.clone(), scenario_printed(0.914, 5.0, 0.0, 0.0)), &spans());
+    let o = optimum(
+        &fins(r.clone(), scenario_printed(0.914, 5.0, 0.0, 0.0)),
+        &spans(),
+    );
     pins.printed(
         "wind alone: smallest feasible fin (mm)",
         o.value * 1e3,
@@ -767,7 +770,11 @@ fn docs_validation_design_figures() {
         };
         let o = optimum(&p, &linspace(0.3, 3.0, 28));
         assert_eq!(o.kind, OptimumKind::Interior, "{label}: {o:?}");
-        pins.printed(&format!("{label}: induced launcher optimum (m)"), o.value, at);
+        pins.printed(
+            &format!("{label}: induced launcher optimum (m)"),
+            o.value,
+            at,
+        );
         pins.printed(&format!("{label}: induced Ymax there (m)"), o.ymax_m, y);
     }
     // The five steps (`design report`).
