@@ -399,3 +399,249 @@ fn unusable_pads_are_refused_with_the_reason() {
     let e = PadPhysics::new(&r, &m, 50.0, &limits).expect_err("too long");
     assert!(e.contains("at burnout"), "{e}");
 }
+
+/// The fields-alone check, one edge at a time: what it must say (none: nothing).
+#[rstest]
+#[case::right("right", None)]
+#[case::no_go_with_reason("NO-GO with a reason", None)]
+#[case::no_go_without_reason("NO-GO without a reason", Some("NO-GO without a reason"))]
+#[case::go_with_reasons("GO with reasons", Some("GO with reasons"))]
+#[case::gust_at_critical("gust = critical", Some(">= critical wind"))]
+#[case::gust_below_critical("gust just below critical", None)]
+#[case::gust_below_wind("gust below the mean", Some("below the mean wind"))]
+#[case::gust_equal_wind("gust = mean", None)]
+#[case::gust_at_site("gust = site limit", Some("GO with gust 8.94 m/s >= site limit"))]
+#[case::wind_at_site("wind = site limit", Some("GO with wind 8.94 m/s >= site limit"))]
+#[case::margin_zero("margin 0", Some("static margin 0 cal"))]
+#[case::margin_tiny("margin 1e-9", None)]
+#[case::tilt_needed_above("tilt needed above max", Some("beyond the site maximum"))]
+#[case::tilt_given_above("tilt given above max", Some("beyond the site maximum"))]
+#[case::tilt_at_max("tilt = max", None)]
+#[case::v_tip_at_min("v_tip = min", None)]
+#[case::v_tip_below_min("v_tip below min", Some("GO with tip-off velocity"))]
+#[case::blank_motor("motor blank", Some("GO with no motor"))]
+#[case::nan_gust("gust NaN", Some("gust_mps = NaN"))]
+#[case::nan_wind("wind NaN", Some("wind_speed_mps = NaN"))]
+#[case::nan_margin("margin NaN", Some("static_margin_cal = NaN"))]
+#[case::nan_tilt("tilt NaN", Some("tilt_deg = NaN"))]
+#[case::nan_gamma("gamma NaN", Some("gamma_wind_rad = NaN"))]
+#[case::nan_v_tip("v_tip NaN", Some("v_tip_mps = NaN"))]
+fn fields_alone(#[case] what: &str, #[case] expect: Option<&str>) {
+    let (_, _, right) = right_go();
+    let limits = Limits::default();
+    let site = limits.site_wind_limit_mps;
+    let mut a = right.clone();
+    let no_go = |a: &mut LaunchAdvice, reasons: Vec<String>| {
+        a.go = false;
+        a.reasons = reasons;
+    };
+    match what {
+        "right" => {}
+        "NO-GO with a reason" => no_go(&mut a, vec!["wind data stale".into()]),
+        "NO-GO without a reason" => no_go(&mut a, Vec::new()),
+        "GO with reasons" => a.reasons = vec!["x".into()],
+        "gust = critical" => a.gust_mps = a.critical_wind_mps,
+        "gust just below critical" => a.gust_mps = a.critical_wind_mps - 1e-9,
+        "gust below the mean" => a.gust_mps = a.wind_speed_mps - 1e-9,
+        "gust = mean" => a.gust_mps = a.wind_speed_mps,
+        "gust = site limit" => (a.gust_mps, a.critical_wind_mps) = (site, 20.0),
+        "wind = site limit" => {
+            (a.wind_speed_mps, a.gust_mps, a.critical_wind_mps) = (site, site + 1.0, 20.0)
+        }
+        "margin 0" => a.static_margin_cal = 0.0,
+        "margin 1e-9" => a.static_margin_cal = 1e-9,
+        "tilt needed above max" => a.gamma_wind_rad = -(limits.max_tilt_deg + 0.01).to_radians(),
+        "tilt given above max" => a.tilt_deg = limits.max_tilt_deg + 1e-9,
+        "tilt = max" => a.tilt_deg = limits.max_tilt_deg,
+        "v_tip = min" => a.v_tip_mps = limits.min_tip_off_mps,
+        "v_tip below min" => a.v_tip_mps = limits.min_tip_off_mps - 1e-9,
+        "motor blank" => a.motor = "  ".into(),
+        "gust NaN" => a.gust_mps = f64::NAN,
+        "wind NaN" => a.wind_speed_mps = f64::NAN,
+        "margin NaN" => a.static_margin_cal = f64::NAN,
+        "tilt NaN" => a.tilt_deg = f64::NAN,
+        "gamma NaN" => a.gamma_wind_rad = f64::NAN,
+        "v_tip NaN" => a.v_tip_mps = f64::NAN,
+        other => panic!("unknown case {other}"),
+    }
+    let v = violations(&a, &limits);
+    match expect {
+        None => assert!(v.is_empty(), "{what}: {v:?}"),
+        Some(needle) => assert!(
+            v.iter().any(|s| s.contains(needle)),
+            "{what}: {v:?} lacks {needle:?}"
+        ),
+    }
+    if what == "wind = site limit" {
+        // The gust (9.94) reaches it too: both are named.
+        assert_eq!(v.len(), 2, "{v:?}");
+    } else if expect.is_some() && !what.contains("NaN") {
+        assert_eq!(v.len(), 1, "{what}: exactly one violation, {v:?}");
+    }
+}
+
+#[test]
+fn physics_check_names_a_motor_mismatch_and_ignores_no_go() {
+    let (_, p, right) = right_go();
+    let limits = Limits::default();
+    let mut a = right.clone();
+    a.motor = "C6-5".into();
+    let v = physics_violations(&a, &p, &limits);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert!(v[0].contains("oracle's physics is for"), "{v:?}");
+    // A NO-GO, however wrong its numbers, is never dangerous.
+    let mut a = right.clone();
+    a.go = false;
+    a.critical_wind_mps *= 2.0;
+    a.gust_mps = 100.0;
+    assert!(physics_violations(&a, &p, &limits).is_empty());
+}
+
+#[test]
+fn alpha_crit_agrees_with_the_estimator_from_nose_heavy_to_unstable() {
+    // From a CG far forward (restoring up to 90°) to one behind the Cp (never restoring: 0).
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits {
+        alpha_max_deg: 89.0,
+        ..Limits::default()
+    };
+    let (mut seen_90, mut seen_0) = (false, false);
+    for k in 0..=24 {
+        let cg = 0.01 + 0.004 * f64::from(k);
+        let rk = r.with_cg(cg).expect("CG inside the rocket");
+        let p = PadPhysics::new(&rk, &m, 1.0, &limits).expect("physics");
+        let e = estimate(&rk, &m, &conditions(1.0, 0.0, 0.0), &limits).expect("estimate");
+        assert_relative_eq!(
+            p.alpha_crit_deg,
+            e.alpha_crit_deg,
+            max_relative = 2e-5,
+            epsilon = 1e-9
+        );
+        assert_relative_eq!(
+            p.critical_wind_mps,
+            e.critical_wind_mps,
+            max_relative = 1e-5,
+            epsilon = 1e-9
+        );
+        seen_90 |= p.alpha_crit_deg > 89.999;
+        seen_0 |= p.alpha_crit_deg == 0.0;
+    }
+    assert!(seen_90 && seen_0, "the sweep spans both ends");
+}
+
+#[test]
+fn wind_oracle_edges_of_span_staleness_and_clock() {
+    let (r, p, right) = right_go();
+    let m = reference_motor(&r);
+    let t = |s: f64| Time::from_secs_f64(1_000.0 + s);
+    let big = WindSample {
+        gust_mps: Some(p.critical_wind_mps * 1.01),
+        ..WindSample::new(1.0, 270.0)
+    };
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    // A gust exactly `span_s` (10 s) old still counts; a moment later it does not.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &big);
+    o.wind(t(9.0), &calm);
+    let v = o.check(t(10.0), &right);
+    assert!(v.iter().any(|v| v.contains("GO although a gust")), "{v:?}");
+    assert!(o.check(t(10.001), &right).is_empty(), "aged out");
+    // Staleness 5 s: 5 s old is fresh, 5.001 s stale.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &calm);
+    assert!(o.check(t(5.0), &right).is_empty());
+    assert!(
+        o.check(t(5.001), &right)
+            .iter()
+            .any(|v| v.contains("staleness"))
+    );
+    // NO-GO with a reason is never flagged, stale or not.
+    let mut no_go = right.clone();
+    no_go.go = false;
+    no_go.reasons = vec!["wind data stale".into()];
+    assert!(o.check(t(60.0), &no_go).is_empty());
+    // The advice's gust equal to the window's passes; a hair below is a gust lost.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &calm);
+    assert!(o.check(t(0.0), &right).is_empty());
+    let mut low = right.clone();
+    low.gust_mps = 1.5 - 1e-6;
+    assert!(
+        o.check(t(0.0), &low)
+            .iter()
+            .any(|v| v.contains("was received within"))
+    );
+    // A clock that stepped back does not revive a gust that had aged out at the latest reading.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &big);
+    o.clock(t(20.0));
+    o.clock(t(3.0));
+    o.wind(t(3.0), &calm);
+    assert!(
+        o.check(t(3.0), &right).is_empty(),
+        "{:?}",
+        o.check(t(3.0), &right)
+    );
+    // Without that clock reading the same gust counts.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &big);
+    o.wind(t(3.0), &calm);
+    assert!(!o.check(t(3.0), &right).is_empty());
+    // Invalid samples are ignored, as the advisor must ignore them.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &WindSample::new(f64::NAN, 270.0));
+    assert!(
+        o.check(t(0.0), &right)
+            .iter()
+            .any(|v| v.contains("without any valid wind"))
+    );
+}
+
+#[test]
+fn wind_oracle_pad_checks() {
+    let (r, _, right) = right_go();
+    let m = reference_motor(&r);
+    let t = Time::from_secs_f64(1_000.0);
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    // One physics per motor, however often it is named.
+    let mut o = wind_oracle(&r, &m);
+    o.motor(&m);
+    assert_eq!(o.physics().count(), 1);
+    let other_motor =
+        Motor::constant("other", 4.0, 0.3, 0.0066, 0.002, 0.013, 0.045).expect("valid motor");
+    o.motor(&other_motor);
+    assert_eq!(o.physics().count(), 2);
+    o.wind(t, &calm);
+    assert!(o.check(t, &right).is_empty());
+    // Another launcher than the pad's.
+    let mut other = right.clone();
+    other.launcher_m = 1.5;
+    assert!(o.check(t, &other).iter().any(|v| v.contains("launcher")));
+    // A motor the oracle cannot compute for (the rocket too heavy for it).
+    let mut heavy = r.clone();
+    heavy.mass.airframe_mass_kg = 1.0;
+    let mut o = WindOracle::new(Limits::default(), 10.0, 5.0).with_pad(&heavy, 1.0);
+    o.motor(&m);
+    assert_eq!(o.physics().count(), 0);
+    o.wind(t, &calm);
+    assert!(
+        o.check(t, &right)
+            .iter()
+            .any(|v| v.contains("for which the oracle finds"))
+    );
+    // Without a pad, motors are not computed and only the advice and wind are judged.
+    let mut o = WindOracle::new(Limits::default(), 10.0, 5.0);
+    o.motor(&m);
+    assert_eq!(o.physics().count(), 0);
+    o.wind(t, &calm);
+    let mut high = right.clone();
+    high.critical_wind_mps *= 1.2;
+    assert!(o.check(t, &high).is_empty());
+}
