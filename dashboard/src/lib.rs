@@ -10,6 +10,7 @@
 //! - [`hub`]: every pad of the site, and the latest-value channels the browsers read.
 //! - [`subscriber`]: the Zenoh subscribers that feed the hub (never a publisher).
 //! - [`server`]: the axum routes and the one function that serves them.
+//! - [`foxglove`]: the same topics over the Foxglove WebSocket protocol (a [`Sink`]).
 //! - [`start`]: all of it on a given Zenoh session, until [`DashboardHandle::stop`].
 //!
 //! # Conventions
@@ -34,6 +35,7 @@ use tracing::{info, warn};
 use zenoh::Session;
 
 pub mod error;
+pub mod foxglove;
 pub mod hub;
 pub mod server;
 pub mod state;

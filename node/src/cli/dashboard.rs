@@ -6,8 +6,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
+use std::sync::Arc;
+
 use anyhow::Context;
 use clap::Args;
+use tipoff_dashboard::Sink;
+use tipoff_dashboard::foxglove::FoxgloveServer;
 use tipoff_dashboard::{
     DEFAULT_HTTP_ADDR, DEFAULT_LOST_AFTER_S, DEFAULT_STALENESS_S, Limits, Settings,
 };
@@ -114,15 +118,32 @@ pub fn run(args: DashboardArgs) -> anyhow::Result<ExitCode> {
     let duration = args.duration_s.map(Duration::from_secs_f64);
     super::runtime()?.block_on(async move {
         let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
-        let sinks = foxglove_sinks(args.foxglove, &settings.site).await?;
+        let foxglove = match args.foxglove {
+            Some(addr) => Some(FoxgloveServer::start(addr).await?),
+            None => None,
+        };
+        let sinks: Vec<Arc<dyn Sink>> = foxglove
+            .iter()
+            .map(|f| Arc::clone(f) as Arc<dyn Sink>)
+            .collect();
         let dash = tipoff_dashboard::start(&session, &settings, sinks).await?;
         println!(
             "tipoff dashboard: site {}, {} (Ctrl-C to stop)",
             settings.site,
             dash.url()
         );
+        if let (Some(f), Some(addr)) = (&foxglove, args.foxglove) {
+            println!(
+                "tipoff dashboard: Foxglove WebSocket at ws://{}:{}",
+                addr.ip(),
+                f.port()
+            );
+        }
         shutdown_signal(duration).await;
         dash.stop().await;
+        if let Some(f) = foxglove {
+            f.stop().await;
+        }
         session
             .close()
             .await
@@ -130,15 +151,4 @@ pub fn run(args: DashboardArgs) -> anyhow::Result<ExitCode> {
         anyhow::Ok(())
     })?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// The Foxglove server, when asked for.
-async fn foxglove_sinks(
-    addr: Option<SocketAddr>,
-    _site: &str,
-) -> anyhow::Result<Vec<std::sync::Arc<dyn tipoff_dashboard::Sink>>> {
-    match addr {
-        None => Ok(Vec::new()),
-        Some(a) => anyhow::bail!("--foxglove {a}: the Foxglove server is not built in yet"),
-    }
 }
