@@ -134,6 +134,11 @@ pub fn time_ns(t: Time) -> u64 {
     u64::try_from(t.sec).map_or(0, |s| s * 1_000_000_000 + u64::from(t.nanosec))
 }
 
+/// The last log time a record can hold (ns since the epoch): `i32::MAX` whole seconds, the end
+/// of `builtin_interfaces/Time`. [`Record::from_bytes`] refuses later times rather than clamp
+/// them (a clamped time would replay out of order).
+pub const MAX_LOG_TIME_NS: u64 = i32::MAX as u64 * 1_000_000_000 + 999_999_999;
+
 /// The stamp of nanoseconds since the epoch.
 pub fn ns_time(ns: u64) -> Time {
     Time {
@@ -639,6 +644,43 @@ fn decode_entry(topic: &str, data: &[u8]) -> std::result::Result<Option<Entry>, 
     })
 }
 
+/// Checks that the records of an uncompressed chunk (opcode, u64 length, body) each fit inside
+/// it; compressed chunks are left to the MCAP reader, which refuses them by name (this build
+/// reads none). The error names the offset and lengths.
+fn check_chunk_framing(
+    header: &mcap::records::ChunkHeader,
+    data: &[u8],
+) -> std::result::Result<(), String> {
+    if !header.compression.is_empty() {
+        return Ok(());
+    }
+    let end = usize::try_from(header.compressed_size).map_or(data.len(), |n| n.min(data.len()));
+    let mut at = 0usize;
+    while at < end {
+        let left = end - at;
+        if left < 9 {
+            return Err(format!(
+                "chunk: {left} stray bytes at its end, too few for a record's opcode and length"
+            ));
+        }
+        let len = u64::from_le_bytes(
+            data[at + 1..at + 9]
+                .try_into()
+                .expect("a slice of 8 bytes is a [u8; 8]"),
+        );
+        let room = left - 9;
+        match usize::try_from(len) {
+            Ok(n) if n <= room => at += 9 + n,
+            _ => {
+                return Err(format!(
+                    "chunk: a record of {len} bytes at offset {at} overruns the chunk ({room} bytes left)"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 impl Record {
     /// Reads and decodes a record file (all of it into memory).
     pub fn read(path: &Path) -> Result<Record> {
@@ -657,9 +699,8 @@ impl Record {
             counts: BTreeMap::new(),
         };
         let mut topics: BTreeMap<u16, String> = BTreeMap::new();
-        let reader = mcap::read::ChunkFlattener::new(bytes).map_err(|e| e.to_string())?;
-        for r in reader {
-            match r.map_err(|e| e.to_string())? {
+        let mut take = |r: R<'_>| -> std::result::Result<(), String> {
+            match r {
                 R::Channel(c) => {
                     topics.insert(c.id, c.topic);
                 }
@@ -668,10 +709,13 @@ impl Record {
                         .metadata
                         .get("json")
                         .ok_or("metadata tipoff.setup has no key json")?;
-                    record.setup = Some(
-                        serde_json::from_str(json)
-                            .map_err(|e| format!("metadata tipoff.setup: {e}"))?,
-                    );
+                    let setup: RecordedSetup = serde_json::from_str(json)
+                        .map_err(|e| format!("metadata tipoff.setup: {e}"))?;
+                    setup
+                        .started
+                        .validate("started")
+                        .map_err(|e| format!("metadata tipoff.setup: {e}"))?;
+                    record.setup = Some(setup);
                 }
                 R::Attachment { header, data, .. } => {
                     let text = String::from_utf8_lossy(&data).into_owned();
@@ -685,6 +729,14 @@ impl Record {
                     let topic = topics.get(&header.channel_id).ok_or_else(|| {
                         format!("message on unknown channel {}", header.channel_id)
                     })?;
+                    if header.log_time > MAX_LOG_TIME_NS {
+                        return Err(format!(
+                            "message {} on {topic}: log_time {} ns is past the last time a record \
+                             can hold, {MAX_LOG_TIME_NS} ns (2038-01-19T03:14:07Z: the stamps \
+                             are builtin_interfaces/Time, whole seconds in an i32)",
+                            header.sequence, header.log_time
+                        ));
+                    }
                     *record.counts.entry(topic.clone()).or_default() += 1;
                     if let Some(entry) = decode_entry(topic, &data)
                         .map_err(|e| format!("message {} on {topic}: {e}", header.sequence))?
@@ -696,6 +748,25 @@ impl Record {
                     }
                 }
                 _ => {}
+            }
+            Ok(())
+        };
+        // Chunks are opened here rather than by mcap's ChunkFlattener, so that their framing is
+        // checked first: mcap 0.26 subtracts an inner record's length from what is left of an
+        // uncompressed chunk without checking it fits (an overflow panic in a debug build, a
+        // misread in release; found by the `record_read` fuzz target).
+        let reader = mcap::read::LinearReader::new(bytes).map_err(|e| e.to_string())?;
+        for r in reader {
+            match r.map_err(|e| e.to_string())? {
+                R::Chunk { header, data } => {
+                    check_chunk_framing(&header, &data)?;
+                    let chunk = mcap::read::ChunkReader::new(header, &data)
+                        .map_err(|e| format!("chunk: {e}"))?;
+                    for inner in chunk {
+                        take(inner.map_err(|e| format!("chunk: {e}"))?)?;
+                    }
+                }
+                other => take(other)?,
             }
         }
         Ok(record)

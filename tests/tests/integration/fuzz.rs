@@ -2,10 +2,16 @@
 //! bytes to every JSON and CDR decoder and random byte streams (a rocket variant, a motor,
 //! settings and up to 256 operations) to the advisor, through the same checks
 //! (`fuzz/harness.rs`): no panic, a named error for bad input, every advice within the safety
-//! invariants. A few seconds in total.
+//! invariants; and the record reader with `tipoff replay` (`fuzz/record_harness.rs`, the
+//! `record_read` target): random bytes, and well-formed records with extreme times, edge values
+//! and corruption, end in a record or a named error and a replay report, never a panic. A few
+//! seconds in total.
 
 #[path = "../../../fuzz/harness.rs"]
 pub(crate) mod harness;
+
+#[path = "../../../fuzz/record_harness.rs"]
+pub(crate) mod record_harness;
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -86,6 +92,35 @@ fn advisor_random_operation_streams_keep_invariants() {
         counts.1, counts.0, counts.2
     );
     harness::assert_go_floor("advisor streams", counts, 100);
+}
+
+proptest! {
+    #![proptest_config(config(300))]
+
+    #[test]
+    fn record_reader_random_bytes_named_error_no_panic(bytes in prop::collection::vec(any::<u8>(), 0..600)) {
+        // Half the cases start with the MCAP magic, so the reader gets past its first check.
+        let mut with_magic = b"\x89MCAP0\r\n".to_vec();
+        with_magic.extend_from_slice(&bytes);
+        record_harness::check_record_bytes(&bytes);
+        record_harness::check_record_bytes(&with_magic);
+    }
+
+    #[test]
+    fn record_reader_extreme_times_and_corruption_no_panic(bytes in prop::collection::vec(any::<u8>(), 0..800)) {
+        record_harness::fuzz_record(&bytes);
+    }
+}
+
+#[test]
+fn record_reader_fuzz_findings_no_panic() {
+    // The `record_read` target's finding (through its first byte, 85 % 4 = 1, `fuzz_record`):
+    // a chunk whose inner record overran it made mcap 0.26 subtract with overflow; the reader
+    // now checks the chunk's framing first and names the overrun.
+    let crash: [u8; 24] = [
+        85, 0, 0, 0, 0, 255, 24, 0, 0, 0, 0, 0, 0, 0, 255, 255, 255, 255, 99, 0, 0, 0, 193, 99,
+    ];
+    record_harness::fuzz_record(&crash[1..]);
 }
 
 #[test]

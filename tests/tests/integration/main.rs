@@ -5,6 +5,7 @@ mod dashboard;
 mod faults;
 mod fuzz;
 mod plots;
+mod replay;
 mod ros2_node;
 mod safety;
 mod zenoh_node;
