@@ -15,6 +15,7 @@ use crate::error::{Error, Result, require_finite, require_non_negative, require_
 use crate::estimates::{
     Constants, FlightEstimate, Scenario, critical_wind_speed, estimate_flight, max_altitude,
 };
+use crate::field::FieldCheck;
 use crate::motor::{Motor, PropellantKind};
 use crate::rocket::Rocket;
 
@@ -197,6 +198,8 @@ pub struct VerdictInputs {
     pub wind_stale: bool,
     /// Whether a motor is selected.
     pub motor_selected: bool,
+    /// The recovery field's check, when a field is configured.
+    pub field: Option<FieldCheck>,
 }
 
 /// The safety verdict: GO only when no reason applies. The one place where GO is decided.
@@ -245,6 +248,24 @@ pub fn verdict(v: &VerdictInputs, limits: &Limits) -> (bool, Vec<String>) {
             "tilt needed {:.1}° exceeds the site maximum {:.1}°",
             v.tilt_needed_deg, limits.max_tilt_deg
         ));
+    }
+    if let Some(f) = &v.field {
+        // A NaN margin (no landing predicted) is not inside.
+        if !f.landing_inside() {
+            reasons.push(format!(
+                "predicted landing outside the field (ellipse included: margin {:.0} m)",
+                f.margin_m
+            ));
+        }
+        let big_enough = f.dimension_m.is_finite()
+            && f.required_dimension_m.is_finite()
+            && f.dimension_m >= f.required_dimension_m;
+        if !big_enough {
+            reasons.push(format!(
+                "field too small for the motor's total impulse ({:.0} m across, the safety code asks {:.0} m)",
+                f.dimension_m, f.required_dimension_m
+            ));
+        }
     }
     (reasons.is_empty(), reasons)
 }
@@ -327,6 +348,12 @@ pub struct Estimate {
     pub go: bool,
     /// Every NO-GO reason that applies.
     pub reasons: Vec<String>,
+    /// The predicted landing (the 3DOF to the ground), when the caller flew it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing: Option<crate::field::LandingPoint>,
+    /// The recovery field's check, when a field is configured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub field: Option<FieldCheck>,
 }
 
 impl Estimate {
@@ -341,6 +368,7 @@ impl Estimate {
             tilt_needed_deg: self.gamma_wind_rad.abs().to_degrees(),
             wind_stale: false,
             motor_selected: true,
+            field: self.field,
         }
     }
 
@@ -440,6 +468,8 @@ pub fn advise(
         launcher_m: cond.launcher_m,
         go: false,
         reasons: Vec::new(),
+        landing: None,
+        field: None,
     };
     e.reassess(limits, false);
     e

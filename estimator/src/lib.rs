@@ -17,6 +17,9 @@
 //! - [`design`]: the report's design procedure: fin-span, launcher and mass sweeps, the optimum,
 //!   steps 1–5.
 //! - [`advice`]: pad advice (tilt, azimuth, critical wind, GO/NO-GO) from the estimates.
+//! - [`field`]: the recovery field and the safety codes' minimum site dimensions.
+//! - [`landing`]: the predicted landing and its check against the field (the 3DOF to the
+//!   ground).
 //!
 //! # Conventions
 //! - SI units, `f64`, the unit in the name (`length_m`, `speed_mps`). Radians inside; degrees
@@ -34,6 +37,8 @@ pub mod atmosphere;
 pub mod design;
 pub mod error;
 pub mod estimates;
+pub mod field;
+pub mod landing;
 pub mod large_angle;
 pub mod montecarlo;
 pub mod motor;

@@ -79,6 +79,22 @@ pub struct LaunchAdvice {
     pub critical_wind_mps: f64,
     /// Static margin (calibers).
     pub static_margin_cal: f64,
+    /// Predicted landing point east of the pad (m); 0 when none was predicted.
+    #[serde(default)]
+    pub landing_east_m: f64,
+    /// Predicted landing point north of the pad (m).
+    #[serde(default)]
+    pub landing_north_m: f64,
+    /// Predicted landing distance from the pad (m).
+    #[serde(default)]
+    pub landing_distance_m: f64,
+    /// Predicted landing bearing from the pad, deg clockwise from north.
+    #[serde(default)]
+    pub landing_bearing_deg: f64,
+    /// Whether the predicted landing is inside the configured field (false when no field is
+    /// configured or no landing was predicted).
+    #[serde(default)]
+    pub landing_inside_field: bool,
     /// GO (true) or NO-GO.
     pub go: bool,
     /// Why NO-GO; empty when GO.
@@ -91,7 +107,7 @@ impl LaunchAdvice {
         self.stamp.validate("stamp")?;
         keys::validate_name("site", &self.site)?;
         keys::validate_name("pad", &self.pad)?;
-        let numbers: [(&'static str, f64); 25] = [
+        let numbers: [(&'static str, f64); 29] = [
             ("age_s", self.age_s),
             ("launcher_m", self.launcher_m),
             ("wind_speed_mps", self.wind_speed_mps),
@@ -117,6 +133,10 @@ impl LaunchAdvice {
             ("tilt_azimuth_deg", self.tilt_azimuth_deg),
             ("critical_wind_mps", self.critical_wind_mps),
             ("static_margin_cal", self.static_margin_cal),
+            ("landing_east_m", self.landing_east_m),
+            ("landing_north_m", self.landing_north_m),
+            ("landing_distance_m", self.landing_distance_m),
+            ("landing_bearing_deg", self.landing_bearing_deg),
         ];
         for (field, v) in numbers {
             check_finite(field, v)?;

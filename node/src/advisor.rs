@@ -78,6 +78,8 @@ pub struct LandingSettings {
     /// Ejection delay of the configured default motor (s): from its name (`C6-5`), else the
     /// rocket file's reference motor's; a selected motor's comes from the selection's name.
     pub default_delay_s: Option<f64>,
+    /// The recovery field (`[field]`); none: no field check.
+    pub field: Option<tipoff_estimator::field::Field>,
 }
 
 /// Counters reported in [`NodeStatus`].
@@ -599,6 +601,7 @@ impl Advisor {
             Ok(Err(e)) => return self.estimate_error(now, &e.to_string()),
             Err(_) => return self.estimate_error(now, "the estimator panicked on these inputs"),
         };
+        self.predict_landing(&mut est, &active, &conditions);
         est.reassess(&limits, stale);
         let advice = self.to_advice(now, &est, &active);
         if let Err(e) = tipoff_msgs::Message::validate(&advice) {
@@ -680,6 +683,34 @@ impl Advisor {
         }
     }
 
+    /// The 3DOF to the ground from the advised tilt in the mean wind: the landing point, and
+    /// the field check when a field is configured (the verdict reads it). A failed flight (or a
+    /// panic) predicts no landing, which the field check counts as outside.
+    fn predict_landing(&self, est: &mut Estimate, active: &ActiveMotor, cond: &Conditions) {
+        let options = LandingOptions {
+            wind_profile: self.settings.landing.wind_profile,
+            ejection_delay_s: active.delay_s,
+        };
+        let flown = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            tipoff_estimator::landing::predict_landing(
+                &self.rocket,
+                &active.motor,
+                cond,
+                est.tilt_deg,
+                est.tilt_azimuth_deg,
+                &options,
+            )
+        }));
+        let (point, apogee) = match flown {
+            Ok(Ok(x)) => x,
+            _ => (None, est.apogee_m),
+        };
+        est.landing = point;
+        est.field = self.settings.landing.field.as_ref().map(|f| {
+            tipoff_estimator::landing::check_field(f, point.as_ref(), 0.0, &active.motor, apogee)
+        });
+    }
+
     fn to_advice(&self, now: Time, e: &Estimate, active: &ActiveMotor) -> LaunchAdvice {
         LaunchAdvice {
             stamp: now,
@@ -717,6 +748,11 @@ impl Advisor {
             tilt_azimuth_deg: e.tilt_azimuth_deg,
             critical_wind_mps: e.critical_wind_mps,
             static_margin_cal: e.static_margin_cal,
+            landing_east_m: e.landing.map_or(0.0, |p| p.east_m),
+            landing_north_m: e.landing.map_or(0.0, |p| p.north_m),
+            landing_distance_m: e.landing.map_or(0.0, |p| p.distance_m),
+            landing_bearing_deg: e.landing.map_or(0.0, |p| p.bearing_deg),
+            landing_inside_field: e.field.is_some_and(|f| f.landing_inside()),
             go: e.go,
             reasons: e.reasons.clone(),
         }
@@ -1004,6 +1040,42 @@ mod tests {
         );
         assert_eq!(a.advice(t(2.0)).expect("a").seq, first.seq);
         assert_eq!(a.advice(t(2.0)).expect("a").age_s, 0.0, "but it is fresh");
+    }
+
+    #[test]
+    fn landing_in_the_advice_and_a_small_field_is_no_go() {
+        let mut a = advisor();
+        let adv = a
+            .on_wind(t(1.0), wind(4.0, 270.0, None))
+            .advice
+            .expect("advice");
+        // The validation rocket's streamer drifts east; no field: nothing checked.
+        assert!(adv.landing_distance_m > 20.0, "{adv:?}");
+        assert!(
+            (adv.landing_bearing_deg - 90.0).abs() < 5.0,
+            "{}",
+            adv.landing_bearing_deg
+        );
+        assert!(!adv.landing_inside_field);
+        let drift = adv.landing_distance_m;
+        for (radius, inside) in [(0.5 * drift, false), (drift + 200.0, true)] {
+            let mut s = settings();
+            s.landing.field = Some(tipoff_estimator::field::Field::circle(radius));
+            let mut b = advisor_with(s);
+            let adv = b
+                .on_wind(t(1.0), wind(4.0, 270.0, None))
+                .advice
+                .expect("advice");
+            assert_eq!(adv.landing_inside_field, inside, "radius {radius}");
+            let outside = adv
+                .reasons
+                .iter()
+                .any(|r| r.starts_with("predicted landing outside the field"));
+            assert_eq!(outside, !inside, "{:?}", adv.reasons);
+            if !inside {
+                assert!(!adv.go);
+            }
+        }
     }
 
     #[test]

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::field::Field;
 use tipoff_estimator::sim::WindProfile;
 use tipoff_msgs::{Encoding, keys};
 
@@ -302,6 +303,9 @@ pub struct RawConfig {
     /// estimate keeps the report's uniform wind).
     #[serde(default)]
     pub wind_profile: WindProfile,
+    /// The recovery field (`[field]`: `radius_m` or `polygon_m`); none: no field check.
+    #[serde(default)]
+    pub field: Option<Field>,
     /// Heartbeat.
     #[serde(default)]
     pub publish: PublishSection,
@@ -353,6 +357,8 @@ pub struct NodeConfig {
     pub wind: WindSection,
     /// Wind profile of the 3DOF.
     pub wind_profile: WindProfile,
+    /// The recovery field.
+    pub field: Option<Field>,
     /// Heartbeat.
     pub publish: PublishSection,
     /// Encodings per topic.
@@ -431,6 +437,9 @@ impl NodeConfig {
         if let Err(e) = raw.wind_profile.validate() {
             errors.push(e.to_string());
         }
+        if let Some(Err(e)) = raw.field.as_ref().map(Field::validate) {
+            errors.push(e.to_string());
+        }
         check_positive(
             &mut errors,
             "publish.heartbeat_s",
@@ -475,6 +484,7 @@ impl NodeConfig {
             limits: raw.limits,
             wind: raw.wind,
             wind_profile: raw.wind_profile,
+            field: raw.field,
             publish: raw.publish,
             encoding: raw.encoding,
             preview: raw.preview,
@@ -502,6 +512,7 @@ impl NodeConfig {
             limits: Limits::default(),
             wind: WindSection::default(),
             wind_profile: WindProfile::default(),
+            field: None,
             publish: PublishSection::default(),
             encoding: EncodingSection::default(),
             preview: PreviewSection::default(),

@@ -100,6 +100,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
                 Some(name) => tipoff_estimator::motor::ejection_delay_from_name(name),
                 None => rocket.reference_delay_s(),
             },
+            field: config.field.clone(),
         },
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)

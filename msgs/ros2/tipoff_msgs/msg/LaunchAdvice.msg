@@ -40,5 +40,13 @@ float64 tilt_deg                # advised launcher tilt, from vertical (deg)
 float64 tilt_azimuth_deg        # azimuth the launcher leans toward, deg clockwise from north
 float64 critical_wind_mps       # wind at which the peak angle of attack reaches the limit (m/s)
 float64 static_margin_cal       # static margin (calibers)
+
+# The predicted landing (3DOF to the ground from the advised tilt in the mean wind, with the
+# wind profile); 0 when none was predicted
+float64 landing_east_m          # east of the pad (m)
+float64 landing_north_m         # north of the pad (m)
+float64 landing_distance_m      # from the pad (m)
+float64 landing_bearing_deg     # from the pad, deg clockwise from north
+bool landing_inside_field       # inside the configured field (false when none is configured)
 bool go
 string[] reasons                # why NO-GO (empty when GO); may also carry warnings
