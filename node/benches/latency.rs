@@ -136,8 +136,7 @@ fn main() {
             mode: Some(ZenohMode::Peer),
             listen: vec![],
             connect: vec![endpoint.clone()],
-            config_file: None,
-            scouting: false,
+            ..ZenohSettings::default()
         };
         let session = zt::open(&settings, Role::Client).await.expect("session");
         let wind = zt::declare_publisher::<WindSample>(

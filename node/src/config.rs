@@ -37,6 +37,8 @@ pub const DEFAULT_PREVIEW_MAX_RATE_HZ: f64 = 1.0;
 pub const DEFAULT_ZENOH_MODE: ZenohMode = ZenohMode::Peer;
 /// Default endpoint the node listens on.
 pub const DEFAULT_NODE_LISTEN: &str = "tcp/127.0.0.1:7447";
+/// Default endpoint the node listens on with mutual TLS (`tls_ca`, `tls_cert`, `tls_key` set).
+pub const DEFAULT_NODE_LISTEN_TLS: &str = "tls/127.0.0.1:7447";
 
 /// Zenoh session mode.
 #[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -80,9 +82,45 @@ pub struct ZenohSettings {
     /// Multicast scouting (off unless asked).
     #[serde(default)]
     pub scouting: bool,
+    /// Mutual TLS: the field CA's certificate (PEM) that signed every peer's certificate.
+    #[serde(default)]
+    pub tls_ca: Option<PathBuf>,
+    /// Mutual TLS: this device's certificate (PEM), signed by `tls_ca`; its common name is the
+    /// name the access control rules know this device by.
+    #[serde(default)]
+    pub tls_cert: Option<PathBuf>,
+    /// Mutual TLS: this device's private key (PEM).
+    #[serde(default)]
+    pub tls_key: Option<PathBuf>,
 }
 
 impl ZenohSettings {
+    /// Whether any of the TLS files is set (then all three must be: [`Self::tls_files`]).
+    pub fn tls_on(&self) -> bool {
+        self.tls_ca.is_some() || self.tls_cert.is_some() || self.tls_key.is_some()
+    }
+
+    /// The CA, certificate and key files, when TLS is on; an error naming the missing ones when
+    /// only some are set (mutual TLS: every device shows a certificate and checks the other's).
+    pub fn tls_files(&self) -> std::result::Result<Option<[&Path; 3]>, String> {
+        match (&self.tls_ca, &self.tls_cert, &self.tls_key) {
+            (None, None, None) => Ok(None),
+            (Some(ca), Some(cert), Some(key)) => Ok(Some([ca, cert, key])),
+            (ca, cert, key) => {
+                let missing: Vec<&str> = [(ca, "tls_ca"), (cert, "tls_cert"), (key, "tls_key")]
+                    .into_iter()
+                    .filter(|(v, _)| v.is_none())
+                    .map(|(_, k)| k)
+                    .collect();
+                Err(format!(
+                    "mutual TLS needs tls_ca, tls_cert and tls_key (--tls-ca, --tls-cert, \
+                     --tls-key) together; missing {}",
+                    missing.join(", ")
+                ))
+            }
+        }
+    }
+
     /// Applies command-line flags over these settings: a flag given replaces the key. A json5
     /// file given by flag replaces the whole section (its mode and endpoints rule unless other
     /// flags are given too).
@@ -104,6 +142,15 @@ impl ZenohSettings {
         }
         if flags.config_file.is_some() {
             self.config_file.clone_from(&flags.config_file);
+        }
+        for (mine, flag) in [
+            (&mut self.tls_ca, &flags.tls_ca),
+            (&mut self.tls_cert, &flags.tls_cert),
+            (&mut self.tls_key, &flags.tls_key),
+        ] {
+            if flag.is_some() {
+                mine.clone_from(flag);
+            }
         }
         self.scouting |= flags.scouting;
     }
@@ -458,6 +505,9 @@ impl NodeConfig {
             errors.push("motor must not be empty when given".into());
         }
         raw.ros2.validate(&mut errors);
+        if let Err(e) = raw.zenoh.tls_files() {
+            errors.push(format!("zenoh: {e}"));
+        }
         for s in &raw.motor_selection.allowed_sources {
             if s.trim().is_empty() || s.len() > tipoff_msgs::motor::MAX_SOURCE_LEN {
                 errors.push(format!(
@@ -472,6 +522,9 @@ impl NodeConfig {
         let resolve = |p: PathBuf| if p.is_absolute() { p } else { base_dir.join(p) };
         let mut zenoh = raw.zenoh;
         zenoh.config_file = zenoh.config_file.map(resolve);
+        zenoh.tls_ca = zenoh.tls_ca.map(resolve);
+        zenoh.tls_cert = zenoh.tls_cert.map(resolve);
+        zenoh.tls_key = zenoh.tls_key.map(resolve);
         Ok(NodeConfig {
             site: raw.site,
             pad: raw.pad,

@@ -24,6 +24,9 @@ pub enum Error {
     /// Zenoh refused something (open, declare, put).
     #[error("zenoh: {0}")]
     Zenoh(String),
+    /// A certificate could not be made (`tipoff certs`), or a name or date for one is bad.
+    #[error("certs: {0}")]
+    Certs(String),
     /// ROS 2 (DDS) refused something, or a ROS 2 setting or argument is bad.
     #[error("ros2: {0}")]
     Ros2(String),

@@ -12,6 +12,7 @@
 //! - [`cli`]: the command line; `main.rs` only calls [`cli::main`].
 //! - [`logging`]: tracing setup.
 //! - [`plot`]: the report's figures and the design plots, SVG and PNG (plotters).
+//! - [`certs`]: the field's CA and device certificates (mutual TLS, `tipoff certs`).
 //! - [`record`]: the flight-line record (MCAP, ROS 2 schemas) and its replay.
 //! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
 //!   of the fuzz and property tests, and of `tipoff replay`).
@@ -21,6 +22,7 @@
 //! vertical, toward the wind heading. Degrees only at the edges (messages, CLI, config).
 
 pub mod advisor;
+pub mod certs;
 pub mod cli;
 pub mod config;
 pub mod daemon;

@@ -1,4 +1,5 @@
-//! The zenoh flags every node command takes, as in the zenoh examples' `CommonArgs`.
+//! The zenoh flags every node command takes, as in the zenoh examples' `CommonArgs`: mode,
+//! endpoints, a json5 file, and mutual TLS (`--tls-ca`, `--tls-cert`, `--tls-key`).
 
 use std::path::PathBuf;
 
@@ -24,6 +25,16 @@ pub struct ZenohArgs {
     /// Turn multicast scouting on (off by default).
     #[arg(long)]
     pub scout: bool,
+    /// Mutual TLS: the field CA's certificate (PEM); with --tls-cert and --tls-key the default
+    /// endpoints become tls/127.0.0.1:7447 and every peer must show a certificate it signed.
+    #[arg(long = "tls-ca", value_name = "FILE")]
+    pub tls_ca: Option<PathBuf>,
+    /// Mutual TLS: this device's certificate (PEM), its common name the name the ACL knows.
+    #[arg(long = "tls-cert", value_name = "FILE")]
+    pub tls_cert: Option<PathBuf>,
+    /// Mutual TLS: this device's private key (PEM).
+    #[arg(long = "tls-key", value_name = "FILE")]
+    pub tls_key: Option<PathBuf>,
     /// Site name (key chunk) [default: the config's, else "field"].
     #[arg(long)]
     pub site: Option<String>,
@@ -41,6 +52,9 @@ impl ZenohArgs {
             connect: self.connect.clone(),
             config_file: self.zenoh_config.clone(),
             scouting: self.scout,
+            tls_ca: self.tls_ca.clone(),
+            tls_cert: self.tls_cert.clone(),
+            tls_key: self.tls_key.clone(),
         }
     }
 

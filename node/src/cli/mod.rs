@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod certs;
 pub mod common;
 pub mod dashboard;
 pub mod harness;
@@ -47,6 +48,8 @@ pub enum Command {
     Echo(harness::EchoArgs),
     /// Ask a node for its latest advice or preview.
     Get(harness::GetArgs),
+    /// Make the field's CA and a certificate per device (mutual TLS, access by certificate name).
+    Certs(certs::CertsArgs),
     /// Re-run the advisor over a flight-line record (MCAP) and report advice that would differ.
     Replay(replay::ReplayArgs),
     /// Barrowman static stability, margin and α_crit of a rocket with a motor.
@@ -90,6 +93,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Pub(cmd) => harness::run_pub(cmd),
         Command::Echo(args) => harness::run_echo(args),
         Command::Get(args) => harness::run_get(args),
+        Command::Certs(args) => certs::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Replay(args) => replay::run(&args),
         Command::Stability(args) => stability::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Estimate(args) => estimate::run(&args).map(|()| ExitCode::SUCCESS),

@@ -68,7 +68,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     if args.demo && args.zenoh.listen.is_empty() && config.zenoh.config_file.is_none() {
         // The demo must not collide with a node already on the default port.
-        config.zenoh.listen = vec!["tcp/127.0.0.1:0".into()];
+        let proto = if config.zenoh.tls_on() { "tls" } else { "tcp" };
+        config.zenoh.listen = vec![format!("{proto}/127.0.0.1:0")];
     }
     if let Some(d) = args.duration_s
         && !(d.is_finite() && d > 0.0)
@@ -131,11 +132,14 @@ async fn demo(
         connect: node
             .locators()
             .iter()
-            .filter(|l| l.starts_with("tcp/"))
+            .filter(|l| l.starts_with("tcp/") || l.starts_with("tls/"))
             .cloned()
             .collect(),
-        config_file: None,
-        scouting: false,
+        // The demo's anemometer shows the node's own certificate.
+        tls_ca: config.zenoh.tls_ca.clone(),
+        tls_cert: config.zenoh.tls_cert.clone(),
+        tls_key: config.zenoh.tls_key.clone(),
+        ..ZenohSettings::default()
     };
     let client = zt::open(&client_settings, Role::Client).await?;
     let wind_key = keys::key(&config.site, &config.pad, Topic::Wind);

@@ -27,7 +27,9 @@ use tipoff_msgs::{
 };
 
 use crate::advisor::{Advisor, PreviewRequest, Update};
-use crate::config::{DEFAULT_NODE_LISTEN, NodeConfig, ZenohMode, ZenohSettings};
+use crate::config::{
+    DEFAULT_NODE_LISTEN, DEFAULT_NODE_LISTEN_TLS, NodeConfig, ZenohMode, ZenohSettings,
+};
 use crate::error::{Error, Result};
 use crate::preview::{Previewer, preview_message};
 use crate::record::{Entry, RecordFile, Recorder};
@@ -45,9 +47,20 @@ fn json_list(items: &[String]) -> String {
     serde_json::to_string(items).expect("a list of strings serializes")
 }
 
+/// The endpoint a node listens on (and a client connects to) unless told: TCP, or TLS when
+/// `settings` has the TLS files.
+pub fn default_endpoint(settings: &ZenohSettings) -> &'static str {
+    if settings.tls_on() {
+        DEFAULT_NODE_LISTEN_TLS
+    } else {
+        DEFAULT_NODE_LISTEN
+    }
+}
+
 /// The zenoh `Config` for `settings`: a json5 file if given, then the keys given over it, then the
 /// role's defaults for what neither says. Multicast scouting is off unless `settings.scouting`
-/// (or the json5 file turns it on).
+/// (or the json5 file turns it on). With the TLS files, every link is mutual TLS
+/// ([`insert_tls`]) and listening on plain `tcp/` is refused.
 pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Config> {
     let cfg_err = |e: zenoh::Error| Error::zenoh("config", e);
     let file = settings.config_file.is_some();
@@ -56,6 +69,7 @@ pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Confi
             .map_err(|e| Error::zenoh(&format!("reading {}", path.display()), e))?,
         None => zenoh::Config::default(),
     };
+    let default_ep = default_endpoint(settings).to_string();
     let mode = settings
         .mode
         .or(if file { None } else { Some(ZenohMode::Peer) });
@@ -68,7 +82,7 @@ pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Confi
             .map_err(cfg_err)?;
     } else if !file && mode != Some(ZenohMode::Client) {
         let default = match role {
-            Role::Node => vec![DEFAULT_NODE_LISTEN.to_string()],
+            Role::Node => vec![default_ep.clone()],
             Role::Client => vec![],
         };
         c.insert_json5("listen/endpoints", &json_list(&default))
@@ -78,11 +92,8 @@ pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Confi
         c.insert_json5("connect/endpoints", &json_list(&settings.connect))
             .map_err(cfg_err)?;
     } else if !file && role == Role::Client {
-        c.insert_json5(
-            "connect/endpoints",
-            &json_list(&[DEFAULT_NODE_LISTEN.to_string()]),
-        )
-        .map_err(cfg_err)?;
+        c.insert_json5("connect/endpoints", &json_list(&[default_ep]))
+            .map_err(cfg_err)?;
     }
     if settings.scouting {
         c.insert_json5("scouting/multicast/enabled", "true")
@@ -91,7 +102,88 @@ pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Confi
         c.insert_json5("scouting/multicast/enabled", "false")
             .map_err(cfg_err)?;
     }
+    if let Some(files) = settings.tls_files().map_err(Error::Zenoh)? {
+        insert_tls(&mut c, files)?;
+        refuse_plain_tcp_listen(&c)?;
+    }
     Ok(c)
+}
+
+/// Mutual TLS on every link of `c`: `[ca, cert, key]` are the field CA's certificate and this
+/// device's certificate and key (PEM files, checked readable here so a wrong path is named, not
+/// reported by zenoh as a failed link). The same pair serves listening and connecting; a peer
+/// without a certificate the CA signed, or with an expired one, is refused during the handshake;
+/// a link is closed when the peer's certificate expires.
+pub fn insert_tls(c: &mut zenoh::Config, [ca, cert, key]: [&std::path::Path; 3]) -> Result<()> {
+    for (flag, path) in [("--tls-ca", ca), ("--tls-cert", cert), ("--tls-key", key)] {
+        std::fs::File::open(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            message: format!("{flag}: {e}"),
+        })?;
+    }
+    warn_if_key_readable_by_others(key);
+    let path_str = |p: &std::path::Path| {
+        serde_json::to_string(&p.to_string_lossy()).expect("a string serializes")
+    };
+    let cfg_err = |e: zenoh::Error| Error::zenoh("TLS config", e);
+    for (k, v) in [
+        ("root_ca_certificate", path_str(ca)),
+        ("listen_certificate", path_str(cert)),
+        ("listen_private_key", path_str(key)),
+        ("connect_certificate", path_str(cert)),
+        ("connect_private_key", path_str(key)),
+        ("enable_mtls", "true".into()),
+        ("verify_name_on_connect", "true".into()),
+        ("close_link_on_expiration", "true".into()),
+    ] {
+        c.insert_json5(&format!("transport/link/tls/{k}"), &v)
+            .map_err(cfg_err)?;
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn warn_if_key_readable_by_others(key: &std::path::Path) {
+    use std::os::unix::fs::PermissionsExt;
+    if let Ok(m) = std::fs::metadata(key)
+        && m.permissions().mode() & 0o077 != 0
+    {
+        warn!(
+            key = %key.display(),
+            mode = format!("{:o}", m.permissions().mode() & 0o777),
+            "the TLS private key is readable by other users: chmod 600 it"
+        );
+    }
+}
+
+#[cfg(not(unix))]
+fn warn_if_key_readable_by_others(_key: &std::path::Path) {}
+
+/// With TLS on, a plain `tcp/` listener would let anyone in without a certificate: refused.
+fn refuse_plain_tcp_listen(c: &zenoh::Config) -> Result<()> {
+    let listen = c.get_json("listen/endpoints").unwrap_or_default();
+    let mode = c.get_json("mode").unwrap_or_default();
+    let mode = serde_json::from_str::<String>(&mode).unwrap_or_else(|_| "peer".into());
+    let endpoints: Vec<serde_json::Value> = match serde_json::from_str(&listen) {
+        // A list, or one list per mode ({"router": [...], "peer": [...], "client": [...]}).
+        Ok(serde_json::Value::Array(a)) => a,
+        Ok(serde_json::Value::Object(o)) => o
+            .get(&mode)
+            .and_then(|v| v.as_array().cloned())
+            .unwrap_or_default(),
+        _ => vec![],
+    };
+    let endpoints: Vec<String> = endpoints
+        .into_iter()
+        .filter_map(|v| v.as_str().map(str::to_owned))
+        .collect();
+    match endpoints.iter().find(|e| !e.starts_with("tls/")) {
+        Some(e) => Err(Error::Zenoh(format!(
+            "listen endpoint {e} is not tls/ while mutual TLS is on: it would let peers in \
+             without a certificate (use tls/HOST:PORT)"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Opens a session.
@@ -108,12 +200,11 @@ pub fn loopback_peer(connect: &[String]) -> ZenohSettings {
         mode: Some(ZenohMode::Peer),
         listen: vec!["tcp/127.0.0.1:0".into()],
         connect: connect.to_vec(),
-        config_file: None,
-        scouting: false,
+        ..ZenohSettings::default()
     }
 }
 
-/// `listen` with every `tcp/HOST:0` replaced by `tcp/HOST:PORT`, a port the OS has just handed
+/// `listen` with every `tcp/HOST:0` (or `tls/HOST:0`) replaced by `tcp/HOST:PORT`, a port the OS has just handed
 /// out, so the caller knows where it listens. (Zenoh's `SessionInfo::locators` that would read
 /// the bound port back is unstable and leaves out loopback addresses; the short window between
 /// freeing the port and zenoh binding it is the usual price of this idiom.)
@@ -125,7 +216,10 @@ pub fn resolve_ephemeral_ports(listen: &[String]) -> Result<Vec<String>> {
                 Some(i) => (&ep[..i], &ep[i..]),
                 None => (ep.as_str(), ""),
             };
-            let Some(host_port) = addr.strip_prefix("tcp/") else {
+            let Some((proto, host_port)) = ["tcp/", "tls/"]
+                .iter()
+                .find_map(|p| addr.strip_prefix(p).map(|rest| (*p, rest)))
+            else {
                 return Ok(ep.clone());
             };
             let Some(host) = host_port.strip_suffix(":0") else {
@@ -137,7 +231,7 @@ pub fn resolve_ephemeral_ports(listen: &[String]) -> Result<Vec<String>> {
                 .local_addr()
                 .map_err(|e| Error::zenoh(&format!("finding a free port for {ep}"), e))?
                 .port();
-            Ok(format!("tcp/{host}:{port}{suffix}"))
+            Ok(format!("{proto}{host}:{port}{suffix}"))
         })
         .collect()
 }
@@ -297,7 +391,7 @@ pub async fn start_node(
         && settings.config_file.is_none()
         && settings.mode != Some(ZenohMode::Client)
     {
-        settings.listen = vec![DEFAULT_NODE_LISTEN.to_string()];
+        settings.listen = vec![default_endpoint(&settings).to_string()];
     }
     settings.listen = resolve_ephemeral_ports(&settings.listen)?;
     let session = open(&settings, Role::Node).await?;

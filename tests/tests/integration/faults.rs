@@ -47,8 +47,7 @@ fn settings(mode: ZenohMode, listen: &[String], connect: &[String]) -> ZenohSett
         mode: Some(mode),
         listen: listen.to_vec(),
         connect: connect.to_vec(),
-        config_file: None,
-        scouting: false,
+        ..ZenohSettings::default()
     }
 }
 
@@ -561,7 +560,7 @@ async fn acl_peer_not_allowed_cannot_change_the_motor() {
         listen: vec![free_endpoint()],
         connect: vec![],
         config_file: Some(repo().join("config/zenoh/acl.json5")),
-        scouting: false,
+        ..ZenohSettings::default()
     };
     let node = start(&c).await;
     let as_zid = |zid: &str| {
@@ -641,8 +640,8 @@ async fn acl_peer_not_allowed_cannot_change_the_motor() {
 
 #[test]
 fn every_shipped_zenoh_config_parses() {
-    // acl.json5 is exercised above; tls.json5 needs the transport_tls feature to open a link,
-    // but zenoh checks its keys and values on loading all the same.
+    // acl.json5 is exercised above, field-acl.json5 and usrpwd*.json5 in tls.rs; tls.json5's
+    // certificate paths are examples, but zenoh checks its keys and values on loading.
     let dir = repo().join("config/zenoh");
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).expect("config/zenoh") {
@@ -652,5 +651,5 @@ fn every_shipped_zenoh_config_parses() {
             n += 1;
         }
     }
-    assert!(n >= 5, "{n} configs in {}", dir.display());
+    assert!(n >= 8, "{n} configs in {}", dir.display());
 }

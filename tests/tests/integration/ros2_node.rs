@@ -619,8 +619,7 @@ async fn ros2_both_transports_served_by_one_advisor() {
         mode: Some(ZenohMode::Peer),
         listen: vec![],
         connect: node.node().locators().to_vec(),
-        config_file: None,
-        scouting: false,
+        ..ZenohSettings::default()
     };
     let z = bounded("a zenoh session", zt::open(&zc, Role::Client))
         .await
@@ -770,8 +769,7 @@ async fn ros2_rmw_zenoh_keys_carry_type_hash_and_attachment() {
         mode: Some(ZenohMode::Peer),
         listen: vec![],
         connect: node.node().locators().to_vec(),
-        config_file: None,
-        scouting: false,
+        ..ZenohSettings::default()
     };
     let z = bounded("a zenoh session", zt::open(&zc, Role::Client))
         .await

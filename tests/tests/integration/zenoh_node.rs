@@ -55,8 +55,7 @@ fn client_settings(mode: ZenohMode, connect: &[String]) -> ZenohSettings {
         mode: Some(mode),
         listen: vec![],
         connect: connect.to_vec(),
-        config_file: None,
-        scouting: false,
+        ..ZenohSettings::default()
     }
 }
 
@@ -564,8 +563,7 @@ async fn three_pads_behind_one_router_dashboard_sees_all() {
                 mode: Some(ZenohMode::Router),
                 listen: router_listen.clone(),
                 connect: vec![],
-                config_file: None,
-                scouting: false,
+                ..ZenohSettings::default()
             },
             Role::Node,
         ),
