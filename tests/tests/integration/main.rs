@@ -8,4 +8,5 @@ mod plots;
 mod replay;
 mod ros2_node;
 mod safety;
+mod tls;
 mod zenoh_node;

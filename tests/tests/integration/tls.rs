@@ -1,0 +1,431 @@
+//! Mutual TLS and access by certificate name (issue 17), over loopback with certificates made
+//! here (rcgen, through `tipoff_node::certs`): the field CA's `anemometer-1` moves the advice, its
+//! `intruder` cannot; no certificate, another CA's, or an expired one cannot connect; usrpwd
+//! with a wrong password is refused. The node loads the shipped `config/zenoh/field-acl.json5`
+//! and usrpwd configs. Multicast scouting off, every wait bounded.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use tipoff_msgs::{Encoding, LaunchAdvice, MotorSelection, Topic, WindSample, keys};
+use tipoff_node::certs::{Ca, Validity};
+use tipoff_node::config::{NodeConfig, ZenohMode, ZenohSettings};
+use tipoff_node::daemon;
+use tipoff_node::transport::zenoh::{self as zt, NodeHandle, NodeOptions, Role};
+use zenoh::Session;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::pubsub::Subscriber;
+use zenoh::sample::Sample;
+
+use crate::common::{bounded, repo};
+
+const WAIT: Duration = Duration::from_secs(10);
+const SITE: &str = "field";
+/// A pad the shipped field ACL names (`node-pad1` may publish its advice).
+const PAD: &str = "pad1";
+
+type Sub = Subscriber<FifoChannelHandler<Sample>>;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tipoff-tls-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+fn free(proto: &str) -> String {
+    zt::resolve_ephemeral_ports(&[format!("{proto}/127.0.0.1:0")])
+        .expect("a free port")
+        .remove(0)
+}
+
+/// A field: its CA, and the folder the certificates go to.
+struct Field {
+    dir: PathBuf,
+    ca: Ca,
+    ca_pem: PathBuf,
+}
+
+impl Field {
+    fn new(dir: &Path, ca_name: &str) -> Self {
+        let ca = Ca::new(ca_name, Validity::days_from_now(30)).expect("a CA");
+        let ca_pem = dir.join(format!("{ca_name}.pem"));
+        std::fs::write(&ca_pem, ca.cert_pem()).expect("ca.pem");
+        Field {
+            dir: dir.to_path_buf(),
+            ca,
+            ca_pem,
+        }
+    }
+
+    /// `name`'s certificate and key files, valid for `validity`.
+    fn device_with(&self, name: &str, validity: Validity) -> (PathBuf, PathBuf) {
+        let sans = vec!["localhost".to_string(), "127.0.0.1".to_string()];
+        let issued = self.ca.issue(name, &sans, validity).expect("issued");
+        let tag = format!("{}-{name}", self.ca.name());
+        let (cert, key) = (
+            self.dir.join(format!("{tag}.pem")),
+            self.dir.join(format!("{tag}.key")),
+        );
+        std::fs::write(&cert, issued.cert_pem).expect("cert");
+        std::fs::write(&key, issued.key_pem).expect("key");
+        (cert, key)
+    }
+
+    fn device(&self, name: &str) -> (PathBuf, PathBuf) {
+        self.device_with(name, Validity::days_from_now(1))
+    }
+
+    /// Settings of a session showing `name`'s certificate; `trust` is the CA it checks the
+    /// other end against (the field's, for every case here).
+    fn settings(
+        &self,
+        mode: ZenohMode,
+        (cert, key): (PathBuf, PathBuf),
+        connect: &[String],
+        trust: &Path,
+    ) -> ZenohSettings {
+        ZenohSettings {
+            mode: Some(mode),
+            connect: connect.to_vec(),
+            tls_ca: Some(trust.to_path_buf()),
+            tls_cert: Some(cert),
+            tls_key: Some(key),
+            ..ZenohSettings::default()
+        }
+    }
+}
+
+/// The pad node of `field`, `node-pad1`, with the shipped certificate-name ACL, on mutual TLS.
+async fn tls_node(field: &Field) -> NodeHandle {
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = PAD.into();
+    c.publish.heartbeat_s = 0.2;
+    let (cert, key) = field.device("node-pad1");
+    c.zenoh = ZenohSettings {
+        listen: vec![free("tls")],
+        config_file: Some(repo().join("config/zenoh/field-acl.json5")),
+        tls_ca: Some(field.ca_pem.clone()),
+        tls_cert: Some(cert),
+        tls_key: Some(key),
+        ..ZenohSettings::default()
+    };
+    bounded("the TLS node", daemon::start(&c, NodeOptions::default()))
+        .await
+        .expect("node starts")
+}
+
+async fn open(s: &ZenohSettings) -> Session {
+    bounded("a TLS session", zt::open(s, Role::Client))
+        .await
+        .expect("session opens")
+}
+
+/// Opening a client session with `config` fails (within the bound): the node refused the link.
+async fn refused(what: &str, config: zenoh::Config) -> String {
+    match bounded(what, zenoh::open(config)).await {
+        Ok(s) => {
+            let _ = s.close().await;
+            panic!("{what}: the session opened, the node should have refused it")
+        }
+        Err(e) => e.to_string(),
+    }
+}
+
+async fn put<T: tipoff_msgs::Message>(session: &Session, topic: Topic, msg: &T) {
+    session
+        .put(
+            keys::key(SITE, PAD, topic),
+            Encoding::Json.encode(msg).expect("encodes"),
+        )
+        .encoding(zt::zenoh_encoding::<T>(Encoding::Json))
+        .await
+        .expect("put");
+}
+
+async fn next_advice(sub: &Sub, pred: impl Fn(&LaunchAdvice) -> bool) -> LaunchAdvice {
+    tokio::time::timeout(WAIT, async {
+        loop {
+            let s = sub.recv_async().await.expect("subscriber open");
+            if let Ok(m) = zt::decode_valid_sample::<LaunchAdvice>(&s, Encoding::Json)
+                && pred(&m)
+            {
+                return m;
+            }
+        }
+    })
+    .await
+    .unwrap_or_else(|_| panic!("no matching advice within {WAIT:?}"))
+}
+
+/// Puts `wind` from `session` every 300 ms until an advice with that wind speed arrives.
+async fn wind_moves_advice(session: &Session, wind: &WindSample, advice: &Sub) -> LaunchAdvice {
+    bounded("advice with the wind", async {
+        loop {
+            put(session, Topic::Wind, wind).await;
+            if let Ok(a) = tokio::time::timeout(
+                Duration::from_millis(300),
+                next_advice(advice, |a| a.wind_speed_mps == wind.speed_mps),
+            )
+            .await
+            {
+                break a;
+            }
+        }
+    })
+    .await
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn field_ca_anemometer_moves_the_advice_intruder_cannot() {
+    let dir = scratch("names");
+    let field = Field::new(&dir, "field-ca");
+    let node = tls_node(&field).await;
+    let ep = node.locators().to_vec();
+    assert!(ep[0].starts_with("tls/127.0.0.1:"), "{ep:?}");
+    let peer = |name: &str| field.settings(ZenohMode::Peer, field.device(name), &ep, &field.ca_pem);
+    let anemometer = open(&peer("anemometer-1")).await;
+    let intruder = open(&peer("intruder")).await;
+    let station = open(&peer("range-safety")).await;
+
+    // The intruder is authenticated, so it may read: it gets the advice the anemometer moves.
+    let advice = intruder
+        .declare_subscriber(keys::key(SITE, PAD, Topic::Advice))
+        .await
+        .expect("subscriber");
+    let first = wind_moves_advice(&anemometer, &WindSample::new(2.0, 90.0), &advice).await;
+    let moved = wind_moves_advice(&anemometer, &WindSample::new(3.5, 270.0), &advice).await;
+    assert_eq!(moved.wind_speed_mps, 3.5, "anemometer-1 moves the advice");
+    assert_ne!(moved.tilt_azimuth_deg, first.tilt_azimuth_deg);
+    let before = node.advisor().lock().expect("advisor").counters();
+
+    // A valid certificate with the wrong name: its wind and motor never reach the advisor.
+    for _ in 0..10 {
+        put(&intruder, Topic::Wind, &WindSample::new(9.0, 0.0)).await;
+        put(
+            &intruder,
+            Topic::Motor,
+            &MotorSelection::new("A8").from_source("range-safety"),
+        )
+        .await;
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let after: LaunchAdvice = next_advice(&advice, |_| true).await;
+    assert_eq!(after.wind_speed_mps, 3.5, "the intruder's wind got in");
+    assert_eq!(after.motor, moved.motor, "the intruder changed the motor");
+    let counters = node.advisor().lock().expect("advisor").counters();
+    assert_eq!(
+        (counters.wind_received, counters.motor_received),
+        (before.wind_received, 0),
+        "nothing of the intruder's reached the advisor"
+    );
+
+    // range-safety may select the motor (so the refusal above is the ACL's, by name).
+    let changed = bounded("range-safety's selection", async {
+        loop {
+            put(
+                &station,
+                Topic::Motor,
+                &MotorSelection::new("A8").from_source("range-safety"),
+            )
+            .await;
+            if let Ok(a) = tokio::time::timeout(
+                Duration::from_millis(500),
+                next_advice(&advice, |a| a.motor.starts_with("A8")),
+            )
+            .await
+            {
+                break a;
+            }
+        }
+    })
+    .await;
+    assert_ne!(changed.motor, moved.motor);
+    drop(advice);
+    for s in [anemometer, intruder, station] {
+        bounded("close", s.close()).await.expect("close");
+    }
+    bounded("node stops", node.stop()).await.expect("stop");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn no_certificate_another_ca_or_expired_cannot_connect() {
+    let dir = scratch("refused");
+    let field = Field::new(&dir, "field-ca");
+    let other = Field::new(&dir, "other-ca");
+    let node = tls_node(&field).await;
+    let ep = node.locators().to_vec();
+    let client = |s: ZenohSettings| zt::zenoh_config(&s, Role::Client).expect("client config");
+
+    // The same name from another CA (trusting the field CA, so only the client side is wrong).
+    let e = refused(
+        "another CA's anemometer-1",
+        client(other.settings(
+            ZenohMode::Client,
+            other.device("anemometer-1"),
+            &ep,
+            &field.ca_pem,
+        )),
+    )
+    .await;
+    eprintln!("another CA: {e}");
+
+    // The field CA's anemometer-1, expired in 2020.
+    let start = tipoff_node::certs::parse_date("2020-01-01").expect("date");
+    let expired = field.device_with("anemometer-1", Validity::days_from(start, 30));
+    let e = refused(
+        "an expired anemometer-1",
+        client(field.settings(ZenohMode::Client, expired, &ep, &field.ca_pem)),
+    )
+    .await;
+    eprintln!("expired: {e}");
+
+    // TLS that trusts the field CA but shows no certificate.
+    let mut no_cert = zt::zenoh_config(
+        &ZenohSettings {
+            mode: Some(ZenohMode::Client),
+            connect: ep.clone(),
+            ..ZenohSettings::default()
+        },
+        Role::Client,
+    )
+    .expect("config");
+    let ca = serde_json::to_string(&field.ca_pem.to_string_lossy()).expect("path");
+    no_cert
+        .insert_json5("transport/link/tls/root_ca_certificate", &ca)
+        .expect("ca");
+    no_cert
+        .insert_json5("transport/link/tls/enable_mtls", "false")
+        .expect("mtls off");
+    let e = refused("no certificate", no_cert).await;
+    eprintln!("no certificate: {e}");
+
+    // Plain TCP to the TLS port.
+    let tcp = ep[0].replacen("tls/", "tcp/", 1);
+    let plain = zt::zenoh_config(
+        &ZenohSettings {
+            mode: Some(ZenohMode::Client),
+            connect: vec![tcp],
+            ..ZenohSettings::default()
+        },
+        Role::Client,
+    )
+    .expect("config");
+    refused("plain tcp", plain).await;
+
+    // The field CA's valid anemometer-1 does connect, in the same client mode (so each refusal
+    // above is its certificate's).
+    let ok = open(&field.settings(
+        ZenohMode::Client,
+        field.device("anemometer-1"),
+        &ep,
+        &field.ca_pem,
+    ))
+    .await;
+    bounded("close", ok.close()).await.expect("close");
+    assert_eq!(
+        node.advisor()
+            .lock()
+            .expect("advisor")
+            .counters()
+            .wind_received,
+        0
+    );
+    bounded("node stops", node.stop()).await.expect("stop");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn partial_tls_settings_and_tcp_listeners_are_refused() {
+    let e = zt::zenoh_config(
+        &ZenohSettings {
+            tls_ca: Some("ca.pem".into()),
+            ..ZenohSettings::default()
+        },
+        Role::Node,
+    )
+    .expect_err("only a CA")
+    .to_string();
+    assert!(e.contains("missing tls_cert, tls_key"), "{e}");
+    let dir = scratch("partial");
+    let field = Field::new(&dir, "field-ca");
+    let (cert, key) = field.device("node-pad1");
+    let e = zt::zenoh_config(
+        &ZenohSettings {
+            listen: vec!["tcp/127.0.0.1:7447".into()],
+            tls_ca: Some(field.ca_pem.clone()),
+            tls_cert: Some(cert.clone()),
+            tls_key: Some(key.clone()),
+            ..ZenohSettings::default()
+        },
+        Role::Node,
+    )
+    .expect_err("tcp beside TLS")
+    .to_string();
+    assert!(e.contains("tcp/127.0.0.1:7447 is not tls/"), "{e}");
+    let e = zt::zenoh_config(
+        &ZenohSettings {
+            tls_ca: Some(dir.join("nowhere.pem")),
+            tls_cert: Some(cert),
+            tls_key: Some(key),
+            ..ZenohSettings::default()
+        },
+        Role::Node,
+    )
+    .expect_err("a missing CA file")
+    .to_string();
+    assert!(e.contains("nowhere.pem") && e.contains("--tls-ca"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn usrpwd_wrong_password_refused_right_one_admitted() {
+    let dir = scratch("usrpwd");
+    let dictionary = dir.join("usrpwd.txt");
+    std::fs::write(&dictionary, "anemometer-1:right-horse-battery\n").expect("dictionary");
+    let ep = free("tcp");
+    let mut listener =
+        zenoh::Config::from_file(repo().join("config/zenoh/usrpwd.json5")).expect("usrpwd.json5");
+    listener
+        .insert_json5(
+            "listen/endpoints",
+            &serde_json::to_string(&[&ep]).expect("ep"),
+        )
+        .expect("listen");
+    listener
+        .insert_json5(
+            "transport/auth/usrpwd/dictionary_file",
+            &serde_json::to_string(&dictionary.to_string_lossy()).expect("path"),
+        )
+        .expect("dictionary");
+    let node = bounded("the usrpwd listener", zenoh::open(listener))
+        .await
+        .expect("opens");
+    let client = |password: &str| {
+        let mut c = zenoh::Config::from_file(repo().join("config/zenoh/usrpwd-client.json5"))
+            .expect("usrpwd-client.json5");
+        c.insert_json5(
+            "connect/endpoints",
+            &serde_json::to_string(&[&ep]).expect("ep"),
+        )
+        .expect("connect");
+        c.insert_json5(
+            "transport/auth/usrpwd/password",
+            &serde_json::to_string(password).expect("pw"),
+        )
+        .expect("password");
+        c
+    };
+    let e = refused("a wrong password", client("change-me")).await;
+    eprintln!("wrong password: {e}");
+    let ok = bounded(
+        "the right password",
+        zenoh::open(client("right-horse-battery")),
+    )
+    .await
+    .expect("the right password is admitted");
+    bounded("close", ok.close()).await.expect("close");
+    bounded("close", node.close()).await.expect("close");
+    let _ = std::fs::remove_dir_all(&dir);
+}
