@@ -46,8 +46,7 @@ async fn client(connect: &[String]) -> Session {
         mode: Some(tipoff_node::config::ZenohMode::Peer),
         listen: vec![],
         connect: connect.to_vec(),
-        config_file: None,
-        scouting: false,
+        ..Default::default()
     };
     bounded("a session", zt::open(&settings, Role::Client))
         .await
