@@ -36,6 +36,7 @@ use zenoh::Session;
 
 pub mod error;
 pub mod foxglove;
+pub mod https;
 pub mod hub;
 pub mod server;
 pub mod state;
@@ -101,6 +102,7 @@ impl Settings {
 #[derive(Debug)]
 pub struct DashboardHandle {
     http: SocketAddr,
+    https: bool,
     hub: Arc<Hub>,
     stop: watch::Sender<bool>,
     tasks: Vec<JoinHandle<()>>,
@@ -114,7 +116,8 @@ impl DashboardHandle {
 
     /// The URL of the range view.
     pub fn url(&self) -> String {
-        format!("http://{}/", self.http)
+        let scheme = if self.https { "https" } else { "http" };
+        format!("{scheme}://{}/", self.http)
     }
 
     /// The hub (for tests and other sinks).
@@ -141,7 +144,19 @@ pub async fn start(
     settings: &Settings,
     sinks: Vec<Arc<dyn Sink>>,
 ) -> Result<DashboardHandle> {
+    start_with(session, settings, sinks, None).await
+}
+
+/// [`start`], over HTTPS when `https` is given (see [`https::server_config`]).
+pub async fn start_with(
+    session: &Session,
+    settings: &Settings,
+    sinks: Vec<Arc<dyn Sink>>,
+    https: Option<Arc<tokio_rustls::rustls::ServerConfig>>,
+) -> Result<DashboardHandle> {
     settings.validate()?;
+    let is_https = https.is_some();
+    let scheme = if is_https { "https" } else { "http" };
     let hub = Hub::new(&settings.site, settings.limits)?;
     let listener = TcpListener::bind(settings.http)
         .await
@@ -177,14 +192,15 @@ pub async fn start(
             let _ = stop.changed().await;
         };
         tasks.push(tokio::spawn(async move {
-            if let Err(e) = server::serve(listener, app, shutdown).await {
+            if let Err(e) = server::serve(listener, app, https, shutdown).await {
                 warn!(error = %e, "the dashboard's HTTP server failed");
             }
         }));
     }
-    info!(url = %format!("http://{http}/"), site = %settings.site, "dashboard serving");
+    info!(url = %format!("{scheme}://{http}/"), site = %settings.site, "dashboard serving");
     Ok(DashboardHandle {
         http,
+        https: is_https,
         hub,
         stop: stop_tx,
         tasks,

@@ -234,13 +234,23 @@ async fn push(
 }
 
 /// Serves `app` on `listener` until `shutdown` resolves. The one place the transport is chosen:
-/// HTTPS would wrap the listener here.
+/// HTTPS when `tls` is given (the listener wrapped by [`crate::https::HttpsListener`]).
 pub async fn serve(
     listener: TcpListener,
     app: Router,
+    tls: Option<std::sync::Arc<tokio_rustls::rustls::ServerConfig>>,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown)
-        .await
+    match tls {
+        None => {
+            axum::serve(listener, app)
+                .with_graceful_shutdown(shutdown)
+                .await
+        }
+        Some(config) => {
+            axum::serve(crate::https::HttpsListener::new(listener, config), app)
+                .with_graceful_shutdown(shutdown)
+                .await
+        }
+    }
 }

@@ -47,6 +47,11 @@ pub struct DashboardArgs {
     /// `limits.site_wind_limit_mps`, else none].
     #[arg(long, value_name = "MPS")]
     pub site_limit_mps: Option<f64>,
+    /// Serve HTTPS, with the certificate and key of --tls-cert and --tls-key (the dashboard's
+    /// from `tipoff certs`, its --san the address phones browse to; they must trust the field's
+    /// ca.pem).
+    #[arg(long)]
+    pub https: bool,
     /// Stop after this many seconds (default: until SIGINT or SIGTERM).
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
@@ -116,6 +121,14 @@ pub fn run(args: DashboardArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--duration-s must be > 0 s, got {d}");
     }
     let duration = args.duration_s.map(Duration::from_secs_f64);
+    let https = if args.https {
+        let (Some(cert), Some(key)) = (&args.zenoh.tls_cert, &args.zenoh.tls_key) else {
+            anyhow::bail!("--https needs --tls-cert and --tls-key (the dashboard's certificate)");
+        };
+        Some(tipoff_dashboard::https::server_config(cert, key)?)
+    } else {
+        None
+    };
     super::runtime()?.block_on(async move {
         let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
         let foxglove = match args.foxglove {
@@ -126,7 +139,7 @@ pub fn run(args: DashboardArgs) -> anyhow::Result<ExitCode> {
             .iter()
             .map(|f| Arc::clone(f) as Arc<dyn Sink>)
             .collect();
-        let dash = tipoff_dashboard::start(&session, &settings, sinks).await?;
+        let dash = tipoff_dashboard::start_with(&session, &settings, sinks, https).await?;
         println!(
             "tipoff dashboard: site {}, {} (Ctrl-C to stop)",
             settings.site,

@@ -2,7 +2,8 @@
 //! here (rcgen, through `tipoff_node::certs`): the field CA's `anemometer-1` moves the advice, its
 //! `intruder` cannot; no certificate, another CA's, or an expired one cannot connect; usrpwd
 //! with a wrong password is refused. The node loads the shipped `config/zenoh/field-acl.json5`
-//! and usrpwd configs. Multicast scouting off, every wait bounded.
+//! and usrpwd configs. The dashboard serves HTTPS with the same certificates. Multicast scouting
+//! off, every wait bounded.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -427,5 +428,119 @@ async fn usrpwd_wrong_password_refused_right_one_admitted() {
     .expect("the right password is admitted");
     bounded("close", ok.close()).await.expect("close");
     bounded("close", node.close()).await.expect("close");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One HTTP/1.1 GET over `io`, the whole response as text.
+async fn get_over<S: tokio::io::AsyncRead + tokio::io::AsyncWrite + Unpin>(
+    mut io: S,
+    path: &str,
+) -> String {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let req = format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+    io.write_all(req.as_bytes()).await.expect("request");
+    let mut out = Vec::new();
+    let _ = io.read_to_end(&mut out).await;
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_over_https_with_the_field_certificates() {
+    use tokio_rustls::rustls::pki_types::pem::PemObject;
+    use tokio_rustls::rustls::pki_types::{CertificateDer, ServerName};
+    use tokio_rustls::rustls::{ClientConfig, RootCertStore};
+
+    let dir = scratch("https");
+    let field = Field::new(&dir, "field-ca");
+    let (cert, key) = field.device("dashboard");
+    let session = open(&ZenohSettings {
+        mode: Some(ZenohMode::Peer),
+        listen: vec![free("tls")],
+        tls_ca: Some(field.ca_pem.clone()),
+        tls_cert: Some(cert.clone()),
+        tls_key: Some(key.clone()),
+        ..ZenohSettings::default()
+    })
+    .await;
+    let settings = tipoff_dashboard::Settings {
+        site: SITE.into(),
+        http: "127.0.0.1:0".parse().expect("addr"),
+        limits: tipoff_dashboard::Limits {
+            staleness_s: 10.0,
+            lost_after_s: 1.5,
+            site_limit_mps: None,
+        },
+    };
+    let https = tipoff_dashboard::https::server_config(&cert, &key).expect("server config");
+    let dash = bounded(
+        "the dashboard",
+        tipoff_dashboard::start_with(&session, &settings, Vec::new(), Some(https)),
+    )
+    .await
+    .expect("dashboard starts");
+    assert!(
+        dash.url().starts_with("https://127.0.0.1:"),
+        "{}",
+        dash.url()
+    );
+    let addr = dash.http_addr();
+
+    // A client that trusts only the field CA gets the pads as JSON.
+    let mut roots = RootCertStore::empty();
+    for c in CertificateDer::pem_file_iter(&field.ca_pem).expect("ca.pem") {
+        roots.add(c.expect("a certificate")).expect("a root");
+    }
+    // ring, as the dashboard and zenoh (deprecated only for its lack of post-quantum exchange).
+    #[allow(deprecated)]
+    let provider = std::sync::Arc::new(tokio_rustls::rustls::crypto::ring::default_provider());
+    let client_config = |roots: RootCertStore| {
+        std::sync::Arc::new(
+            ClientConfig::builder_with_provider(provider.clone())
+                .with_safe_default_protocol_versions()
+                .expect("versions")
+                .with_root_certificates(roots)
+                .with_no_client_auth(),
+        )
+    };
+    let connector = tokio_rustls::TlsConnector::from(client_config(roots));
+    let tcp = bounded("tcp", tokio::net::TcpStream::connect(addr))
+        .await
+        .expect("connects");
+    let name = ServerName::try_from("127.0.0.1").expect("name");
+    let tls = bounded("the TLS handshake", connector.connect(name.clone(), tcp))
+        .await
+        .expect("the dashboard's certificate is the field CA's, for 127.0.0.1");
+    let response = bounded("GET /api/pads", get_over(tls, "/api/pads")).await;
+    assert!(response.starts_with("HTTP/1.1 200"), "{response}");
+    assert!(response.contains("application/json"), "{response}");
+
+    // A client that trusts another CA refuses the dashboard's certificate.
+    let other = Field::new(&dir, "other-ca");
+    let mut other_roots = RootCertStore::empty();
+    for c in CertificateDer::pem_file_iter(&other.ca_pem).expect("other ca") {
+        other_roots.add(c.expect("a certificate")).expect("a root");
+    }
+    let tcp = bounded("tcp", tokio::net::TcpStream::connect(addr))
+        .await
+        .expect("connects");
+    let refused = bounded(
+        "the refused handshake",
+        tokio_rustls::TlsConnector::from(client_config(other_roots)).connect(name, tcp),
+    )
+    .await;
+    assert!(
+        refused.is_err(),
+        "another CA's client accepted the dashboard"
+    );
+
+    // Plain HTTP gets no page.
+    let tcp = bounded("tcp", tokio::net::TcpStream::connect(addr))
+        .await
+        .expect("connects");
+    let plain = bounded("plain HTTP", get_over(tcp, "/api/pads")).await;
+    assert!(!plain.contains("200 OK"), "{plain}");
+
+    bounded("dashboard stops", dash.stop()).await;
+    bounded("close", session.close()).await.expect("close");
     let _ = std::fs::remove_dir_all(&dir);
 }
