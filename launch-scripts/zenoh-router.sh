@@ -7,7 +7,9 @@
 #
 # Environment: TIPOFF (the binary, default: tipoff on PATH, else target/release or target/debug),
 # TIPOFF_CONFIG (default config/node.toml), TIPOFF_ROUTER_LISTEN (the endpoint to listen on;
-# loopback unless told: give the field network's address to serve other machines).
+# loopback unless told: give the field network's address to serve other machines), TIPOFF_CERTS
+# (a folder of `tipoff certs`: mutual TLS with its ca.pem, router.pem, router.key and the
+# certificate-name ACL config/zenoh/field-acl.json5; the default endpoint becomes tls/).
 # Extra arguments go to `tipoff run` (e.g. --pad pad1, --site field, --duration-s 60).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -27,7 +29,15 @@ if [ -z "$tipoff" ]; then
   fi
 fi
 config="${TIPOFF_CONFIG:-$repo/config/node.toml}"
-listen="${TIPOFF_ROUTER_LISTEN:-tcp/127.0.0.1:7447}"
+tls=()
+if [ -n "${TIPOFF_CERTS:-}" ]; then
+  listen="${TIPOFF_ROUTER_LISTEN:-tls/127.0.0.1:7447}"
+  tls=(--zenoh-config "$repo/config/zenoh/field-acl.json5"
+       --tls-ca "$TIPOFF_CERTS/ca.pem" --tls-cert "$TIPOFF_CERTS/router.pem"
+       --tls-key "$TIPOFF_CERTS/router.key")
+else
+  listen="${TIPOFF_ROUTER_LISTEN:-tcp/127.0.0.1:7447}"
+fi
 
-echo "tipoff router: $tipoff run --config $config --mode router --listen $listen $*" >&2
-exec "$tipoff" run --config "$config" --mode router --listen "$listen" "$@"
+echo "tipoff router: $tipoff run --config $config --mode router --listen $listen ${tls[*]} $*" >&2
+exec "$tipoff" run --config "$config" --mode router --listen "$listen" "${tls[@]}" "$@"
