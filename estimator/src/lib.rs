@@ -9,6 +9,7 @@
 //! - [`atmosphere`]: the 1976 U.S. Standard Atmosphere and the launch site.
 //! - [`motor`]: thrust curves (RASP `.eng`, RockSim `.rse`), the bundled catalog.
 //! - [`rocket`]: the rocket's geometry and mass, read from TOML, validated.
+//! - [`drag`]: OpenRocket's drag buildup (friction, pressure, base) by Mach and Reynolds number.
 //! - [`stability`]: Barrowman static stability, damping moment coefficient, C1/C2 (Appendix A).
 //! - [`large_angle`]: the large-angle normal-force model and α_crit (Appendix A).
 //! - [`estimates`]: the closed-form estimates (Appendices B and C).
@@ -35,6 +36,7 @@
 pub mod advice;
 pub mod atmosphere;
 pub mod design;
+pub mod drag;
 pub mod error;
 pub mod estimates;
 pub mod field;

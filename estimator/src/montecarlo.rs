@@ -460,6 +460,7 @@ pub fn run_rocket(base: &Rocket, template: &Motor, inputs: &RunInputs) -> Result
     r.motor = Some(MotorSpec {
         name: None,
         manufacturer: None,
+        delay_s: None,
         constant: Some(spec),
     });
     r.mass.loaded_cg_m = Some(inputs.cg_m);

@@ -33,6 +33,9 @@ pub enum NoseShape {
     PowerSeries,
     /// Haack series, `C` = `shape_parameter` (0 = LD-Haack/Von Kármán, 1/3 = LV-Haack).
     Haack,
+    /// OpenRocket's parabolic series `r = R·(2ξ − Kξ²)/(2 − K)`, `K` = `shape_parameter` in
+    /// [0, 1] (0 = cone, 1 = full parabola, tangent at the base).
+    ParabolicSeries,
 }
 
 impl NoseShape {
@@ -54,12 +57,17 @@ impl NoseShape {
                 let s = theta - (2.0 * theta).sin() / 2.0 + parameter * theta.sin().powi(3);
                 r * (s.max(0.0) / std::f64::consts::PI).sqrt()
             }
+            NoseShape::ParabolicSeries => {
+                let k = parameter.clamp(0.0, 1.0);
+                r * (2.0 * xi - k * xi * xi) / (2.0 - k)
+            }
         }
     }
 
     fn default_parameter(self) -> f64 {
         match self {
             NoseShape::PowerSeries => 0.5,
+            NoseShape::ParabolicSeries => 1.0,
             _ => 0.0,
         }
     }
@@ -171,8 +179,9 @@ pub struct MassSpec {
     pub motor_aft_m: Option<f64>,
 }
 
-/// Zero-angle drag coefficient: a constant, or tied to fin span (`Cd = base + per_span·span`,
-/// the report's `0.29 + 4.5·span` for the validation rocket).
+/// Zero-angle drag coefficient: a constant, tied to fin span (`Cd = base + per_span·span`,
+/// the report's `0.29 + 4.5·span` for the validation rocket), or OpenRocket's component
+/// buildup as a function of Mach and Reynolds number ([`crate::drag`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DragModel {
@@ -185,7 +194,15 @@ pub struct DragModel {
     /// Slope of Cd0 with fin span (1/m).
     #[serde(default)]
     pub per_span_per_m: Option<f64>,
+    /// Component buildup (an imported OpenRocket design); alone, without the constants.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buildup: Option<crate::drag::Buildup>,
 }
+
+/// Speed at which a buildup's `Cdo` is quoted for the closed-form estimates (m/s), in the
+/// standard sea-level atmosphere: Mach 0.2, the middle of a model rocket's boost. The 3DOF
+/// evaluates the buildup at every step instead.
+pub const BUILDUP_REFERENCE_SPEED_MPS: f64 = 68.0;
 
 /// Aerodynamic inputs beyond Barrowman.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -209,6 +226,9 @@ pub struct MotorSpec {
     /// Manufacturer, where the name alone is ambiguous.
     #[serde(default)]
     pub manufacturer: Option<String>,
+    /// Ejection delay (s) of the motor as flown; `None` when plugged or not given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay_s: Option<f64>,
     /// A generic constant-thrust motor instead of a catalog one.
     #[serde(default)]
     pub constant: Option<ConstantMotorSpec>,
@@ -370,6 +390,10 @@ pub struct Rocket {
     pub transition: Option<Transition>,
     /// Fin set.
     pub fins: Fins,
+    /// Further fin sets (an imported design's canards or control fins), 1 to 8 fins each;
+    /// they add to the normal force and the drag, the design sweeps change only `fins`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra_fins: Vec<Fins>,
     /// Mass properties.
     pub mass: MassSpec,
     /// Aerodynamic inputs.
@@ -444,6 +468,35 @@ impl Rocket {
         Ok(rocket)
     }
 
+    /// A rocket from its parts (an importer's), not yet validated: call [`Rocket::validate`]
+    /// and [`Rocket::resolve`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_parts(
+        name: String,
+        nose: Nose,
+        body: Body,
+        transition: Option<Transition>,
+        fins: Fins,
+        extra_fins: Vec<Fins>,
+        mass: MassSpec,
+        aero: AeroSpec,
+        motor: Option<MotorSpec>,
+    ) -> Rocket {
+        Rocket {
+            name,
+            nose,
+            body,
+            transition,
+            fins,
+            extra_fins,
+            mass,
+            aero,
+            motor,
+            cg_override_m: None,
+            resolved: None,
+        }
+    }
+
     /// Resolves the reference motor and the airframe mass properties once and caches them.
     /// Called by [`Rocket::from_toml_str`]; after an edit of the mass or motor fields the
     /// cache is ignored (and the values recomputed each time) until `resolve` is called again.
@@ -469,12 +522,14 @@ impl Rocket {
             let ok = match n.shape {
                 NoseShape::PowerSeries => p.is_finite() && p > 0.0 && p <= 1.0,
                 NoseShape::Haack => p.is_finite() && (0.0..=2.0 / 3.0).contains(&p),
+                NoseShape::ParabolicSeries => p.is_finite() && (0.0..=1.0).contains(&p),
                 _ => true,
             };
             if !ok {
                 errs.push(Error::out_of_range(
                     "nose.shape_parameter",
-                    "must be in (0, 1] for power_series or [0, 2/3] for haack",
+                    "must be in (0, 1] for power_series, [0, 2/3] for haack or [0, 1] for \
+                     parabolic_series",
                     p,
                 ));
             }
@@ -604,8 +659,48 @@ impl Rocket {
                 "pinned loaded values need a reference [motor]",
             ));
         }
+        for (i, e) in self.extra_fins.iter().enumerate() {
+            if !(1..=8).contains(&e.count) {
+                errs.push(Error::out_of_range(
+                    format!("extra_fins[{i}].count"),
+                    "must be 1 to 8",
+                    f64::from(e.count),
+                ));
+            }
+            check_positive(
+                &mut errs,
+                &format!("extra_fins[{i}].root_chord_m"),
+                "m",
+                e.root_chord_m,
+            );
+            check_non_negative(
+                &mut errs,
+                &format!("extra_fins[{i}].tip_chord_m"),
+                "m",
+                e.tip_chord_m,
+            );
+            check_positive(&mut errs, &format!("extra_fins[{i}].span_m"), "m", e.span_m);
+            if !(e.position_m.is_finite() && e.position_m >= 0.0 && e.position_m <= total) {
+                errs.push(Error::out_of_range(
+                    format!("extra_fins[{i}].position_m"),
+                    format!("must lie on the rocket (0 to {total} m)"),
+                    e.position_m,
+                ));
+            }
+        }
         let d = &self.aero.drag;
         match (d.cd0, d.base, d.per_span_per_m) {
+            _ if d.buildup.is_some() => {
+                if d.cd0.is_some() || d.base.is_some() || d.per_span_per_m.is_some() {
+                    errs.push(Error::invalid(
+                        "aero.drag",
+                        "give a buildup alone, without cd0, base or per_span_per_m",
+                    ));
+                }
+                if let Some(Err(e)) = d.buildup.as_ref().map(|b| b.validate()) {
+                    errs.push(e);
+                }
+            }
             (Some(c), _, _) => check_positive(&mut errs, "aero.drag.cd0", "", c),
             (None, Some(b), Some(k)) => {
                 check_non_negative(&mut errs, "aero.drag.base", "", b);
@@ -613,7 +708,7 @@ impl Rocket {
             }
             _ => errs.push(Error::invalid(
                 "aero.drag",
-                "give cd0, or base and per_span_per_m",
+                "give cd0, or base and per_span_per_m, or a buildup",
             )),
         }
         if !(self.aero.stall_deg.is_finite()
@@ -695,9 +790,20 @@ impl Rocket {
         std::f64::consts::PI * self.nose.diameter_m.powi(2) / 4.0
     }
 
-    /// Zero-angle drag coefficient Cdo at the current fin span.
+    /// Zero-angle drag coefficient Cdo at the current fin span; a buildup quoted at
+    /// [`BUILDUP_REFERENCE_SPEED_MPS`] at sea level.
     pub fn cd0(&self) -> f64 {
         let d = &self.aero.drag;
+        if let Some(b) = &d.buildup {
+            let air = crate::atmosphere::standard_atmosphere(0.0);
+            return b.cd_at(
+                BUILDUP_REFERENCE_SPEED_MPS,
+                air.temperature_k,
+                air.density_kg_m3,
+                air.speed_of_sound_mps,
+                self.reference_area_m2(),
+            );
+        }
         match d.cd0 {
             Some(c) => c,
             None => d.base.unwrap_or(0.0) + d.per_span_per_m.unwrap_or(0.0) * self.fins.span_m,
@@ -909,7 +1015,7 @@ impl Rocket {
                 l * (1.0 - 4.0 / (3.0 * pi)),
                 2.0 / 3.0 * pi * r * r * l,
             ),
-            NoseShape::Ogive | NoseShape::Haack => {
+            NoseShape::Ogive | NoseShape::Haack | NoseShape::ParabolicSeries => {
                 let steps = 200;
                 let h = l / f64::from(steps);
                 let (mut area, mut moment, mut volume) = (0.0, 0.0, 0.0);

@@ -88,7 +88,15 @@ pub fn transition_component(rocket: &Rocket) -> Option<Component> {
 /// Barrowman derived the formula for 3 and 4 fins; for 5 to 8 we keep it as is (fin–fin
 /// interference ignored), which overstates `CNα` by a few per cent.
 pub fn fin_component(rocket: &Rocket) -> Component {
-    let f = &rocket.fins;
+    fin_set_component(rocket, &rocket.fins, "fins")
+}
+
+/// [`fin_component`] of any fin set of `rocket`.
+pub fn fin_set_component(
+    rocket: &Rocket,
+    f: &crate::rocket::Fins,
+    name: &'static str,
+) -> Component {
     let d = rocket.reference_diameter_m();
     let r_body = rocket.body.diameter_m / 2.0;
     let (cr, ct, s) = (f.root_chord_m, f.tip_chord_m, f.span_m);
@@ -103,7 +111,7 @@ pub fn fin_component(rocket: &Rocket) -> Component {
         + xt * (cr + 2.0 * ct) / (3.0 * (cr + ct))
         + (cr + ct - cr * ct / (cr + ct)) / 6.0;
     Component {
-        name: "fins",
+        name,
         cna_per_rad: kfb * cna_alone,
         cp_m: x,
     }
@@ -116,6 +124,9 @@ pub fn stability_at_cg(rocket: &Rocket, cg_m: f64) -> Stability {
     let body_cna: f64 = components.iter().map(|c| c.cna_per_rad).sum();
     let body_moment: f64 = components.iter().map(|c| c.cna_per_rad * c.cp_m).sum();
     components.push(fin_component(rocket));
+    for f in &rocket.extra_fins {
+        components.push(fin_set_component(rocket, f, "extra fins"));
+    }
     let cna: f64 = components.iter().map(|c| c.cna_per_rad).sum();
     let cp = components
         .iter()

@@ -68,8 +68,7 @@ pub fn default_motor(
 /// The advisor for `config`: its rocket, its catalog and its default motor (the config's, else
 /// the rocket file's own, else none until a selection arrives).
 pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
-    let rocket =
-        Rocket::from_toml_str(&read(&config.rocket)?, &config.rocket.display().to_string())?;
+    let rocket = crate::rocket_file::load(&config.rocket)?.rocket;
     let catalog = load_catalog(config.motors_dir.as_deref())?;
     let motor = default_motor(
         &rocket,

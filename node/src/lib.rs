@@ -13,6 +13,7 @@
 //! - [`logging`]: tracing setup.
 //! - [`plot`]: the report's figures and the design plots, SVG and PNG (plotters).
 //! - [`certs`]: the field's CA and device certificates (mutual TLS, `tipoff certs`).
+//! - [`rocket_file`]: rocket files, our TOML or an OpenRocket `.ork` (through `tipoff-ork`).
 //! - [`record`]: the flight-line record (MCAP, ROS 2 schemas) and its replay.
 //! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
 //!   of the fuzz and property tests, and of `tipoff replay`).
@@ -33,6 +34,7 @@ pub mod memory;
 pub mod plot;
 pub mod preview;
 pub mod record;
+pub mod rocket_file;
 pub mod safety;
 pub mod transport;
 

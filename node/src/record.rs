@@ -482,8 +482,11 @@ impl RecordFile {
             }
         };
         let setup = RecordedSetup::new(config, settings, started);
+        // The rocket as flown, in our TOML (an .ork is kept as its import, so a replay sees the
+        // same rocket without the importer).
         let rocket_text =
-            std::fs::read(&config.rocket).map_err(|e| record_err(&config.rocket, e))?;
+            crate::rocket_file::to_toml(&crate::rocket_file::load(&config.rocket)?.rocket)
+                .into_bytes();
         let mut motor_files = Vec::new();
         if let Some(dir) = &config.motors_dir {
             let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)

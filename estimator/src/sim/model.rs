@@ -177,6 +177,11 @@ impl DensityCells {
     }
 }
 
+/// Speed step of a drag buildup's table (m/s).
+pub(crate) const CD_TABLE_STEP_MPS: f64 = 2.0;
+/// Entries of the table (0 to 1200 m/s).
+const CD_TABLE_LEN: usize = 601;
+
 /// Everything the equations need, computed once per flight.
 ///
 /// Mass follows the propellant burnt (`m(t) = Mt − m_prop·I(t)/I_tot`); the CG, the pitch
@@ -194,6 +199,9 @@ pub(crate) struct Model<'a> {
     pub ln_m: f64,
     pub sref_m2: f64,
     pub cd0: f64,
+    /// A drag buildup's `Cdo` every [`CD_TABLE_STEP_MPS`] of air speed in the air at the pad
+    /// (Mach and Reynolds number follow the speed; their change with height is neglected).
+    pub cd_table: Option<Vec<f64>>,
     pub dmc_m4: f64,
     pub model: LargeAngleModel,
     pub stability: Stability,
@@ -270,6 +278,20 @@ impl<'a> Model<'a> {
             ln_m,
             sref_m2: st.sref_m2,
             cd0: rocket.cd0(),
+            cd_table: rocket.aero.drag.buildup.as_ref().map(|b| {
+                let air = launch.site.at(0.0);
+                (0..CD_TABLE_LEN)
+                    .map(|k| {
+                        b.cd_at(
+                            (k as f64 * CD_TABLE_STEP_MPS).max(0.1),
+                            air.temperature_k,
+                            air.density_kg_m3,
+                            air.speed_of_sound_mps,
+                            st.sref_m2,
+                        )
+                    })
+                    .collect()
+            }),
             dmc_m4: st.dmc,
             stability: st,
             tilt_rad: launch.tilt_rad,
@@ -356,6 +378,20 @@ impl<'a> Model<'a> {
         self.model.moment_m(1e-4) < 0.0
     }
 
+    /// Zero-angle drag coefficient at air speed `vt` (m/s).
+    #[inline]
+    fn cd0_at(&self, vt: f64) -> f64 {
+        match &self.cd_table {
+            None => self.cd0,
+            Some(t) => {
+                let u = (vt / CD_TABLE_STEP_MPS).max(0.0);
+                let k = (u as usize).min(t.len() - 2);
+                let f = (u - k as f64).min(1.0);
+                t[k] + (t[k + 1] - t[k]) * f
+            }
+        }
+    }
+
     /// Time derivative of the state. `t_s` is the motor time (thrust and mass flow).
     #[inline]
     pub fn deriv(&self, phase: Phase, t_s: f64, y: &State) -> State {
@@ -421,7 +457,7 @@ impl<'a> Model<'a> {
         let rho = self.density.at(y[Y]);
         // Axial drag, Cdo with the air speed along the rail (no normal force on the rail).
         let v_axial = vrx * self.sin_tilt + vry * self.cos_tilt;
-        let drag = 0.5 * rho * vt * v_axial * self.sref_m2 * self.cd0;
+        let drag = 0.5 * rho * vt * v_axial * self.sref_m2 * self.cd0_at(vt);
         let mut a = (f - drag) / m - G0_MPS2 * self.cos_tilt;
         let s = self.rail_distance_m(y);
         let v = y[VX] * self.sin_tilt + y[VY] * self.cos_tilt;
@@ -475,8 +511,9 @@ impl<'a> Model<'a> {
                     self.model.moment_m(alpha),
                 )
             };
-            let cd = self.cd0 * ca + n * sa;
-            let cl = -self.cd0 * sa + n * ca;
+            let cd0 = self.cd0_at(vt);
+            let cd = cd0 * ca + n * sa;
+            let cl = -cd0 * sa + n * ca;
             let qs = 0.5 * rho * vt2 * self.sref_m2;
             let (d, l) = (qs * cd, qs * cl);
             ax += (-d * sin_g + l * cos_g) / m;

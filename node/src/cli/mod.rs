@@ -18,6 +18,7 @@ pub mod run;
 // Design-procedure commands.
 pub mod design;
 pub mod estimate;
+pub mod import;
 pub mod montecarlo;
 pub mod motors;
 pub mod plot;
@@ -70,6 +71,8 @@ pub enum Command {
     Design(design::DesignCommand),
     /// The report's figures (1, 3–7, B1) for a rocket, as SVG or PNG.
     Plot(plot::PlotArgs),
+    /// An OpenRocket .ork design as tipoff sees it, and what the import approximated.
+    Import(import::ImportArgs),
 }
 
 /// The binary's `main`: runs and maps errors to a failure exit code.
@@ -103,6 +106,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Montecarlo(args) => montecarlo::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Design(cmd) => design::run(&cmd).map(|()| ExitCode::SUCCESS),
         Command::Plot(args) => plot::run(&args).map(|()| ExitCode::SUCCESS),
+        Command::Import(args) => import::run(&args).map(|()| ExitCode::SUCCESS),
     }
 }
 

@@ -162,10 +162,9 @@ pub fn flag_names(message: &str) -> String {
 
 /// Reads and validates a rocket file.
 pub fn load_rocket(path: &Path) -> anyhow::Result<Rocket> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read rocket file {}", path.display()))?;
-    let name = path.display().to_string();
-    Ok(Rocket::from_toml_str(&text, &name)?)
+    let loaded = crate::rocket_file::load(path)
+        .with_context(|| format!("cannot load rocket file {}", path.display()))?;
+    Ok(loaded.rocket)
 }
 
 /// The bundled catalog plus every `.eng`/`.rse` file of `dirs`.
