@@ -481,6 +481,7 @@ impl Rocket {
         mass: MassSpec,
         aero: AeroSpec,
         motor: Option<MotorSpec>,
+        recovery: Vec<RecoveryDevice>,
     ) -> Rocket {
         Rocket {
             name,
@@ -492,6 +493,7 @@ impl Rocket {
             mass,
             aero,
             motor,
+            recovery,
             cg_override_m: None,
             resolved: None,
         }
@@ -885,10 +887,12 @@ impl Rocket {
 
     /// The ejection delay (s) the reference motor's name carries (`C6-5` → 5), if any.
     pub fn reference_delay_s(&self) -> Option<f64> {
-        self.motor
-            .as_ref()
-            .and_then(|m| m.name.as_deref())
-            .and_then(crate::motor::ejection_delay_from_name)
+        let m = self.motor.as_ref()?;
+        m.delay_s.or_else(|| {
+            m.name
+                .as_deref()
+                .and_then(crate::motor::ejection_delay_from_name)
+        })
     }
 
     /// The cache, if it was resolved from the current mass and motor fields.

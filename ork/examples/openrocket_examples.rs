@@ -196,6 +196,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     elevation_m: child_num(cond, "launchaltitude").max(0.0),
                     ..Site::default()
                 },
+                wind_cross_mps: 0.0,
+                // OpenRocket's average wind is the same at every height.
+                wind_profile: tipoff_estimator::sim::WindProfile::Uniform,
+                tilt_azimuth_deg: 0.0,
+                ejection_delay_s: imp.rocket.reference_delay_s(),
             };
             let run = motor
                 .as_ref()

@@ -1041,7 +1041,9 @@ impl<'a, 'i> Parser<'a, 'i> {
                     delay_s: m.delay_s,
                     constant: None,
                 }),
+            Vec::new(),
         );
+        rocket_out.recovery = self.recovery_for_sim(&recovery);
         rocket_out.validate()?;
         rocket_out.resolve()?;
         Ok(Import {
@@ -1052,6 +1054,62 @@ impl<'a, 'i> Parser<'a, 'i> {
             openrocket_reference_area_m2: or_sref,
             format_version: version,
         })
+    }
+
+    /// The estimator's recovery devices (the landing work's): parachutes and streamers with an
+    /// ejection, apogee or altitude event; the others listed as ignored.
+    fn recovery_for_sim(
+        &mut self,
+        devices: &[RecoveryDevice],
+    ) -> Vec<tipoff_estimator::rocket::RecoveryDevice> {
+        use tipoff_estimator::rocket::{DeployEvent as E, RecoveryDevice as R, RecoveryKind};
+        let mut out = Vec::new();
+        for d in devices {
+            let component = format!("{} '{}'", d.kind, d.name);
+            let deploy = match d.deploy_event {
+                DeployEvent::Ejection => E::Ejection,
+                DeployEvent::Apogee => E::Apogee,
+                DeployEvent::Altitude => E::Altitude,
+                ref other => {
+                    self.warnings.push(Warning {
+                        component,
+                        message: format!("deploy event {other:?}: not flown"),
+                    });
+                    continue;
+                }
+            };
+            if d.deploy_delay_s != 0.0 {
+                self.warnings.push(Warning {
+                    component: component.clone(),
+                    message: format!("deploy delay {} s ignored", d.deploy_delay_s),
+                });
+            }
+            if out.len() >= tipoff_estimator::rocket::MAX_RECOVERY_DEVICES
+                || !(d.cd > 0.0 && d.cd <= 3.0 && d.area_m2 > 0.0)
+            {
+                self.warnings.push(Warning {
+                    component,
+                    message: format!("Cd {} on {} m²: not flown", d.cd, d.area_m2),
+                });
+                continue;
+            }
+            let altitude = (deploy == E::Altitude).then_some(d.deploy_altitude_m.max(1.0));
+            out.push(R {
+                kind: if d.kind == "parachute" {
+                    RecoveryKind::Parachute
+                } else {
+                    RecoveryKind::Streamer
+                },
+                cd: d.cd,
+                area_m2: Some(d.area_m2),
+                diameter_m: None,
+                length_m: None,
+                width_m: None,
+                deploy,
+                deploy_altitude_m: altitude,
+            });
+        }
+        out
     }
 
     fn tick(&mut self, n: Node) -> Result<(), ImportError> {

@@ -52,6 +52,14 @@ fn sport_rocket_geometry() {
     assert_eq!(i.recovery.len(), 1);
     assert_relative_eq!(i.recovery[0].cd, 0.8);
     assert_eq!(i.recovery[0].deploy_event, DeployEvent::Ejection);
+    // The landing work's recovery device: the canopy's Cd·A, at the motor's ejection (5 s).
+    assert_eq!(r.recovery.len(), 1);
+    assert_relative_eq!(
+        r.recovery[0].cd_area_m2(),
+        0.8 * PI * 0.15 * 0.15,
+        max_relative = 1e-12
+    );
+    assert_eq!(r.reference_delay_s(), Some(5.0));
     let b = r.aero.drag.buildup.as_ref().expect("buildup");
     assert_eq!(b.body.len(), 2);
     assert_eq!(b.lugs.len(), 1);
