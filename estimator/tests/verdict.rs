@@ -19,6 +19,7 @@ fn go() -> VerdictInputs {
         tilt_needed_deg: 5.0,
         wind_stale: false,
         motor_selected: true,
+        field: None,
     }
 }
 
@@ -124,6 +125,7 @@ fn verdict_lists_every_reason_in_order() {
         tilt_needed_deg: 30.0,
         wind_stale: true,
         motor_selected: false,
+        field: None,
     };
     let (ok, reasons) = verdict(&v, &Limits::default());
     assert!(!ok);
