@@ -72,6 +72,7 @@ fn advice_of(e: &Estimate, r: &Rocket) -> LaunchAdvice {
         static_margin_cal: e.static_margin_cal,
         go: e.go,
         reasons: e.reasons.clone(),
+        ..LaunchAdvice::default()
     }
 }
 
