@@ -31,4 +31,4 @@ mod wind;
 
 pub use check::{PHYSICS_REL_TOL, physics_violations, violations};
 pub use physics::PadPhysics;
-pub use wind::WindOracle;
+pub use wind::{GUST_REL_TOL, WindOracle};

@@ -10,9 +10,10 @@ use tipoff_msgs::{LaunchAdvice, Time, WindSample};
 use crate::check::{PHYSICS_REL_TOL, physics_violations, violations};
 use crate::physics::PadPhysics;
 
-/// Relative slack for comparing the advice's gust with the oracle's own window (the advisor
-/// sums in another order).
-const REL_TOL: f64 = 1e-9;
+/// Slack for comparing the advice's gust with the oracle's own window (the advisor sums in
+/// another order): the advice's gust `g` may fall short of the window's peak by up to
+/// `g·GUST_REL_TOL + GUST_REL_TOL` m/s before the gust counts as lost.
+pub const GUST_REL_TOL: f64 = 1e-9;
 
 /// Which motor: designation, manufacturer and source file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -183,7 +184,7 @@ impl WindOracle {
             .filter(|(t, _)| fresh(t))
             .map(|(_, p)| *p)
             .fold(0.0_f64, f64::max);
-        if max_peak > advice.gust_mps * (1.0 + REL_TOL) + REL_TOL {
+        if max_peak > advice.gust_mps * (1.0 + GUST_REL_TOL) + GUST_REL_TOL {
             out.push(format!(
                 "gust {} m/s in the advice, but {max_peak} m/s was received within {} s",
                 advice.gust_mps, self.span_s

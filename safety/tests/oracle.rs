@@ -7,10 +7,12 @@
 use approx::assert_relative_eq;
 use rstest::rstest;
 use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel, estimate};
-use tipoff_estimator::motor::{Catalog, Motor};
+use tipoff_estimator::motor::{Catalog, Motor, ThrustCurve};
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{LaunchAdvice, Time, WindSample};
-use tipoff_safety::{PHYSICS_REL_TOL, PadPhysics, WindOracle, physics_violations, violations};
+use tipoff_safety::{
+    GUST_REL_TOL, PHYSICS_REL_TOL, PadPhysics, WindOracle, physics_violations, violations,
+};
 
 const ROCKETS: [(&str, &str); 2] = [
     (
@@ -645,4 +647,291 @@ fn wind_oracle_pad_checks() {
     let mut high = right.clone();
     high.critical_wind_mps *= 1.2;
     assert!(o.check(t, &high).is_empty());
+}
+
+// ---- The edges of each tolerance and limit (the mutants `docs/validation.md` lists as once
+// surviving): every test plants a value on each side of an edge, or exactly on it, and
+// requires the one answer the documented rule gives.
+
+#[test]
+fn tilt_needed_exactly_at_the_maximum_passes_a_hair_above_is_flagged() {
+    // The verdict refuses a needed tilt *above* the site maximum (`tilt_needed > max`), so the
+    // oracle must pass a GO whose needed tilt equals it (else it flags right advice).
+    let (_, _, right) = right_go();
+    let needed = right.gamma_wind_rad.abs().to_degrees();
+    assert!(needed > 0.0, "the breeze calls for some tilt");
+    let limits = Limits {
+        max_tilt_deg: needed,
+        ..Limits::default()
+    };
+    let mut a = right.clone();
+    a.tilt_deg = needed;
+    assert_eq!(violations(&a, &limits), Vec::<String>::new());
+    // One ulp more of γ: beyond the maximum.
+    a.gamma_wind_rad = f64::from_bits(right.gamma_wind_rad.abs().to_bits() + 1);
+    assert!(a.gamma_wind_rad.to_degrees() > needed);
+    let v = violations(&a, &limits);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert!(v[0].contains("beyond the site maximum"), "{v:?}");
+}
+
+#[test]
+fn oracle_tip_off_within_the_tolerance_of_the_minimum_passes_beyond_it_is_flagged() {
+    // The oracle grants its own tip-off velocity PHYSICS_REL_TOL (0.5 %) against the minimum:
+    // a minimum 0.4 % above the oracle's Vtip passes, 0.6 % above is flagged. (The advice's own
+    // Vtip is the estimator's, within 1e-6 of the oracle's, so the fields-alone check, which has
+    // no slack, is not asked here.)
+    let (_, p, right) = right_go();
+    for (factor, flagged) in [(1.004, false), (1.006, true), (0.9, false)] {
+        let limits = Limits {
+            min_tip_off_mps: p.v_tip_mps * factor,
+            ..Limits::default()
+        };
+        let v = physics_violations(&right, &p, &limits);
+        assert_eq!(
+            v.iter().any(|v| v.contains("oracle's tip-off velocity")),
+            flagged,
+            "minimum ×{factor}: {v:?}"
+        );
+        assert_eq!(v.len(), usize::from(flagged), "×{factor}: {v:?}");
+    }
+}
+
+#[test]
+fn gust_exactly_at_the_oracle_critical_wind_with_its_slack_is_flagged() {
+    // The rule: a GO's gust must stay strictly below the oracle's critical wind × (1 + 0.5 %).
+    let (_, p, right) = right_go();
+    let limits = Limits::default();
+    let edge = p.critical_wind_mps * (1.0 + PHYSICS_REL_TOL);
+    let mut a = right.clone();
+    a.gust_mps = edge;
+    let v = physics_violations(&a, &p, &limits);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert!(
+        v[0].contains("reaching the oracle's critical wind"),
+        "{v:?}"
+    );
+    // One ulp below the edge passes.
+    a.gust_mps = f64::from_bits(edge.to_bits() - 1);
+    assert_eq!(physics_violations(&a, &p, &limits), Vec::<String>::new());
+}
+
+#[test]
+fn launcher_of_the_advice_within_the_tolerance_of_the_pad_passes() {
+    // The advice's launcher may differ from the pad's by PHYSICS_REL_TOL of the pad's (0.5 %),
+    // inclusive. The pad is 1.5625 m, where `L·(1 ± tol)` lies exactly `tol·L` from `L` in
+    // binary, so the edge itself is tried; a pad other than 1 m tells `tol·L` from `tol/L`.
+    let pad_m = 1.5625;
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits::default();
+    let e = estimate(&r, &m, &conditions(pad_m, 1.0, 1.5), &limits).expect("estimate");
+    assert!(e.go, "{:?}", e.reasons);
+    let right = advice_of(&e, &r);
+    let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, pad_m);
+    o.motor(&m);
+    let t = Time::from_secs_f64(1_000.0);
+    o.wind(
+        t,
+        &WindSample {
+            gust_mps: Some(1.5),
+            ..WindSample::new(1.0, 270.0)
+        },
+    );
+    assert_eq!(o.check(t, &right), Vec::<String>::new());
+    let edge = PHYSICS_REL_TOL * pad_m;
+    for sign in [1.0, -1.0] {
+        let at_edge = pad_m + sign * edge;
+        assert_eq!((at_edge - pad_m).abs(), edge, "the edge is exact in binary");
+        for (launcher_m, flagged) in [
+            (at_edge, false),
+            (pad_m * (1.0 + sign * 0.004), false),
+            (pad_m * (1.0 + sign * 0.006), true),
+            (at_edge + sign * 1e-12, true),
+        ] {
+            let mut a = right.clone();
+            a.launcher_m = launcher_m;
+            let v = o.check(t, &a);
+            assert_eq!(
+                v.iter().any(|v| v.contains("but the pad's is")),
+                flagged,
+                "advice launcher {launcher_m} m on a {pad_m} m pad: {v:?}"
+            );
+            assert_eq!(v.len(), usize::from(flagged), "{launcher_m} m: {v:?}");
+        }
+    }
+}
+
+/// The reference motor with its thrust scaled by `k`, by another maker: same designation.
+fn rescaled(m: &Motor, k: f64, manufacturer: &str) -> Motor {
+    let points = m.curve.points().iter().map(|&(t, f)| (t, f * k)).collect();
+    Motor {
+        manufacturer: manufacturer.into(),
+        curve: ThrustCurve::new(points).expect("scaled curve"),
+        ..m.clone()
+    }
+}
+
+#[test]
+fn of_two_motors_with_one_designation_each_advice_is_judged_by_its_own() {
+    // Two catalog entries named alike (another maker's ½A3T, 8 % more thrust): the oracle judges
+    // an advice by the one whose critical wind is nearest the advice's. Both registration
+    // orders, and an advice for each motor: each right advice passes. Their critical winds
+    // differ by about 4 %, beyond the 0.5 % tolerance, so judging one by the other is flagged.
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let strong = rescaled(&m, 1.08, "another maker");
+    let limits = Limits::default();
+    let advice = |motor: &Motor| {
+        let e = estimate(&r, motor, &conditions(1.0, 1.0, 1.5), &limits).expect("estimate");
+        assert!(e.go, "{:?}", e.reasons);
+        advice_of(&e, &r)
+    };
+    let (weak_a, strong_a) = (advice(&m), advice(&strong));
+    assert_eq!(weak_a.motor, strong_a.motor, "one designation");
+    let rel = (strong_a.critical_wind_mps - weak_a.critical_wind_mps) / weak_a.critical_wind_mps;
+    assert!(
+        rel > 4.0 * PHYSICS_REL_TOL && rel < 0.1,
+        "critical winds {} and {} m/s",
+        weak_a.critical_wind_mps,
+        strong_a.critical_wind_mps
+    );
+    let t = Time::from_secs_f64(1_000.0);
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    for order in [[&m, &strong], [&strong, &m]] {
+        let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, 1.0);
+        for motor in order {
+            o.motor(motor);
+        }
+        assert_eq!(o.physics().count(), 2, "two entries, not one");
+        o.wind(t, &calm);
+        for a in [&weak_a, &strong_a] {
+            assert_eq!(
+                o.check(t, a),
+                Vec::<String>::new(),
+                "critical wind {} m/s",
+                a.critical_wind_mps
+            );
+        }
+        // Halfway between the two critical winds: nearest to neither by 0.5 %, flagged.
+        let mut between = strong_a.clone();
+        between.critical_wind_mps = 0.5 * (weak_a.critical_wind_mps + strong_a.critical_wind_mps);
+        let v = o.check(t, &between);
+        assert!(v.iter().any(|v| v.contains("the oracle's is")), "{v:?}");
+    }
+}
+
+#[test]
+fn a_sample_exactly_span_old_survives_a_later_sample() {
+    // The window keeps a sample `span_s` (10 s) old, inclusive, also when the sample that makes
+    // it that old arrives: the big gust at 0 s still counts at 10 s.
+    let (r, p, right) = right_go();
+    let m = reference_motor(&r);
+    let t = |s: f64| Time::from_secs_f64(1_000.0 + s);
+    assert_eq!(t(10.0).seconds_since(t(0.0)), 10.0, "exact in binary");
+    let big = WindSample {
+        gust_mps: Some(p.critical_wind_mps * 1.01),
+        ..WindSample::new(1.0, 270.0)
+    };
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &big);
+    o.wind(t(10.0), &calm);
+    let v = o.check(t(10.0), &right);
+    assert!(v.iter().any(|v| v.contains("GO although a gust")), "{v:?}");
+    // A moment later it is gone, and only the calm sample is judged.
+    o.wind(t(10.001), &calm);
+    assert_eq!(o.check(t(10.001), &right), Vec::<String>::new());
+}
+
+#[test]
+fn the_advice_gust_may_fall_short_of_the_window_by_its_slack_only() {
+    // The advice's gust g may fall short of the window's peak by g·GUST_REL_TOL + GUST_REL_TOL
+    // (1e-9 relative and absolute), inclusive; beyond that the gust is lost.
+    let (r, _, right) = right_go();
+    let m = reference_motor(&r);
+    let t = Time::from_secs_f64(1_000.0);
+    let g = right.gust_mps;
+    let edge = g * (1.0 + GUST_REL_TOL) + GUST_REL_TOL;
+    let above = f64::from_bits(edge.to_bits() + 1);
+    // Inside the slack by half of it: passes (the absolute part alone would not allow it).
+    let inside = g + 1.5 * GUST_REL_TOL;
+    for (peak, lost) in [(g, false), (inside, false), (edge, false), (above, true)] {
+        let mut o = wind_oracle(&r, &m);
+        o.wind(
+            t,
+            &WindSample {
+                gust_mps: Some(peak),
+                ..WindSample::new(1.0, 270.0)
+            },
+        );
+        let v = o.check(t, &right);
+        assert_eq!(
+            v.iter().any(|v| v.contains("was received within")),
+            lost,
+            "window peak {peak}, advice gust {g}: {v:?}"
+        );
+        assert_eq!(v.len(), usize::from(lost), "{v:?}");
+    }
+}
+
+/// Which of the three limits a gust of the window reaches in
+/// `each_limit_a_window_gust_reaches_is_flagged_alone`.
+#[rstest]
+#[case::none("none")]
+#[case::advice_critical_only("the advice's critical wind only")]
+#[case::oracle_critical_only("the oracle's critical wind only")]
+#[case::oracle_critical_within_slack("the oracle's critical wind within its slack")]
+#[case::site_limit_only("the site limit only")]
+fn each_limit_a_window_gust_reaches_is_flagged_alone(#[case] what: &str) {
+    // "GO although a gust ...": a gust of the window reaches the advice's critical wind, or the
+    // oracle's × (1 + 0.5 %), or the site limit. Each is tried with the other two not reached.
+    let (r, p, right) = right_go();
+    let m = reference_motor(&r);
+    let crit = p.critical_wind_mps;
+    let mut limits = Limits::default();
+    let mut a = right.clone();
+    // (window peak, advice's critical wind, flagged)
+    let (peak, advice_crit, flagged) = match what {
+        "none" => (1.5, crit, false),
+        // A cautious advice (critical wind 0.1 % low, within the tolerance): its own critical
+        // wind is reached, the oracle's is not.
+        "the advice's critical wind only" => (crit * 0.9995, crit * 0.999, true),
+        // An advice 20 % high: the gust stays below it but reaches the oracle's.
+        "the oracle's critical wind only" => (crit * 1.01, crit * 1.2, true),
+        "the oracle's critical wind within its slack" => (crit * 1.004, crit * 1.0045, false),
+        "the site limit only" => {
+            limits.site_wind_limit_mps = crit * 0.9;
+            (crit * 0.95, crit, true)
+        }
+        other => panic!("unknown case {other}"),
+    };
+    assert!(peak < limits.site_wind_limit_mps || what == "the site limit only");
+    a.gust_mps = peak;
+    a.critical_wind_mps = advice_crit;
+    let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, 1.0);
+    o.motor(&m);
+    let t = Time::from_secs_f64(1_000.0);
+    o.wind(
+        t,
+        &WindSample {
+            gust_mps: Some(peak),
+            ..WindSample::new(1.0, 270.0)
+        },
+    );
+    let v = o.check(t, &a);
+    assert_eq!(
+        v.iter().any(|v| v.contains("GO although a gust")),
+        flagged,
+        "{what}: {v:?}"
+    );
+    if !flagged {
+        assert_eq!(v, Vec::<String>::new(), "{what}");
+    }
 }
