@@ -201,3 +201,36 @@ fn pad_model_advice_carries_the_wind_it_was_given() {
         .expect_err("direction out of range");
     assert!(err.to_string().contains("wind_from_deg"), "{err}");
 }
+
+#[test]
+fn report_as_printed_is_table_2_with_the_printed_turn_loss() {
+    // The report's own estimate (Figures 6 and 7 are reproduced with it) differs from the
+    // default constants in the turn-loss reading only. cargo-mutants lists the field deletions
+    // of this constant's expression whatever the filter: without `turn_loss: Printed` it would
+    // silently become the default. (C9)–(C10) as printed, `Mt·Vtip²·(Cdo + CNα·α²)/CNα`, and the
+    // induced reading `Mt·Vtip²·α²`, by hand for the validation rocket's figures (9.86 g,
+    // 26.2 m/s, α 0.1 rad, CNα 11.97, Cdo 0.29 + 4.5·0.02): exact to rounding (1e-12).
+    use tipoff_estimator::estimates::{
+        Constants, REPORT_AS_PRINTED, TABLE_2, TurnLoss, turn_loss_energy_as,
+    };
+    assert_eq!(REPORT_AS_PRINTED.turn_loss, TurnLoss::Printed);
+    assert_eq!(TABLE_2.turn_loss, TurnLoss::Induced);
+    assert_eq!(
+        Constants {
+            turn_loss: TurnLoss::Induced,
+            ..REPORT_AS_PRINTED
+        },
+        TABLE_2
+    );
+    let rel = |a: f64, b: f64| ((a - b) / b).abs();
+    let (mt, v, alpha, cna, cd0) = (0.00986, 26.2, 0.1, 11.97, 0.29 + 4.5 * 0.02);
+    let printed = mt * v * v * (cd0 + cna * alpha * alpha) / cna;
+    let induced = mt * v * v * alpha * alpha;
+    let e = |c: Constants| turn_loss_energy_as(c.turn_loss, mt, v, alpha, cna, cd0);
+    assert!(
+        rel(e(REPORT_AS_PRINTED), printed) < 1e-12,
+        "{}",
+        e(REPORT_AS_PRINTED)
+    );
+    assert!(rel(e(TABLE_2), induced) < 1e-12, "{}", e(TABLE_2));
+}
