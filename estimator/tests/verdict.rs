@@ -7,6 +7,7 @@ use rstest::rstest;
 use tipoff_estimator::G0_MPS2;
 use tipoff_estimator::advice::{Limits, VerdictInputs, verdict};
 use tipoff_estimator::estimates::{critical_wind_speed, tip_off_velocity};
+use tipoff_estimator::field::FieldCheck;
 
 /// A GO under the default limits (site 8.94 m/s, tip-off ≥ 10 m/s, tilt ≤ 20°).
 fn go() -> VerdictInputs {
@@ -65,6 +66,21 @@ const EPS: f64 = 1e-9;
 #[case::nan_v_tip("v_tip NaN", Some("tip-off velocity NaN"))]
 #[case::nan_margin("margin NaN", Some("static margin NaN"))]
 #[case::nan_tilt("tilt NaN", Some("tilt needed NaN"))]
+#[case::field_inside("field inside", None)]
+#[case::field_margin_zero("field margin 0", None)]
+#[case::field_margin_below_zero(
+    "field margin just below 0",
+    Some("predicted landing outside the field")
+)]
+#[case::field_no_landing("field no landing", Some("predicted landing outside the field"))]
+#[case::field_dimension_at_required("field dimension = required", None)]
+#[case::field_dimension_below_required(
+    "field dimension just below required",
+    Some("field too small for the motor's total impulse (122 m across")
+)]
+#[case::field_dimension_nan("field dimension NaN", Some("field too small"))]
+#[case::field_dimension_inf("field dimension inf", Some("field too small"))]
+#[case::field_required_inf("field required inf", Some("field too small"))]
 fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
     let limits = Limits::default();
     let site = limits.site_wind_limit_mps;
@@ -94,6 +110,29 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
         "v_tip NaN" => v.v_tip_mps = f64::NAN,
         "margin NaN" => v.static_margin_cal = f64::NAN,
         "tilt NaN" => v.tilt_needed_deg = f64::NAN,
+        // The field: a landing 10 m inside a 200 m field, a C motor's 400 ft (121.92 m) asked.
+        field if field.starts_with("field") => {
+            let mut f = FieldCheck {
+                margin_m: 10.0,
+                dimension_m: 200.0,
+                required_dimension_m: 400.0 * 0.3048,
+            };
+            match field {
+                "field inside" => {}
+                "field margin 0" => f.margin_m = 0.0,
+                "field margin just below 0" => f.margin_m = -EPS,
+                "field no landing" => f.margin_m = f64::NAN,
+                "field dimension = required" => f.dimension_m = f.required_dimension_m,
+                "field dimension just below required" => {
+                    f.dimension_m = f.required_dimension_m - EPS;
+                }
+                "field dimension NaN" => f.dimension_m = f64::NAN,
+                "field dimension inf" => f.dimension_m = f64::INFINITY,
+                "field required inf" => f.required_dimension_m = f64::INFINITY,
+                other => panic!("unknown case {other}"),
+            }
+            v.field = Some(f);
+        }
         other => panic!("unknown case {other}"),
     }
     let (ok, reasons) = verdict(&v, &limits);
@@ -116,6 +155,7 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
 
 #[test]
 fn verdict_lists_every_reason_in_order() {
+    // All ten reasons, the field's two last.
     let v = VerdictInputs {
         wind_mps: 9.0,
         gust_mps: 12.0,
@@ -125,7 +165,11 @@ fn verdict_lists_every_reason_in_order() {
         tilt_needed_deg: 30.0,
         wind_stale: true,
         motor_selected: false,
-        field: None,
+        field: Some(FieldCheck {
+            margin_m: -5.0,
+            dimension_m: 10.0,
+            required_dimension_m: 100.0,
+        }),
     };
     let (ok, reasons) = verdict(&v, &Limits::default());
     assert!(!ok);
@@ -136,7 +180,16 @@ fn verdict_lists_every_reason_in_order() {
     assert_eq!(
         heads,
         [
-            "no", "wind", "gust", "wind", "gust", "tip-off", "static", "tilt"
+            "no",
+            "wind",
+            "gust",
+            "wind",
+            "gust",
+            "tip-off",
+            "static",
+            "tilt",
+            "predicted",
+            "field"
         ],
         "{reasons:?}"
     );
