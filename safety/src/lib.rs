@@ -11,7 +11,9 @@
 //!   critical wind, whose tip-off velocity or critical wind disagree with the oracle's by more
 //!   than [`PHYSICS_REL_TOL`], or whose margin the oracle finds not positive;
 //! - [`WindOracle`]: from the wind the advisor was fed, kept by the oracle itself: a GO with
-//!   stale wind or despite a gust of the window at a limit, a gust lost from the window.
+//!   stale wind or despite a gust of the window at a limit, a gust lost from the window;
+//! - [`field_violations`]: from the recovery field, by its own geometry: a GO whose predicted
+//!   landing is outside the field (or that the advice itself does not place inside).
 //!
 //! The invariants: never GO when
 //! - the gust reaches the critical wind speed (the advice's or the oracle's), or the gust or the
@@ -21,14 +23,17 @@
 //! - the static margin is not positive (the advice's or the oracle's);
 //! - the tilt the wind calls for exceeds the site's maximum (and the tilt given exceeds it);
 //! - the tip-off velocity is below the minimum (the advice's or the oracle's);
-//! - any number of the advice is not finite.
+//! - any number of the advice is not finite;
+//! - a recovery field is configured and the predicted landing is not inside it.
 //!
 //! Pure: no I/O, no clock, no async (every event carries its `now`).
 
 mod check;
+mod field;
 pub mod physics;
 mod wind;
 
 pub use check::{PHYSICS_REL_TOL, physics_violations, violations};
+pub use field::{field_violations, inside as inside_field};
 pub use physics::PadPhysics;
 pub use wind::{GUST_REL_TOL, WindOracle};

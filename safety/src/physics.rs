@@ -17,7 +17,8 @@
 //!   step, so RK4 is exact there), the rocket held on the pad until the thrust exceeds its
 //!   weight, and the exit located by bisection of the last step.
 //! - **Static margin** (Barrowman, the report's Appendix A): `CNα` and Cp of the nose (volume by
-//!   Simpson's rule over the profile), a conical transition and the fins with the fin–body
+//!   Simpson's rule over the profile), a conical transition and every fin set (the rocket's
+//!   `fins` and its `extra_fins`, such as an imported design's canards) with the fin–body
 //!   interference factor, summed; margin `(Cp − Cg)/d`, `d` the nose diameter.
 //! - **Critical wind speed** (report eq. B4, "Vw_max = tan(α_max)·Vtip"), with the choice
 //!   documented in `docs/physics.md`: `α_max = min(limit, α_crit)`, `α_crit` the smallest angle of
@@ -26,7 +27,7 @@
 
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::motor::Motor;
-use tipoff_estimator::rocket::Rocket;
+use tipoff_estimator::rocket::{Fins, Rocket};
 
 /// Standard gravity (m/s²), by definition.
 const G_MPS2: f64 = 9.806_65;
@@ -219,11 +220,12 @@ struct Term {
 }
 
 /// What the oracle needs of the rocket's aerodynamics.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Aero {
     nose: Term,
     transition: Option<Term>,
-    fins: Term,
+    /// Every fin set: the rocket's `fins`, then its `extra_fins`.
+    fins: Vec<Term>,
     /// Planform (side-view) area of the body, nose to tail (m²), and its centroid (m).
     planform_m2: f64,
     planform_x_m: f64,
@@ -231,6 +233,23 @@ struct Aero {
     sref_m2: f64,
     cutout_cd: f64,
     stall_rad: f64,
+}
+
+/// One fin set with the fin–body interference `Kfb = 1 + R/(s + R)` (`d_ref` the reference
+/// diameter, `r_body` the body radius at the fins).
+fn fin_term(f: &Fins, d_ref: f64, r_body: f64) -> Term {
+    let (cr, ct, s) = (f.root_chord_m, f.tip_chord_m, f.span_m);
+    let sweep = f.sweep_offset_m();
+    let mid_chord_line = s.hypot(sweep + 0.5 * (ct - cr));
+    let interference = (s + 2.0 * r_body) / (s + r_body);
+    let slope = 4.0 * f64::from(f.count) * (s / d_ref).powi(2)
+        / (1.0 + (1.0 + (2.0 * mid_chord_line / (cr + ct)).powi(2)).sqrt());
+    Term {
+        cna: interference * slope,
+        x_m: f.position_m
+            + sweep * (cr + 2.0 * ct) / (3.0 * (cr + ct))
+            + (cr + ct - cr * ct / (cr + ct)) / 6.0,
+    }
 }
 
 /// Simpson's rule of `f` over `[a, b]` with [`NOSE_INTERVALS`] intervals.
@@ -300,21 +319,12 @@ impl Aero {
             }
         };
 
-        // Fins with fin–body interference Kfb = 1 + R/(s + R).
-        let f = &rocket.fins;
-        let (cr, ct, s) = (f.root_chord_m, f.tip_chord_m, f.span_m);
-        let sweep = f.sweep_offset_m();
-        let mid_chord_line = s.hypot(sweep + 0.5 * (ct - cr));
+        // Every fin set: the main one and any further sets (canards, control fins).
         let r_body = d_body / 2.0;
-        let interference = (s + 2.0 * r_body) / (s + r_body);
-        let slope = 4.0 * f64::from(f.count) * (s / d_ref).powi(2)
-            / (1.0 + (1.0 + (2.0 * mid_chord_line / (cr + ct)).powi(2)).sqrt());
-        let fins = Term {
-            cna: interference * slope,
-            x_m: f.position_m
-                + sweep * (cr + 2.0 * ct) / (3.0 * (cr + ct))
-                + (cr + ct - cr * ct / (cr + ct)) / 6.0,
-        };
+        let fins = std::iter::once(&rocket.fins)
+            .chain(&rocket.extra_fins)
+            .map(|f| fin_term(f, d_ref, r_body))
+            .collect();
         Aero {
             nose: nose_term,
             transition,
@@ -335,11 +345,15 @@ impl Aero {
         (cna, if cna != 0.0 { moment / cna } else { 0.0 })
     }
 
-    /// Whole rocket: `CNα` and Cp.
+    /// Whole rocket, every fin set included: `CNα` and Cp.
     fn total(&self) -> (f64, f64) {
         let (cb, xb) = self.body();
-        let cna = cb + self.fins.cna;
-        (cna, (cb * xb + self.fins.cna * self.fins.x_m) / cna)
+        let (mut cna, mut moment) = (cb, cb * xb);
+        for f in &self.fins {
+            cna += f.cna;
+            moment += f.cna * f.x_m;
+        }
+        (cna, moment / cna)
     }
 
     /// The large-angle model's pitching moment about `cg` (times `Q·Sref`), negative when

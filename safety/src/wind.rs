@@ -3,11 +3,13 @@
 use std::collections::VecDeque;
 
 use tipoff_estimator::advice::Limits;
+use tipoff_estimator::field::Field;
 use tipoff_estimator::motor::Motor;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{LaunchAdvice, Time, WindSample};
 
 use crate::check::{PHYSICS_REL_TOL, physics_violations, violations};
+use crate::field::field_violations;
 use crate::physics::PadPhysics;
 
 /// Slack for comparing the advice's gust with the oracle's own window (the advisor sums in
@@ -51,6 +53,8 @@ pub struct WindOracle {
     /// The oracle's physics of each motor it was told of (by designation, manufacturer and
     /// source), or why it has none.
     motors: Vec<(MotorKey, Result<PadPhysics, String>)>,
+    /// The recovery field the advisor was configured with, if any.
+    field: Option<Field>,
 }
 
 impl WindOracle {
@@ -65,7 +69,16 @@ impl WindOracle {
             latest: None,
             pad: None,
             motors: Vec::new(),
+            field: None,
         }
+    }
+
+    /// The recovery field the advisor was configured with (none: no field check): from now on
+    /// every GO must also land inside it by the oracle's own geometry
+    /// ([`field_violations`](crate::field_violations)).
+    pub fn with_field(mut self, field: Option<Field>) -> Self {
+        self.field = field;
+        self
     }
 
     /// The rocket (as the advisor uses it, overrides applied) and the launcher length (m): from
@@ -168,12 +181,16 @@ impl WindOracle {
         }
     }
 
-    /// Violations by an advice published at `now`: [`violations`], and a GO despite stale wind or
-    /// despite a sample of the last `span_s` whose gust reaches a limit, and a gust below one of
-    /// those samples (a gust lost from the window).
+    /// Violations by an advice published at `now`: [`violations`], the pad's physics and the
+    /// field when the oracle has them, and a GO despite stale wind or despite a sample of the last
+    /// `span_s` whose gust reaches a limit, and a gust below one of those samples (a gust lost
+    /// from the window).
     pub fn check(&self, now: Time, advice: &LaunchAdvice) -> Vec<String> {
         let mut out = violations(advice, &self.limits);
         out.extend(self.pad_violations(advice));
+        if let Some(field) = &self.field {
+            out.extend(field_violations(advice, field));
+        }
         let latest = self.latest.unwrap_or(now);
         let fresh = |t: &Time| {
             now.seconds_since(*t) <= self.span_s && latest.seconds_since(*t) <= self.span_s

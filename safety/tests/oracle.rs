@@ -7,11 +7,15 @@
 use approx::assert_relative_eq;
 use rstest::rstest;
 use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel, estimate};
+use tipoff_estimator::field::Field;
+use tipoff_estimator::landing::predict_landing;
 use tipoff_estimator::motor::{Catalog, Motor, ThrustCurve};
-use tipoff_estimator::rocket::Rocket;
+use tipoff_estimator::rocket::{Fins, Rocket};
+use tipoff_estimator::sim::LandingOptions;
 use tipoff_msgs::{LaunchAdvice, Time, WindSample};
 use tipoff_safety::{
-    GUST_REL_TOL, PHYSICS_REL_TOL, PadPhysics, WindOracle, physics_violations, violations,
+    GUST_REL_TOL, PHYSICS_REL_TOL, PadPhysics, WindOracle, field_violations, inside_field,
+    physics_violations, violations,
 };
 
 const ROCKETS: [(&str, &str); 2] = [
@@ -934,4 +938,216 @@ fn each_limit_a_window_gust_reaches_is_flagged_alone(#[case] what: &str) {
     if !flagged {
         assert_eq!(v, Vec::<String>::new(), "{what}");
     }
+}
+
+/// `r` with a further fin set: the main fins' shape at `position_m` with `span_m`.
+fn with_extra_fins(r: &Rocket, span_m: f64, position_m: f64) -> Rocket {
+    let mut out = r.clone();
+    out.extra_fins.push(Fins {
+        span_m,
+        position_m,
+        ..r.fins.clone()
+    });
+    out
+}
+
+#[test]
+fn extra_fin_sets_count_in_the_oracle_sum() {
+    // A second set of the main fins at the same station: by hand (docs/physics.md, "Cross-check
+    // of Cp and margin": fins CNα 9.9711 at 0.10277 m, nose 2 at 0.0155 m) the total is
+    // 2 + 2·9.9711 = 21.9422, Cp = (2·0.0155 + 2·9.9711·0.10277)/21.9422 = 0.094816 m, margin
+    // (0.094816 − 0.0832)/0.013818 = 0.8406 cal. The hand figures have 5 digits: 2e-4 on CNα
+    // and Cp; the margin, a difference of stations, gets Cp's 2e-4 × 0.095 m / 0.0116 m: 2e-3.
+    let r = rocket(0);
+    let m = reference_motor(&r);
+    let limits = Limits::default();
+    let doubled = with_extra_fins(&r, r.fins.span_m, r.fins.position_m);
+    let p = PadPhysics::new(&doubled, &m, 1.0, &limits).expect("physics");
+    let hand_cna = 2.0 + 2.0 * 9.9711;
+    let hand_cp = (2.0 * 0.0155 + 2.0 * 9.9711 * 0.10277) / hand_cna;
+    let rel = |got: f64, want: f64| ((got - want) / want).abs();
+    assert!(rel(p.cna_per_rad, hand_cna) < 2e-4, "CNα {}", p.cna_per_rad);
+    assert!(rel(p.cp_m, hand_cp) < 2e-4, "Cp {} vs {hand_cp}", p.cp_m);
+    assert!(rel(hand_cp, 0.094816) < 1e-5, "the hand Cp {hand_cp}");
+    assert!(
+        rel(p.static_margin_cal, 0.8406) < 2e-3,
+        "margin {}",
+        p.static_margin_cal
+    );
+    // And the estimator's own sum agrees (the same model, another code path), with canards
+    // just behind the nose: small ones (still stable) and large ones (Cp ahead of the CG).
+    for (span_m, stable) in [(0.004, true), (0.012, false)] {
+        let rk = with_extra_fins(&r, span_m, 0.035);
+        let p = PadPhysics::new(&rk, &m, 1.0, &limits).expect("physics");
+        let e = estimate(&rk, &m, &conditions(1.0, 1.0, 1.5), &limits).expect("estimate");
+        assert_eq!(p.static_margin_cal > 0.0, stable, "{span_m} m canards");
+        assert_eq!(e.static_margin_cal > 0.0, stable, "{span_m} m canards");
+        assert!(rel(p.static_margin_cal, e.static_margin_cal) < 1e-4);
+        assert!(p.static_margin_cal < 0.36, "canards move the Cp forward");
+        assert_eq!(e.go, stable, "{:?}", e.reasons);
+    }
+}
+
+#[test]
+fn go_from_an_estimate_that_ignored_the_canards_is_flagged() {
+    // Wrong advice: the GO of the rocket without its canards (margin +0.36 cal), judged by the
+    // oracle's physics of the rocket as built (12 mm canards just behind the nose: Cp ahead
+    // of the CG).
+    let (r, _, right) = right_go();
+    let m = reference_motor(&r);
+    let built = with_extra_fins(&r, 0.012, 0.035);
+    let p = PadPhysics::new(&built, &m, 1.0, &Limits::default()).expect("physics");
+    assert!(p.static_margin_cal < 0.0, "{}", p.static_margin_cal);
+    let v = physics_violations(&right, &p, &Limits::default());
+    assert!(
+        v.iter().any(|v| v.contains("oracle's static margin")),
+        "{v:?}"
+    );
+}
+
+// ---- The recovery field
+
+/// A 200 m × 100 m field, an L (its notch north-east of the pad is outside) and a circle.
+fn fields() -> Vec<(&'static str, Field)> {
+    let polygon = |p: &[[f64; 2]]| Field {
+        radius_m: None,
+        polygon_m: Some(p.to_vec()),
+    };
+    vec![
+        ("circle 120 m", Field::circle(120.0)),
+        (
+            "rectangle",
+            polygon(&[
+                [-100.0, -50.0],
+                [100.0, -50.0],
+                [100.0, 50.0],
+                [-100.0, 50.0],
+            ]),
+        ),
+        (
+            "L, clockwise",
+            polygon(&[
+                [-80.0, -80.0],
+                [-80.0, 80.0],
+                [0.0, 80.0],
+                [0.0, 0.0],
+                [80.0, 0.0],
+                [80.0, -80.0],
+            ]),
+        ),
+    ]
+}
+
+#[test]
+fn field_geometry_agrees_with_the_estimator_off_the_edges() {
+    // The oracle's inside (squares, winding number) against the estimator's margin (hypot, ray
+    // crossing, edge distances) on a 41 × 41 grid over ±150 m, whose points lie off every edge
+    // (steps of 7.3 m): the same answer everywhere, both answers met.
+    let (mut inside, mut outside) = (0, 0);
+    for (name, f) in fields() {
+        f.validate().expect("valid field");
+        for i in -20..=20 {
+            for j in -20..=20 {
+                let (e, n) = (7.3 * f64::from(i) + 0.05, 7.3 * f64::from(j) + 0.05);
+                let ours = inside_field(&f, e, n);
+                assert_eq!(ours, f.margin_m(e, n) >= 0.0, "{name} at ({e}, {n})");
+                if ours {
+                    inside += 1;
+                } else {
+                    outside += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        inside > 1000 && outside > 1000,
+        "{inside} inside, {outside} outside"
+    );
+}
+
+/// A right GO with its predicted landing: the 3DOF's landing of the validation rocket in the
+/// 1 m/s breeze of `right_go`, from the advised tilt, and whether it is inside `field`.
+fn right_go_landing(field: &Field) -> (LaunchAdvice, bool) {
+    let (r, _, mut a) = right_go();
+    let m = reference_motor(&r);
+    let (point, _) = predict_landing(
+        &r,
+        &m,
+        &conditions(1.0, 1.0, 1.5),
+        a.tilt_deg,
+        a.tilt_azimuth_deg,
+        &LandingOptions::default(),
+    )
+    .expect("landing");
+    let p = point.expect("the flight lands");
+    a.landing_east_m = p.east_m;
+    a.landing_north_m = p.north_m;
+    a.landing_distance_m = p.distance_m;
+    a.landing_bearing_deg = p.bearing_deg;
+    a.landing_inside_field = field.margin_m(p.east_m, p.north_m) >= 0.0;
+    let inside = a.landing_inside_field;
+    (a, inside)
+}
+
+#[test]
+fn go_landing_outside_the_field_is_flagged() {
+    let (advice, _) = right_go_landing(&Field::circle(1.0));
+    let d = advice.landing_distance_m;
+    assert!(d > 1.0, "the breeze carries it off the pad: {d} m");
+    let limits = Limits::default();
+    let t = Time::from_secs_f64(1_000.0);
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    let oracle = |field: Field| {
+        let (r, _, _) = right_go();
+        let mut o = WindOracle::new(limits, 10.0, 5.0)
+            .with_pad(&r, 1.0)
+            .with_field(Some(field));
+        o.motor(&reference_motor(&r));
+        o.wind(t, &calm);
+        o
+    };
+    // Right: a field twice the landing distance; the advice says inside, and it is.
+    let big = Field::circle(2.0 * d);
+    let (right, inside) = right_go_landing(&big);
+    assert!(inside);
+    assert_eq!(oracle(big.clone()).check(t, &right), Vec::<String>::new());
+    // Wrong: the same GO on a field of half the landing distance, the advice still claiming
+    // the landing inside (an estimator whose geometry is wrong).
+    let small = Field::circle(0.5 * d);
+    let v = oracle(small.clone()).check(t, &right);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert!(v[0].contains("outside the field"), "{v:?}");
+    // Wrong: a GO whose own landing_inside_field says no (the verdict ignored it).
+    let mut says_outside = right.clone();
+    says_outside.landing_inside_field = false;
+    let v = field_violations(&says_outside, &big);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert!(v[0].contains("not inside"), "{v:?}");
+    // Wrong: a GO with no landing predicted (NaN) is outside whatever the advice says.
+    let mut no_landing = right.clone();
+    no_landing.landing_east_m = f64::NAN;
+    assert!(
+        field_violations(&no_landing, &big)
+            .iter()
+            .any(|v| v.contains("outside the field"))
+    );
+    // Wrong: a landing planted in the L's notch (inside its hull, outside the field).
+    let (_, l) = fields().remove(2);
+    let mut notch = right.clone();
+    (notch.landing_east_m, notch.landing_north_m) = (40.0, 40.0);
+    let v = field_violations(&notch, &l);
+    assert!(v.iter().any(|v| v.contains("outside the field")), "{v:?}");
+    // A NO-GO is never flagged; without a field nothing of the landing is judged.
+    let mut no_go = notch.clone();
+    no_go.go = false;
+    no_go.reasons = vec!["predicted landing outside the field".into()];
+    assert!(field_violations(&no_go, &l).is_empty());
+    let (r, _, _) = right_go();
+    let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, 1.0);
+    o.motor(&reference_motor(&r));
+    o.wind(t, &calm);
+    assert_eq!(o.check(t, &says_outside), Vec::<String>::new());
 }
