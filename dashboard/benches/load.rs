@@ -1,13 +1,18 @@
 //! Load on the dashboard (a bench, not a timed test): 50 WebSocket clients of the range view,
 //! 3 pads with wind at 10 Hz each, published from a Zenoh peer of its own over loopback TCP.
 //! Prints the latency from `put` of a wind sample to its arrival in each client's push (p50,
-//! p99, max), the pushes coalesced away (latest-value channel), and the process's RSS; one more
+//! p99, max), the pushes coalesced away (latest-value channel), and the dashboard's RSS; one more
 //! client completes the WebSocket handshake and then never reads, to show it delays no one and
 //! grows no memory.
+//!
+//! The dashboard runs in a child process of its own (this bench re-run with `--serve`), so its
+//! RSS is read from `/proc/<child>/status` alone, without the publisher's and the 51 clients'.
 //!
 //! `cargo bench -p tipoff-dashboard --bench load [-- SECONDS]` (default 20 s).
 
 use std::collections::HashMap;
+use std::io::{BufRead, BufReader, Read};
+use std::process::{Child, Command, Stdio};
 use std::sync::Arc;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -21,15 +26,16 @@ const PADS: [&str; 3] = ["pad1", "pad2", "pad3"];
 const CLIENTS: usize = 50;
 const RATE_HZ: f64 = 10.0;
 
-fn rss_bytes() -> u64 {
-    std::fs::read_to_string("/proc/self/statm")
+/// A field of `/proc/<pid>/status` in bytes (`VmRSS`, `VmHWM`: the peak), 0 if unreadable.
+fn status_bytes(pid: u32, field: &str) -> u64 {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
         .ok()
         .and_then(|s| {
-            s.split_whitespace()
-                .nth(1)
-                .and_then(|p| p.parse::<u64>().ok())
+            s.lines()
+                .find_map(|l| l.strip_prefix(field)?.strip_prefix(':').map(str::to_owned))
         })
-        .map_or(0, |pages| pages * 4096)
+        .and_then(|v| v.split_whitespace().next()?.parse::<u64>().ok())
+        .map_or(0, |kib| kib * 1024)
 }
 
 fn mib(b: u64) -> f64 {
@@ -65,24 +71,24 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 fn main() {
-    let secs: f64 = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(20.0);
+    let args: Vec<String> = std::env::args().skip(1).collect();
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
         .expect("runtime");
+    if let Some(i) = args.iter().position(|a| a == "--serve") {
+        let endpoint = args.get(i + 1).expect("--serve ENDPOINT").clone();
+        rt.block_on(serve(endpoint));
+        return;
+    }
+    let secs: f64 = args.iter().find_map(|a| a.parse().ok()).unwrap_or(20.0);
     rt.block_on(run(secs));
 }
 
-async fn run(secs: f64) {
-    let port = free_port();
-    let endpoint = format!("tcp/127.0.0.1:{port}");
-    let anemometer = zenoh::open(peer(std::slice::from_ref(&endpoint), &[]))
-        .await
-        .expect("anemometer session");
-    let dash_session = zenoh::open(peer(&[], &[endpoint]))
+/// The child: the dashboard alone, connected to the parent's Zenoh peer. Prints its HTTP
+/// address on one line, then serves until its stdin closes (the parent is done or gone).
+async fn serve(endpoint: String) {
+    let session = zenoh::open(peer(&[], &[endpoint]))
         .await
         .expect("dashboard session");
     let settings = Settings {
@@ -93,12 +99,49 @@ async fn run(secs: f64) {
             lost_after_s: 1.5,
             site_limit_mps: None,
         },
+        field: None,
     };
-    let dash = tipoff_dashboard::start(&dash_session, &settings, Vec::new())
+    let dash = tipoff_dashboard::start(&session, &settings, Vec::new())
         .await
         .expect("dashboard");
-    let url = format!("ws://{}/ws", dash.http_addr());
-    tokio::time::sleep(Duration::from_millis(500)).await;
+    println!("{}", dash.http_addr());
+    tokio::task::spawn_blocking(|| {
+        let mut sink = Vec::new();
+        let _ = std::io::stdin().read_to_end(&mut sink);
+    })
+    .await
+    .expect("stdin");
+    dash.stop().await;
+    let _ = session.close().await;
+}
+
+/// Starts the dashboard child and reads the HTTP address it prints.
+fn spawn_dashboard(endpoint: &str) -> (Child, String) {
+    let exe = std::env::current_exe().expect("this bench's path");
+    let mut child = Command::new(exe)
+        .args(["--serve", endpoint])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("the dashboard child");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("child stdout"))
+        .read_line(&mut line)
+        .expect("the child's address");
+    (child, line.trim().to_string())
+}
+
+async fn run(secs: f64) {
+    let port = free_port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let anemometer = zenoh::open(peer(std::slice::from_ref(&endpoint), &[]))
+        .await
+        .expect("anemometer session");
+    let (mut child, addr) = spawn_dashboard(&endpoint);
+    let pid = child.id();
+    let rss_bytes = || status_bytes(pid, "VmRSS");
+    let url = format!("ws://{addr}/ws");
+    tokio::time::sleep(Duration::from_millis(800)).await;
     let rss_idle = rss_bytes();
 
     // When each sample was put, by its source tag.
@@ -203,6 +246,7 @@ async fn run(secs: f64) {
     }
     all.sort_by(f64::total_cmp);
     let rss_end = rss_bytes();
+    let rss_peak = status_bytes(pid, "VmHWM");
     let rss_max = rss_samples.iter().copied().max().unwrap_or(rss_end);
     let rss_mid = rss_samples.get(rss_samples.len() / 2).copied().unwrap_or(0);
     let min_recv = per_client_received.iter().min().copied().unwrap_or(0);
@@ -222,14 +266,15 @@ async fn run(secs: f64) {
         100.0 * min_recv as f64 / published as f64
     );
     println!(
-        "  RSS (dashboard + publisher + clients, one process): idle {:.1} MiB, mid-run {:.1} MiB, max {:.1} MiB, end {:.1} MiB (goal <= 30 MiB)",
+        "  dashboard RSS (its own process): idle {:.1} MiB, mid-run {:.1} MiB, max sampled {:.1} MiB, peak (VmHWM) {:.1} MiB, end {:.1} MiB (goal <= 30 MiB)",
         mib(rss_idle),
         mib(rss_mid),
         mib(rss_max),
+        mib(rss_peak),
         mib(rss_end)
     );
     drop(stalled);
-    dash.stop().await;
-    let _ = dash_session.close().await;
+    drop(child.stdin.take());
+    let _ = child.wait();
     let _ = anemometer.close().await;
 }

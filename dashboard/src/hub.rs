@@ -18,7 +18,7 @@ use tokio::sync::watch;
 use tracing::warn;
 
 use crate::error::{Error, Result};
-use crate::state::{Limits, PadDetail, PadState, PadView};
+use crate::state::{FieldOutline, Limits, PadDetail, PadState, PadView};
 
 /// Most pads the dashboard tracks; samples for further pads are dropped (and counted).
 pub const MAX_PADS: usize = 64;
@@ -81,6 +81,7 @@ struct Inner {
 pub struct Hub {
     site: String,
     limits: Limits,
+    field: Option<FieldOutline>,
     inner: Mutex<Inner>,
     range: watch::Sender<Utf8Bytes>,
 }
@@ -99,11 +100,12 @@ pub fn decode<T: Message>(bytes: &[u8], encoding: Encoding, max_bytes: usize) ->
 
 impl Hub {
     /// An empty hub for `site`.
-    pub fn new(site: &str, limits: Limits) -> Result<Arc<Self>> {
+    pub fn new(site: &str, limits: Limits, field: Option<FieldOutline>) -> Result<Arc<Self>> {
         keys::validate_name("site", site)?;
         let hub = Arc::new(Self {
             site: site.to_string(),
             limits,
+            field,
             inner: Mutex::new(Inner {
                 pads: BTreeMap::new(),
                 details: HashMap::new(),
@@ -223,7 +225,7 @@ impl Hub {
         self.lock()
             .pads
             .get(pad)
-            .map(|p| p.detail(now, &self.limits))
+            .map(|p| p.detail(now, &self.limits, self.field.as_ref()))
     }
 
     /// What was accepted and refused.
@@ -278,7 +280,10 @@ impl Hub {
             let Some(tx) = inner.details.get(pad).filter(|tx| tx.receiver_count() > 0) else {
                 return;
             };
-            let detail = inner.pads.get(pad).map(|p| p.detail(now, &self.limits));
+            let detail = inner
+                .pads
+                .get(pad)
+                .map(|p| p.detail(now, &self.limits, self.field.as_ref()));
             (tx.clone(), detail)
         };
         if let Some(d) = detail {
@@ -327,6 +332,7 @@ mod tests {
                 lost_after_s: 1.5,
                 site_limit_mps: None,
             },
+            None,
         )
         .expect("hub")
     }

@@ -44,7 +44,7 @@ pub mod subscriber;
 
 pub use error::{Error, Result};
 pub use hub::{Event, Hub};
-pub use state::{Limits, PadView};
+pub use state::{FieldOutline, Limits, PadView};
 pub use subscriber::Sink;
 
 /// The default HTTP address: loopback only (serve a field's Wi-Fi with `--http 0.0.0.0:8080`).
@@ -66,6 +66,8 @@ pub struct Settings {
     pub http: SocketAddr,
     /// Freshness limits.
     pub limits: Limits,
+    /// The recovery field drawn on the pad pages (the nodes' `[field]`), if any.
+    pub field: Option<FieldOutline>,
 }
 
 impl Settings {
@@ -83,6 +85,9 @@ impl Settings {
                 })
             }
         };
+        if let Some(f) = &self.field {
+            f.check()?;
+        }
         check("staleness_s", self.limits.staleness_s)?;
         check("lost_after_s", self.limits.lost_after_s)?;
         if let Some(l) = self.limits.site_limit_mps
@@ -157,7 +162,7 @@ pub async fn start_with(
     settings.validate()?;
     let is_https = https.is_some();
     let scheme = if is_https { "https" } else { "http" };
-    let hub = Hub::new(&settings.site, settings.limits)?;
+    let hub = Hub::new(&settings.site, settings.limits, settings.field.clone())?;
     let listener = TcpListener::bind(settings.http)
         .await
         .map_err(|source| Error::Io {

@@ -32,6 +32,73 @@ pub struct Limits {
     pub site_limit_mps: Option<f64>,
 }
 
+/// The recovery field drawn on the pad page, in metres east and north of the pad: a circle or
+/// a polygon. It is the `[field]` of the nodes' config the dashboard was given; the dashboard
+/// only draws it (whether the landing is inside is the node's verdict, `landing_inside_field`).
+#[derive(Serialize, Clone, Debug, Default, PartialEq)]
+pub struct FieldOutline {
+    /// A circle of this radius about the pad (m).
+    pub radius_m: Option<f64>,
+    /// A polygon, `[east_m, north_m]` points in order around the pad; empty for a circle.
+    pub polygon_m: Vec<[f64; 2]>,
+}
+
+/// Most polygon points a field outline may have.
+pub const MAX_FIELD_POINTS: usize = 256;
+
+impl FieldOutline {
+    /// Checks the outline: exactly one of a positive radius or 3..=[`MAX_FIELD_POINTS`] finite
+    /// points; the error names the bad field and value.
+    pub fn check(&self) -> crate::Result<()> {
+        let bad = |field, expected, value: String| {
+            Err(crate::Error::Setting {
+                field,
+                expected,
+                value,
+            })
+        };
+        match (self.radius_m, self.polygon_m.len()) {
+            (Some(r), 0) if r.is_finite() && r > 0.0 => Ok(()),
+            (Some(r), 0) => bad("field.radius_m", "finite and > 0 m", r.to_string()),
+            (None, n) if (3..=MAX_FIELD_POINTS).contains(&n) => {
+                match self.polygon_m.iter().flatten().find(|v| !v.is_finite()) {
+                    Some(v) => bad("field.polygon_m", "finite metres", v.to_string()),
+                    None => Ok(()),
+                }
+            }
+            (None, n) => bad("field.polygon_m", "3 to 256 points", format!("{n} points")),
+            (Some(_), n) => bad(
+                "field",
+                "a radius or a polygon, not both",
+                format!("a radius and {n} points"),
+            ),
+        }
+    }
+}
+
+/// Where the advice's flight to the ground comes down, as the pad page draws it: the point
+/// and the inside/outside verdict both from the same advice (the node's), the time and speed
+/// from the preview of that advice when it is the one held.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct LandingView {
+    /// `seq` of the advice.
+    pub advice_seq: u64,
+    /// Landing point east of the pad (m).
+    pub east_m: f64,
+    /// Landing point north of the pad (m).
+    pub north_m: f64,
+    /// Distance from the pad (m).
+    pub distance_m: f64,
+    /// Bearing from the pad, deg clockwise from north.
+    pub bearing_deg: f64,
+    /// The advice's verdict: inside the field. `None` when the dashboard draws no field.
+    pub inside_field: Option<bool>,
+    /// Ground hit after ignition (s), from the preview of the same seq.
+    pub landing_time_s: Option<f64>,
+    /// Speed at the ground hit (m/s), from the preview of the same seq.
+    pub landing_speed_mps: Option<f64>,
+}
+
 /// One bin of the wind history.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct WindBin {
@@ -224,6 +291,10 @@ pub struct PadDetail {
     pub preview: Option<PreviewView>,
     /// The latest status.
     pub status: Option<StatusView>,
+    /// Where the latest preview's flight lands, when it flew to the ground.
+    pub landing: Option<LandingView>,
+    /// The field drawn around the pad, when the dashboard was given one.
+    pub field: Option<FieldOutline>,
 }
 
 /// `v < limit`, false when either is NaN.
@@ -419,8 +490,8 @@ impl PadState {
         }
     }
 
-    /// Everything the pad page shows at `now`.
-    pub fn detail(&self, now: Instant, limits: &Limits) -> PadDetail {
+    /// Everything the pad page shows at `now`, with `field` drawn about the pad.
+    pub fn detail(&self, now: Instant, limits: &Limits, field: Option<&FieldOutline>) -> PadDetail {
         let history = self
             .history
             .iter()
@@ -476,11 +547,33 @@ impl PadState {
             rss_bytes: s.rss_bytes,
             received_age_s: secs(now.saturating_duration_since(*t)),
         });
+        // The advice's landing fields are 0 when it predicted none; a landing at the pad itself
+        // is told apart by a landed preview of the same seq.
+        let landed_preview = self
+            .preview
+            .as_ref()
+            .map(|(p, _)| p)
+            .filter(|p| p.summary.outcome == "landed");
+        let landing = self.advice.as_ref().map(|(a, _)| a).and_then(|a| {
+            let preview = landed_preview.filter(|p| p.advice_seq == a.seq);
+            (a.landing_distance_m > 0.0 || preview.is_some()).then(|| LandingView {
+                advice_seq: a.seq,
+                east_m: a.landing_east_m,
+                north_m: a.landing_north_m,
+                distance_m: a.landing_distance_m,
+                bearing_deg: a.landing_bearing_deg,
+                inside_field: field.map(|_| a.landing_inside_field),
+                landing_time_s: preview.map(|p| p.summary.landing_time_s),
+                landing_speed_mps: preview.map(|p| p.summary.landing_speed_mps),
+            })
+        });
         PadDetail {
             view: self.view(now, limits),
             history,
             preview,
             status,
+            landing,
+            field: field.cloned(),
         }
     }
 }
@@ -607,7 +700,7 @@ mod tests {
             p.on_wind(w, t0 + Duration::from_millis(100 * u64::from(i as u32)));
         }
         assert!(p.history_len() <= 601, "{}", p.history_len());
-        let d = p.detail(t0 + Duration::from_secs(1200), &LIMITS);
+        let d = p.detail(t0 + Duration::from_secs(1200), &LIMITS, None);
         assert!(d.history.iter().all(|b| b.ago_s <= 600.0 + 1e-9));
         assert!(d.history.iter().all(|b| (b.gust_mps - 12.0).abs() < 1e-9));
         assert!(d.history.iter().all(|b| (b.speed_mps - 3.0).abs() < 1e-9));
@@ -631,9 +724,125 @@ mod tests {
             },
             t0,
         );
-        let d = p.detail(t0, &LIMITS);
+        let d = p.detail(t0, &LIMITS, None);
         let pts = d.preview.expect("preview").points;
         assert!(pts.len() <= MAX_PREVIEW_POINTS + 1, "{}", pts.len());
         assert_eq!(pts.last().expect("points").y_m, 1000.0);
+    }
+
+    fn landed_preview(seq: u64, east: f64, north: f64) -> TrajectoryPreview {
+        let mut p = TrajectoryPreview {
+            advice_seq: seq,
+            ..Default::default()
+        };
+        p.summary.outcome = "landed".into();
+        p.summary.landing_east_m = east;
+        p.summary.landing_north_m = north;
+        p.summary.landing_distance_m = east.hypot(north);
+        p.summary.landing_bearing_deg = 90.0;
+        p.summary.landing_time_s = 98.0;
+        p
+    }
+
+    #[test]
+    fn landing_is_the_advices_with_its_own_verdict() {
+        let t0 = Instant::now();
+        let field = FieldOutline {
+            radius_m: Some(300.0),
+            polygon_m: Vec::new(),
+        };
+        let mut p = PadState::new("pad1");
+        let mut a = advice(true, 3.0, 8.0);
+        a.seq = 7;
+        a.landing_east_m = 488.0;
+        a.landing_north_m = -1.5;
+        a.landing_distance_m = 488.0_f64.hypot(1.5);
+        a.landing_inside_field = false;
+        p.on_advice(a.clone(), t0);
+        // No preview yet: the advice's point and verdict, no time or speed.
+        let l = p
+            .detail(t0, &LIMITS, Some(&field))
+            .landing
+            .expect("a landing");
+        assert_eq!((l.east_m, l.north_m, l.advice_seq), (488.0, -1.5, 7));
+        assert_eq!(l.inside_field, Some(false));
+        assert_eq!(l.landing_time_s, None);
+        // The preview of the same seq adds its time and speed; its own point is not used.
+        p.on_preview(landed_preview(7, 10.0, 0.0), t0);
+        let d = p.detail(t0, &LIMITS, Some(&field));
+        let l = d.landing.expect("landing");
+        assert_eq!((l.east_m, l.landing_time_s), (488.0, Some(98.0)));
+        assert_eq!(d.field.as_ref(), Some(&field));
+        // A preview of another seq adds nothing.
+        p.on_preview(landed_preview(6, 10.0, 0.0), t0);
+        let l = p
+            .detail(t0, &LIMITS, Some(&field))
+            .landing
+            .expect("landing");
+        assert_eq!(l.landing_time_s, None);
+        // No field drawn: no inside/outside shown either.
+        assert_eq!(
+            p.detail(t0, &LIMITS, None).landing.expect("l").inside_field,
+            None
+        );
+        // An advice that predicted no landing (all zero) and no landed preview: nothing drawn.
+        a.landing_east_m = 0.0;
+        a.landing_north_m = 0.0;
+        a.landing_distance_m = 0.0;
+        p.on_advice(a.clone(), t0);
+        assert!(p.detail(t0, &LIMITS, Some(&field)).landing.is_none());
+        // ... but a landed preview of that seq says it came down at the pad.
+        p.on_preview(landed_preview(7, 0.0, 0.0), t0);
+        assert!(p.detail(t0, &LIMITS, Some(&field)).landing.is_some());
+    }
+
+    #[test]
+    fn field_outline_checked_naming_the_field() {
+        let circle = |r| FieldOutline {
+            radius_m: Some(r),
+            polygon_m: Vec::new(),
+        };
+        assert!(circle(250.0).check().is_ok());
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = circle(bad).check().expect_err("bad radius").to_string();
+            assert!(e.contains("field.radius_m"), "{e}");
+        }
+        let square = vec![
+            [-100.0, -100.0],
+            [100.0, -100.0],
+            [100.0, 100.0],
+            [-100.0, 100.0],
+        ];
+        let poly = |pts: Vec<[f64; 2]>| FieldOutline {
+            radius_m: None,
+            polygon_m: pts,
+        };
+        assert!(poly(square.clone()).check().is_ok());
+        let e = poly(square[..2].to_vec())
+            .check()
+            .expect_err("2 points")
+            .to_string();
+        assert!(
+            e.contains("field.polygon_m") && e.contains("2 points"),
+            "{e}"
+        );
+        let mut nan = square.clone();
+        nan[1][0] = f64::NAN;
+        assert!(poly(nan).check().is_err());
+        assert!(
+            poly(vec![[0.0, 0.0]; MAX_FIELD_POINTS + 1])
+                .check()
+                .is_err()
+        );
+        let both = FieldOutline {
+            radius_m: Some(10.0),
+            polygon_m: square,
+        };
+        assert!(
+            both.check()
+                .expect_err("both")
+                .to_string()
+                .contains("not both")
+        );
     }
 }

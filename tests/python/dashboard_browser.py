@@ -8,7 +8,9 @@ is the anemometer (eclipse-zenoh, listening so the dashboard reads the wind too)
   1. the range page loads with no console error and both tiles show GO;
   2. the tilt and azimuth shown equal the node's advice of the seq the tile shows;
   3. pad2's rocket name is shown as text (no <img> element anywhere, no alert);
-  4. the pad page draws its chart, compass (wind arrow and lean) and trajectory;
+  4. the pad page draws its chart, compass (wind arrow and lean) and trajectory, and its plan
+     view the field (pad1's `[field]`, a circle) and the landing point of the node's preview,
+     with the node's inside/outside verdict for that seq;
   5. a gust above the critical wind turns pad1's tile GO -> NO-GO;
   6. pad1's node killed (SIGKILL) -> its tile shows NO DATA within 2 s;
   7. the dashboard killed -> the page shows NO DATA on every tile within 2 s (its own clock).
@@ -42,6 +44,8 @@ SITE = "field"
 XSS = "<img src=x onerror=alert(1)>"
 WAIT_S = 30.0
 NO_DATA_WITHIN_S = 2.0
+# pad1's recovery field, a circle about the pad (m): drawn on its pad page.
+FIELD_RADIUS_M = 150.0
 
 
 def free_port():
@@ -140,8 +144,11 @@ def main():
     configs = {}
     for pad, rocket in (("pad1", rocket_path), ("pad2", xss_rocket)):
         path = os.path.join(tmp, f"{pad}.toml")
+        text = config_text.replace(f'rocket = "{rocket_rel}"', f"rocket = {json.dumps(rocket)}")
+        if pad == "pad1":
+            text += f"\n[field]\nradius_m = {FIELD_RADIUS_M}\n"
         with open(path, "w") as f:
-            f.write(config_text.replace(f'rocket = "{rocket_rel}"', f"rocket = {json.dumps(rocket)}"))
+            f.write(text)
         configs[pad] = path
 
     procs = {}
@@ -186,6 +193,14 @@ def main():
                 advices[(a["pad"], a["seq"])] = a
 
         advice_sub = session.declare_subscriber(f"tipoff/{SITE}/*/advice", on_advice)
+        previews = {}
+
+        def on_preview(sample):
+            p = json.loads(sample.payload.to_bytes())
+            with lock:
+                previews[(p["pad"], p["advice_seq"])] = p
+
+        preview_sub = session.declare_subscriber(f"tipoff/{SITE}/*/preview", on_preview)
         wind = Wind(session, list(configs))
         wind.start()
 
@@ -255,6 +270,37 @@ def main():
             )
 
         wait_for("the pad page's chart, compass and trajectory", drawn)
+
+        def landing_shown():
+            got = driver.execute_script(
+                "const c = document.querySelector('#landing-point');"
+                "const f = document.querySelector('#field-outline');"
+                "if (!c || !f) return null;"
+                "return [c.dataset.seq, c.dataset.eastM, c.dataset.northM, f.getAttribute('r'),"
+                " document.querySelector('#landing-summary').textContent];"
+            )
+            if not got:
+                return None
+            seq, east, north, r, text = got
+            with lock:
+                a = advices.get(("pad1", int(seq)))
+                p = previews.get(("pad1", int(seq)))
+            return (a, p, float(east), float(north), float(r), text) if a else None
+
+        a, p, east, north, r, text = wait_for("the landing point of an advice", landing_shown)
+        assert east == a["landing_east_m"] and north == a["landing_north_m"], (east, north, a)
+        assert a["landing_distance_m"] > 0, a["landing_distance_m"]
+        assert r > 0, r
+        verdict = "inside the field" if a["landing_inside_field"] else "OUTSIDE the field"
+        assert verdict in text, (verdict, text)
+        if p:
+            s = p["summary"]
+            # The node's preview flies the advice's flight: the same landing point.
+            assert s["outcome"] == "landed", s["outcome"]
+            assert abs(s["landing_east_m"] - east) <= 1e-6 * max(1.0, abs(east)), (s, east)
+        checks.append(f"pad page plan view: field r = {FIELD_RADIUS_M} m drawn, landing point"
+                      f" {east:.0f} m E {north:.0f} m N = the node's advice #{a['seq']},"
+                      f" '{verdict}' as that advice says")
         errors = console_errors(driver)
         assert not errors, f"console errors on the pad page: {errors}"
         checks.append("pad page draws its chart, compass (wind, lean) and trajectory")
@@ -306,7 +352,7 @@ def main():
         wait_for("pad2 NO DATA", lambda: tile_state(driver, "pad2") == "no-data",
                  timeout=NO_DATA_WITHIN_S, period=0.02)
         checks.append(f"dashboard killed: the page shows NO DATA after {time.monotonic() - t0:.2f} s")
-        del advice_sub
+        del advice_sub, preview_sub
     except Exception:
         for name, log in logs.items():
             log.seek(0)

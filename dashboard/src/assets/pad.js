@@ -184,11 +184,66 @@
     const apex = p.points.reduce((a, b) => (b.y_m > a.y_m ? b : a));
     g.appendChild(S("circle", { cx: X(apex.x_m), cy: Y(apex.y_m), r: 6, fill: "#b00000" }));
     g.appendChild(S("text", { x: X(apex.x_m) + 10, y: Y(apex.y_m) + 18, class: "label" }, "apogee " + apex.y_m.toFixed(0) + " m"));
-    // Issue 16: the landing point and its dispersion ellipse go in this group.
-    g.appendChild(S("g", { id: "landing" }));
     summary.textContent = "apogee " + T.fmt(p.apogee_m, 0, " m") + " at " + T.fmt(p.time_to_apogee_s, 1, " s") +
       ", " + T.fmt(p.downrange_m, 0, " m") + " downrange; tilt " + T.fmt(p.tilt_deg, 1, "°") + " toward " +
       T.bearing(p.tilt_azimuth_deg) + "; " + String(p.outcome || "") + "; received " + T.fmt(p.received_age_s, 1, " s") + " ago";
+  }
+
+  // Plan view, north up, metres east/north of the pad: the field (from the dashboard's config),
+  // the pad, the drift line and the predicted landing point (and its ellipse when sent).
+  function drawLanding(d) {
+    const g = document.getElementById("landing-map");
+    T.clear(g);
+    const summary = document.getElementById("landing-summary");
+    const l = d.landing;
+    const f = d.field;
+    const poly = f && Array.isArray(f.polygon_m) ? f.polygon_m.filter((p) => Array.isArray(p) && T.num(p[0]) && T.num(p[1])) : [];
+    const e = l && l.ellipse && T.num(l.ellipse.semi_major_m) && T.num(l.ellipse.semi_minor_m) ? l.ellipse : null;
+    // The scale: everything drawn fits in 130 of the 150 half-width.
+    let extent = 10;
+    if (f && T.num(f.radius_m)) extent = Math.max(extent, f.radius_m);
+    for (const p of poly) extent = Math.max(extent, Math.abs(p[0]), Math.abs(p[1]));
+    if (l && T.num(l.east_m) && T.num(l.north_m)) {
+      extent = Math.max(extent, Math.abs(l.east_m), Math.abs(l.north_m));
+      if (e) extent = Math.max(extent, Math.abs(l.east_m) + e.semi_major_m, Math.abs(l.north_m) + e.semi_major_m);
+    }
+    const k = 130 / extent;
+    const X = (east) => east * k;
+    const Y = (north) => -north * k;
+    const outside = l && l.inside_field === false;
+    const fieldClass = "field" + (outside ? " outside" : "");
+    if (f && T.num(f.radius_m)) {
+      g.appendChild(S("circle", { cx: 0, cy: 0, r: f.radius_m * k, class: fieldClass, id: "field-outline" }));
+    } else if (poly.length >= 3) {
+      g.appendChild(S("polygon", { points: poly.map((p) => `${X(p[0]).toFixed(1)},${Y(p[1]).toFixed(1)}`).join(" "), class: fieldClass, id: "field-outline" }));
+    }
+    // A scale bar of a round length near a quarter of the view.
+    const step = niceStep(extent * 1.25);
+    g.appendChild(S("line", { x1: -140, y1: 140, x2: -140 + step * k, y2: 140, class: "axis" }));
+    g.appendChild(S("text", { x: -140, y: 132, class: "small" }, step + " m"));
+    g.appendChild(S("text", { x: 0, y: -136, "text-anchor": "middle", class: "cardinal" }, "N"));
+    if (l && T.num(l.east_m) && T.num(l.north_m)) {
+      if (e) {
+        const rot = T.num(e.major_bearing_deg) ? e.major_bearing_deg - 90 : 0;
+        const cx = T.num(e.east_m) ? X(e.east_m) : X(l.east_m);
+        const cy = T.num(e.north_m) ? Y(e.north_m) : Y(l.north_m);
+        g.appendChild(S("ellipse", { cx, cy, rx: e.semi_major_m * k, ry: e.semi_minor_m * k, class: "ellipse", id: "landing-ellipse", transform: `rotate(${rot} ${cx} ${cy})` }));
+      }
+      const x = X(l.east_m), y = Y(l.north_m);
+      g.appendChild(S("line", { x1: 0, y1: 0, x2: x, y2: y, class: "drift" }));
+      const cross = S("g", { id: "landing-point", "data-east-m": l.east_m, "data-north-m": l.north_m, "data-seq": l.advice_seq });
+      cross.appendChild(S("line", { x1: x - 7, y1: y - 7, x2: x + 7, y2: y + 7, class: "landing-point" }));
+      cross.appendChild(S("line", { x1: x - 7, y1: y + 7, x2: x + 7, y2: y - 7, class: "landing-point" }));
+      g.appendChild(cross);
+      const where = l.inside_field === true ? ", inside the field" : l.inside_field === false ? ", OUTSIDE the field" : "";
+      summary.textContent = "lands " + T.fmt(l.distance_m, 0, " m") + " toward " + T.bearing(l.bearing_deg) +
+        (T.num(l.landing_time_s) ? " after " + T.fmt(l.landing_time_s, 0, " s") + " at " + T.fmt(l.landing_speed_mps, 1, " m/s") : "") + where +
+        (e ? "; ellipse " + T.fmt(e.semi_major_m, 0, " m") + " × " + T.fmt(e.semi_minor_m, 0, " m") : "") +
+        (f ? "" : "; no field configured");
+    } else {
+      summary.textContent = "no landing predicted yet" + (f ? "" : "; no field configured");
+    }
+    g.appendChild(S("circle", { cx: 0, cy: 0, r: 5, fill: "#000", id: "landing-pad" }));
   }
 
   function drawInputs(d, j) {
@@ -224,6 +279,7 @@
     drawGauge(data);
     drawChart(data);
     drawTrajectory(data);
+    drawLanding(data);
     drawInputs(data, j);
   }
 

@@ -13,7 +13,7 @@ use clap::Args;
 use tipoff_dashboard::Sink;
 use tipoff_dashboard::foxglove::FoxgloveServer;
 use tipoff_dashboard::{
-    DEFAULT_HTTP_ADDR, DEFAULT_LOST_AFTER_S, DEFAULT_STALENESS_S, Limits, Settings,
+    DEFAULT_HTTP_ADDR, DEFAULT_LOST_AFTER_S, DEFAULT_STALENESS_S, FieldOutline, Limits, Settings,
 };
 
 use super::common::ZenohArgs;
@@ -69,6 +69,14 @@ pub fn limits_for(config: &NodeConfig) -> Limits {
     }
 }
 
+/// The config's `[field]` as the dashboard draws it.
+pub fn field_for(config: &NodeConfig) -> Option<FieldOutline> {
+    config.field.as_ref().map(|f| FieldOutline {
+        radius_m: f.radius_m,
+        polygon_m: f.polygon_m.clone().unwrap_or_default(),
+    })
+}
+
 /// The settings the flags and the config say.
 pub fn settings(args: &DashboardArgs) -> anyhow::Result<Settings> {
     if args.zenoh.pad.is_some() {
@@ -107,6 +115,7 @@ pub fn settings(args: &DashboardArgs) -> anyhow::Result<Settings> {
         site,
         http: args.http,
         limits,
+        field: config.as_ref().and_then(field_for),
     };
     settings.validate()?;
     Ok(settings)

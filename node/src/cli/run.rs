@@ -206,6 +206,7 @@ async fn start_dashboard(
         site: config.site.clone(),
         http,
         limits: super::dashboard::limits_for(config),
+        field: super::dashboard::field_for(config),
     };
     match tipoff_dashboard::start(session, &settings, Vec::new()).await {
         Ok(d) => Ok(d),

@@ -84,6 +84,7 @@ async fn rig(c: &NodeConfig) -> Rig {
         site: SITE.into(),
         http: "127.0.0.1:0".parse().expect("addr"),
         limits: limits(),
+        field: None,
     };
     let dash = bounded(
         "the dashboard to start",
