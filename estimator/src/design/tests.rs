@@ -171,12 +171,14 @@ fn thrust_error_alone_has_interior_fin_optimum() {
     let left = p.point(o.value - 1e-3).expect("left");
     let right = p.point(o.value + 1e-3).expect("right");
     assert!(left.ymax_m < o.ymax_m && right.ymax_m < o.ymax_m);
-    // The report: 3 mm more span costs about 1 %; a 30 mm span about 250 m.
+    // The report: 3 mm more span costs about 1 %; a 30 mm span about 250 m. That figure is
+    // read off the report's Figure 6 ("about 250 m": ±2 % as read), and our margin is 0.25 cal
+    // smaller than the report's at every span (READING-NOTES): 3 % relative to the report's.
     let plus3 = p.point(o.value + 3e-3).expect("+3 mm");
     let loss = 1.0 - plus3.ymax_m / o.ymax_m;
     assert!(loss > 0.002 && loss < 0.02, "loss {loss}");
     let at30 = p.point(0.030).expect("30 mm");
-    approx::assert_relative_eq!(at30.ymax_m, 250.0, max_relative = 0.05);
+    crate::pin::assert_rel("Ymax at 30 mm vs the report's", at30.ymax_m, 250.0, 0.03);
     // Larger fins are safer: the margin grows with the span.
     assert!(at30.static_margin_cal > 0.9 && at30.static_margin_cal < 1.0);
 }
@@ -264,12 +266,21 @@ fn sweep_with_3dof_reports_apogees() {
     let p = problem(Variable::FinSpan, scenario(0.914, 0.0, 0.0, -0.011));
     let grid = linspace(0.018, 0.030, 5);
     let sw = sweep(&p, &grid, Some(&SimConfig::default()), &mut |_, _| {}).expect("sweep");
+    let mut worst = 0.0_f64;
     for pt in &sw.points {
         let a = pt.apogee_3dof_m.expect("3DOF apogee");
         assert_eq!(pt.outcome_3dof.as_deref(), Some("apogee"));
-        // The estimate and the 3DOF agree within a few per cent (the report: about 1 m).
-        approx::assert_relative_eq!(a, pt.ymax_m, max_relative = 0.04);
+        // The estimate against the 3DOF, an independent model of the same flight, relative to
+        // the 3DOF's apogee. The report finds about 1 m (0.4 %); ours is low by 1.9 % at most
+        // (measured, at 18 mm, 0.2 cal, where the thrust estimates part: docs/validation.md,
+        // "Altitude against fin span"), so 2.5 %.
+        worst = worst.max(((pt.ymax_m - a) / a).abs());
+        crate::pin::assert_rel("estimate vs 3DOF apogee", pt.ymax_m, a, 0.025);
     }
+    eprintln!(
+        "estimate vs 3DOF over 18–30 mm: within {:.2} %",
+        100.0 * worst
+    );
     assert!(sw.optimum_3dof.is_some());
 }
 
@@ -594,7 +605,7 @@ fn cg_forward_reproduces_figure_6() {
     // READING-NOTES: the report's fin-span figures fit a Cg ≈ 3.5 mm forward of the printed
     // 83.2 mm. There the report's own numbers come back: the optimum at 17 mm (we accept
     // 16.5–19 mm), 0.36 cal at 17 mm, "about .6" at 20 mm, 20 mm costing about 1 % (0.3–1.5 %)
-    // and about 250 m at 30 mm (5 %).
+    // and about 250 m at 30 mm (3 %).
     let (r, m) = validation();
     let p = Problem {
         rocket: r.with_cg(0.0832 - 0.0035).expect("cg"),
@@ -616,10 +627,12 @@ fn cg_forward_reproduces_figure_6() {
     assert_abs_diff_eq!(at20.static_margin_cal, 0.6, epsilon = 0.05);
     let loss = 1.0 - at20.ymax_m / o.ymax_m;
     assert!(loss > 0.003 && loss < 0.015, "loss {loss}");
-    approx::assert_relative_eq!(
+    // The report's "about 250 m" at 30 mm, as read off its Figure 6 (±2 %): 3 % of it.
+    crate::pin::assert_rel(
+        "Ymax at 30 mm vs the report's",
         p.point(0.030).expect("30 mm").ymax_m,
         250.0,
-        max_relative = 0.05
+        0.03,
     );
 }
 

@@ -922,7 +922,32 @@ mod tests {
         }
         assert!(points[0].get("apogee_3dof_m").is_none());
         assert_eq!(v["optimum"]["kind"], "interior");
-        assert!(v["optimum"]["ymax_m"].as_f64().expect("ymax") > 200.0);
+        // The optimum against figures derived elsewhere, each relative to its expected value:
+        // - docs/validation.md ("Altitude against fin span") prints this case (β −0.011 rad
+        //   alone, 0.914 m, the default induced turn loss) as 19.69 mm and 259.8 m: half a unit
+        //   of the last printed digit;
+        // - the 3DOF, another model of the same flight, flies that span within 2 % of the
+        //   estimate (docs: 1–2 % apart above the stable edge; the report: about 1 m).
+        let rel = |got: f64, want: f64| ((got - want) / want).abs();
+        let span_m = v["optimum"]["fin_span_m"].as_f64().expect("span");
+        let ymax_m = v["optimum"]["ymax_m"].as_f64().expect("ymax");
+        assert!(
+            rel(span_m, 0.019_69) <= 0.000_005 / 0.019_69,
+            "span {span_m} m"
+        );
+        assert!(rel(ymax_m, 259.8) <= 0.05 / 259.8, "Ymax {ymax_m} m");
+        let flown = sweep(
+            &problem,
+            &[span_m, span_m + 1e-3],
+            Some(&SimConfig::default()),
+            &mut |_, _| {},
+        )
+        .expect("3DOF sweep");
+        let apogee_m = flown.points[0].apogee_3dof_m.expect("3DOF apogee");
+        assert!(
+            rel(ymax_m, apogee_m) <= 0.02,
+            "estimate {ymax_m} m vs 3DOF {apogee_m} m"
+        );
         run(&DesignCommand::Fins(args)).expect("runs");
     }
 
