@@ -958,8 +958,10 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
         .as_deref()
         .and_then(|t| Rocket::from_toml_str(t, ROCKET_ATTACHMENT).ok())
         .unwrap_or_else(|| advisor.rocket().clone());
+    // And the recovery field the advisor was given, if any: a GO must land inside it.
     let mut oracle = WindOracle::new(settings.limits, settings.span_s, settings.staleness_s)
-        .with_pad(&pad_rocket, settings.launcher_m);
+        .with_pad(&pad_rocket, settings.launcher_m)
+        .with_field(settings.landing.field.clone());
     if let Some(m) = advisor.motor() {
         oracle.motor(m);
     }

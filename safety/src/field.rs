@@ -36,12 +36,10 @@ pub fn field_violations(advice: &LaunchAdvice, field: &Field) -> Vec<String> {
 }
 
 /// Whether `(east_m, north_m)` lies inside `field` or on its edge. A field with neither shape,
-/// or with both, contains nothing (the advisor refuses such a field); non-finite coordinates
-/// are never inside.
+/// or with both, contains nothing (the advisor refuses such a field). Non-finite coordinates
+/// are never inside, by the comparisons themselves: every comparison with NaN is false, and an
+/// infinite point is beyond every edge of a finite field.
 pub fn inside(field: &Field, east_m: f64, north_m: f64) -> bool {
-    if !(east_m.is_finite() && north_m.is_finite()) {
-        return false;
-    }
     match (field.radius_m, field.polygon_m.as_deref()) {
         (Some(r), None) => east_m * east_m + north_m * north_m <= r * r,
         (None, Some(points)) if points.len() >= 3 => {
@@ -117,6 +115,7 @@ mod tests {
         assert!(!inside(&c, -100.0, -0.001));
         assert!(!inside(&c, f64::NAN, 0.0));
         assert!(!inside(&c, f64::INFINITY, 0.0));
+        assert!(!inside(&c, 0.0, f64::NEG_INFINITY));
     }
 
     #[test]
@@ -141,6 +140,19 @@ mod tests {
                 !inside(&f, 150.0, 50.0),
                 "on the line of an edge, beyond its end"
             );
+            for (e, n) in [
+                (f64::NAN, 0.0),
+                (0.0, f64::NAN),
+                (f64::INFINITY, 0.0),
+                (f64::NEG_INFINITY, 0.0),
+                (0.0, f64::INFINITY),
+                (0.0, f64::NEG_INFINITY),
+                (f64::INFINITY, f64::INFINITY),
+            ] {
+                assert!(!inside(&f, e, n), "({e}, {n})");
+            }
+            // Within rounding of an edge (1e-10 m off a 100 m edge) counts as on it.
+            assert!(inside(&f, 100.0 + 1e-10, 0.0));
         }
         // An L: the notch (x > 0, y > 0) is outside although inside the hull.
         let l = polygon(&[
