@@ -91,6 +91,10 @@ impl axum::serve::Listener for HttpsListener {
                     continue;
                 }
             };
+            // TCP_NODELAY, as for plain HTTP (crate::server::serve).
+            if let Err(e) = tcp.set_nodelay(true) {
+                debug!(%addr, error = %e, "TCP_NODELAY refused");
+            }
             match tokio::time::timeout(HANDSHAKE_TIMEOUT, self.acceptor.accept(tcp)).await {
                 Ok(Ok(tls)) => return (tls, addr),
                 Ok(Err(e)) => debug!(%addr, error = %e, "TLS handshake refused"),

@@ -19,8 +19,10 @@ use axum::extract::{Path, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
+use axum::serve::ListenerExt;
 use tokio::net::TcpListener;
 use tokio::sync::watch;
+use tracing::debug;
 
 use crate::hub::Hub;
 
@@ -243,6 +245,14 @@ pub async fn serve(
 ) -> std::io::Result<()> {
     match tls {
         None => {
+            // TCP_NODELAY: a push is one small frame; with Nagle's algorithm it waits for the
+            // ACK of the previous one, which the browser delays by up to 40 ms (the load bench's
+            // p99 was 47 ms with it, in release).
+            let listener = listener.tap_io(|tcp| {
+                if let Err(e) = tcp.set_nodelay(true) {
+                    debug!(error = %e, "TCP_NODELAY refused");
+                }
+            });
             axum::serve(listener, app)
                 .with_graceful_shutdown(shutdown)
                 .await
