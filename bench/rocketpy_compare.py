@@ -67,8 +67,10 @@ def load_rocket(path: Path) -> dict:
     }
 
 
-def rocketpy_flight(rk: dict, wind_mps: float, rail_m: float):
-    """Builds and flies the rocket in RocketPy; returns (flight, seconds taken by Flight())."""
+def rocketpy_flight(rk: dict, wind_mps: float, rail_m: float, parachute: dict | None = None):
+    """Builds and flies the rocket in RocketPy; returns (flight, seconds taken by Flight()).
+    With `parachute` (name, cd_s, trigger, radius) it flies on to the ground under it
+    (bench/rocketpy_landing.py), else it stops at apogee."""
     from rocketpy import Environment, Flight, GenericMotor, Rocket
 
     r = rk["file"]
@@ -121,6 +123,8 @@ def rocketpy_flight(rk: dict, wind_mps: float, rail_m: float):
         position=f["position_m"],
         sweep_length=rk["sweep_m"],
     )
+    if parachute is not None:
+        rocket.add_parachute(**parachute)
     t0 = time.perf_counter()
     flight = Flight(
         rocket=rocket,
@@ -128,7 +132,7 @@ def rocketpy_flight(rk: dict, wind_mps: float, rail_m: float):
         rail_length=rail_m,
         inclination=90,
         heading=90,
-        terminate_on_apogee=True,
+        terminate_on_apogee=parachute is None,
     )
     return flight, time.perf_counter() - t0, rocket
 

@@ -179,6 +179,11 @@ impl Limits {
     }
 }
 
+/// NO-GO reason while a field is configured and no landing ellipse is known yet (the
+/// dispersion runs at a bounded rate, after the advice it belongs to).
+pub const LANDING_ELLIPSE_PENDING_REASON: &str =
+    "landing ellipse not computed yet (the field check needs the dispersion)";
+
 /// Everything the safety verdict looks at.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct VerdictInputs {
@@ -256,6 +261,9 @@ pub fn verdict(v: &VerdictInputs, limits: &Limits) -> (bool, Vec<String>) {
                 "predicted landing outside the field (ellipse included: margin {:.0} m)",
                 f.margin_m
             ));
+        }
+        if !f.ellipse_included {
+            reasons.push(LANDING_ELLIPSE_PENDING_REASON.to_string());
         }
         let big_enough = f.dimension_m.is_finite()
             && f.required_dimension_m.is_finite()
@@ -354,6 +362,9 @@ pub struct Estimate {
     /// The recovery field's check, when a field is configured.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub field: Option<FieldCheck>,
+    /// The landing ellipse the field check used, when one is known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing_ellipse: Option<crate::sim::dispersion::LandingEllipse>,
 }
 
 impl Estimate {
@@ -470,6 +481,7 @@ pub fn advise(
         reasons: Vec::new(),
         landing: None,
         field: None,
+        landing_ellipse: None,
     };
     e.reassess(limits, false);
     e

@@ -204,6 +204,10 @@ pub struct FieldCheck {
     pub dimension_m: f64,
     /// The codes' minimum for the motor (m).
     pub required_dimension_m: f64,
+    /// Whether the margin includes the landing ellipse (the dispersion); without it the
+    /// verdict is NO-GO ([`crate::advice::verdict`]): a point alone says nothing of the spread.
+    #[serde(default)]
+    pub ellipse_included: bool,
 }
 
 impl FieldCheck {

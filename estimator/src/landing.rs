@@ -12,6 +12,9 @@ use crate::error::Result;
 use crate::field::{Field, FieldCheck, LandingPoint, required_site_dimension_m};
 use crate::motor::Motor;
 use crate::rocket::Rocket;
+use serde::{Deserialize, Serialize};
+
+use crate::sim::dispersion::{EllipseShape, LandingEllipse};
 use crate::sim::{LandingOptions, Outcome, preview};
 
 /// The landing of `rocket` with `motor` under `cond`, launched `tilt_deg` toward
@@ -44,24 +47,146 @@ pub fn predict_landing(
     Ok((point, s.apogee_m))
 }
 
-/// The field check of a landing (none: no landing predicted), with `spread_m` the dispersion
-/// ellipse's semi-major axis (0 when none is known), for `motor` flying to `apogee_m`.
+/// The field check of a landing (none: no landing predicted) and, when one is known, its
+/// dispersion ellipse ([`crate::sim::dispersion`]), for `motor` flying to `apogee_m`. The
+/// margin is the least of the point's and of the ellipse's (its centre and edge).
 pub fn check_field(
     field: &Field,
     landing: Option<&LandingPoint>,
-    spread_m: f64,
+    ellipse: Option<&LandingEllipse>,
     motor: &Motor,
     apogee_m: f64,
 ) -> FieldCheck {
     let margin_m = match landing {
-        Some(p) => field.margin_m(p.east_m, p.north_m) - spread_m.max(0.0),
+        Some(p) => {
+            let point = field.margin_m(p.east_m, p.north_m);
+            ellipse.map_or(point, |e| point.min(e.margin_m(field)))
+        }
         None => f64::NAN,
     };
     FieldCheck {
         margin_m,
         dimension_m: field.min_dimension_m(),
         required_dimension_m: required_site_dimension_m(motor.total_impulse_ns(), apogee_m).0,
+        ellipse_included: ellipse.is_some(),
     }
+}
+
+/// How the launcher's tilt is chosen (`tilt_policy` in `node.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TiltPolicy {
+    /// Tilt with the wind by `|γ_wind|` (the report's; the most altitude).
+    #[default]
+    Altitude,
+    /// The tilt within the site's limit that keeps the landing ellipse inside the field with
+    /// the most margin, or (no field) brings the landing closest to the pad.
+    Recovery,
+}
+
+impl TiltPolicy {
+    /// Its name in config and messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TiltPolicy::Altitude => "altitude",
+            TiltPolicy::Recovery => "recovery",
+        }
+    }
+}
+
+/// The recovery policy's choice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RecoveryTilt {
+    /// Tilt from vertical (deg).
+    pub tilt_deg: f64,
+    /// Azimuth the launcher leans toward (deg clockwise from north).
+    pub tilt_azimuth_deg: f64,
+    /// The predicted landing from it.
+    pub landing: LandingPoint,
+    /// The ellipse about it, when a shape was given.
+    pub ellipse: Option<LandingEllipse>,
+    /// Its score (m): the field margin (ellipse included), or minus the landing's distance
+    /// from the pad when no field is given.
+    pub score_m: f64,
+    /// 3DOF apogee from it (m).
+    pub apogee_m: f64,
+}
+
+/// Coarse steps of the recovery search over `[−max, +max]` (then two refinements).
+pub const RECOVERY_SEARCH_STEPS: usize = 16;
+
+/// The recovery policy: over tilts within `max_tilt_deg` along the wind's axis (downwind
+/// toward the wind heading, upwind toward where it comes from), the one whose landing keeps
+/// the ellipse (`shape`, carried with each candidate's predicted landing) inside `field` with
+/// the most margin, or, without a field, brings the landing (the ellipse's centre) closest to
+/// the pad. A coarse grid of [`RECOVERY_SEARCH_STEPS`] + 1 tilts, then two halvings about the
+/// best: 21 flights to the ground. None when no candidate came down whole.
+pub fn recovery_tilt(
+    rocket: &Rocket,
+    motor: &Motor,
+    cond: &Conditions,
+    max_tilt_deg: f64,
+    options: &LandingOptions,
+    field: Option<&Field>,
+    shape: Option<&EllipseShape>,
+) -> Result<Option<RecoveryTilt>> {
+    let max = max_tilt_deg.clamp(0.0, crate::sim::MAX_TILT_DEG);
+    let downwind = (cond.wind_from_deg + 180.0).rem_euclid(360.0);
+    let upwind = cond.wind_from_deg.rem_euclid(360.0);
+    let fly = |signed: f64| -> Result<Option<RecoveryTilt>> {
+        let (tilt, az) = if signed >= 0.0 {
+            (signed, downwind)
+        } else {
+            (-signed, upwind)
+        };
+        let (point, apogee) = predict_landing(rocket, motor, cond, tilt, az, options)?;
+        let Some(p) = point else { return Ok(None) };
+        let ellipse = shape.map(|s| s.about(p.east_m, p.north_m));
+        let score_m = match field {
+            Some(f) => {
+                let m = f.margin_m(p.east_m, p.north_m);
+                ellipse.map_or(m, |e| m.min(e.margin_m(f)))
+            }
+            None => -ellipse.map_or(p.distance_m, |e| e.east_m.hypot(e.north_m)),
+        };
+        Ok(Some(RecoveryTilt {
+            tilt_deg: tilt,
+            tilt_azimuth_deg: az,
+            landing: p,
+            ellipse,
+            score_m,
+            apogee_m: apogee,
+        }))
+    };
+    let better = |a: &Option<(f64, RecoveryTilt)>, b: &RecoveryTilt| {
+        a.as_ref().is_none_or(|(_, x)| b.score_m > x.score_m)
+    };
+    let mut best: Option<(f64, RecoveryTilt)> = None;
+    let n = RECOVERY_SEARCH_STEPS;
+    let mut step = 2.0 * max / n as f64;
+    for i in 0..=n {
+        let s = -max + step * i as f64;
+        if let Some(r) = fly(s)?
+            && better(&best, &r)
+        {
+            best = Some((s, r));
+        }
+    }
+    for _ in 0..2 {
+        step *= 0.5;
+        let Some((centre, _)) = best else { break };
+        for s in [centre - step, centre + step] {
+            if s.abs() > max + 1e-9 || step <= 0.0 {
+                continue;
+            }
+            if let Some(r) = fly(s)?
+                && better(&best, &r)
+            {
+                best = Some((s, r));
+            }
+        }
+    }
+    Ok(best.map(|(_, r)| r))
 }
 
 #[cfg(test)]
@@ -106,14 +231,33 @@ mod tests {
             p.distance_m > 100.0 && (p.bearing_deg - 90.0).abs() < 1.0,
             "{p:?}"
         );
+        // An ellipse about the point, 20 m along the wind, 10 m across.
+        let ell = LandingEllipse {
+            east_m: p.east_m,
+            north_m: p.north_m,
+            semi_major_m: 20.0,
+            semi_minor_m: 10.0,
+            major_bearing_deg: 90.0,
+            scale: 2.5,
+            flights: 200,
+            landed: 200,
+        };
         // A 1 km field holds it (and is big enough for a C6: 400 ft).
         let big = Field::circle(1000.0);
-        e.field = Some(check_field(&big, Some(&p), 0.0, &m, apogee));
+        e.field = Some(check_field(&big, Some(&p), Some(&ell), &m, apogee));
         e.reassess(&limits, false);
         assert!(e.go, "{:?}", e.reasons);
+        // Without the ellipse the field check is not done: NO-GO until it is.
+        e.field = Some(check_field(&big, Some(&p), None, &m, apogee));
+        e.reassess(&limits, false);
+        assert!(!e.go);
+        assert_eq!(
+            e.reasons,
+            vec![crate::advice::LANDING_ELLIPSE_PENDING_REASON.to_string()]
+        );
         // A field radius smaller than the drift: NO-GO, with the reason.
         let small = Field::circle(0.8 * p.distance_m);
-        e.field = Some(check_field(&small, Some(&p), 0.0, &m, apogee));
+        e.field = Some(check_field(&small, Some(&p), Some(&ell), &m, apogee));
         e.reassess(&limits, false);
         assert!(!e.go);
         assert!(
@@ -123,16 +267,105 @@ mod tests {
             "{:?}",
             e.reasons
         );
-        // The ellipse counts: a field just big enough for the point but not its spread.
-        let tight = Field::circle(p.distance_m + 10.0);
-        e.field = Some(check_field(&tight, Some(&p), 20.0, &m, apogee));
+        // The ellipse counts: a field just big enough for the point but not its spread along
+        // the wind (20 m east of the point), though wide enough across it.
+        let tight = Field::circle(p.distance_m + 15.0);
+        let c = check_field(&tight, Some(&p), Some(&ell), &m, apogee);
+        assert!((c.margin_m + 5.0).abs() < 0.5, "{c:?}");
+        e.field = Some(c);
         e.reassess(&limits, false);
         assert!(!e.go);
+        assert!(
+            e.reasons[0].starts_with("predicted landing outside the field (ellipse included"),
+            "{:?}",
+            e.reasons
+        );
         // No landing predicted is not inside.
-        e.field = Some(check_field(&big, None, 0.0, &m, apogee));
+        e.field = Some(check_field(&big, None, Some(&ell), &m, apogee));
         e.reassess(&limits, false);
         assert!(!e.go);
     }
+
+    #[test]
+    fn recovery_policy_keeps_the_landing_inside_a_field_where_altitude_does_not() {
+        use crate::sim::dispersion::{DispersionConfig, landing_ellipse};
+        let (r, m) = alpha_iii();
+        let cond = Conditions {
+            wind_speed_mps: 3.0,
+            gust_mps: 4.0,
+            wind_from_deg: 270.0,
+            ..Conditions::default()
+        };
+        let limits = Limits::default();
+        let e = estimate(&r, &m, &cond, &limits).expect("estimate");
+        let opts = LandingOptions {
+            ejection_delay_s: r.reference_delay_s(),
+            ..LandingOptions::default()
+        };
+        // The altitude policy: tilted downwind (east), it lands far east.
+        let (p, apogee) =
+            predict_landing(&r, &m, &cond, e.tilt_deg, e.tilt_azimuth_deg, &opts).expect("flight");
+        let p = p.expect("landed");
+        let config = DispersionConfig {
+            flights: 40,
+            ..DispersionConfig::default()
+        };
+        let ell = landing_ellipse(
+            &r,
+            &m,
+            &cond,
+            0.0,
+            e.tilt_deg,
+            e.tilt_azimuth_deg,
+            &opts,
+            &config,
+        )
+        .expect("flights")
+        .expect("ellipse");
+        let shape = EllipseShape {
+            ellipse: ell,
+            nominal_east_m: p.east_m,
+            nominal_north_m: p.north_m,
+        };
+        let field = Field::circle(FIELD_RADIUS_M);
+        let altitude = check_field(&field, Some(&p), Some(&ell), &m, apogee);
+        assert!(!altitude.landing_inside(), "{p:?} {ell:?} {altitude:?}");
+        // The recovery policy: tilted into the wind, the ellipse stays inside.
+        let rec = recovery_tilt(
+            &r,
+            &m,
+            &cond,
+            limits.max_tilt_deg,
+            &opts,
+            Some(&field),
+            Some(&shape),
+        )
+        .expect("flights")
+        .expect("a tilt");
+        assert_eq!(rec.tilt_azimuth_deg, 270.0, "{rec:?}");
+        assert!(rec.tilt_deg > 0.0 && rec.tilt_deg <= limits.max_tilt_deg);
+        let recovery = check_field(&field, Some(&rec.landing), rec.ellipse.as_ref(), &m, apogee);
+        assert!(recovery.landing_inside(), "{rec:?} {recovery:?}");
+        assert!((recovery.margin_m - rec.score_m).abs() < 1e-9);
+        assert!(rec.landing.distance_m < p.distance_m);
+        // It costs altitude.
+        assert!(rec.apogee_m < apogee, "{} vs {apogee}", rec.apogee_m);
+        // Without a field: the landing closest to the pad, no farther than the altitude one.
+        let near = recovery_tilt(&r, &m, &cond, limits.max_tilt_deg, &opts, None, None)
+            .expect("flights")
+            .expect("a tilt");
+        assert!(near.landing.distance_m <= rec.landing.distance_m + 1e-9);
+        assert!(
+            (near.score_m + near.landing.distance_m).abs() < 1e-9,
+            "{near:?}"
+        );
+    }
+
+    /// A circle about the pad that holds the recovery policy's ellipse, not the altitude one's
+    /// (3 m/s from the west, gusting 4: from 20° upwind the Alpha III's ellipse reaches ≈ 620 m
+    /// east; the mean of the draws lies ≈ 160 m downwind of the nominal landing, whose ψ and β
+    /// take the signs that turn the flight upwind, and whose wind is the mean, not the gust).
+    const FIELD_RADIUS_M: f64 = 700.0;
 
     #[test]
     fn a_field_too_small_for_the_impulse_is_no_go() {
@@ -145,7 +378,17 @@ mod tests {
             distance_m: 0.0,
             bearing_deg: 0.0,
         };
-        let c = check_field(&f, Some(&p), 0.0, &m, 300.0);
+        let ell = LandingEllipse {
+            east_m: 0.0,
+            north_m: 0.0,
+            semi_major_m: 1.0,
+            semi_minor_m: 1.0,
+            major_bearing_deg: 0.0,
+            scale: 2.5,
+            flights: 10,
+            landed: 10,
+        };
+        let c = check_field(&f, Some(&p), Some(&ell), &m, 300.0);
         assert!(c.landing_inside());
         assert!(c.dimension_m < c.required_dimension_m);
         let v = crate::advice::VerdictInputs {

@@ -95,6 +95,27 @@ pub struct LaunchAdvice {
     /// configured or no landing was predicted).
     #[serde(default)]
     pub landing_inside_field: bool,
+    /// Centre of the landing ellipse the field check used, east of the pad (m); 0 when none.
+    #[serde(default)]
+    pub landing_ellipse_east_m: f64,
+    /// Its centre north of the pad (m).
+    #[serde(default)]
+    pub landing_ellipse_north_m: f64,
+    /// Its semi-major axis (m).
+    #[serde(default)]
+    pub landing_ellipse_semi_major_m: f64,
+    /// Its semi-minor axis (m).
+    #[serde(default)]
+    pub landing_ellipse_semi_minor_m: f64,
+    /// Bearing of its major axis, deg clockwise from north, 0 to 180.
+    #[serde(default)]
+    pub landing_ellipse_bearing_deg: f64,
+    /// The tilt policy: `altitude` or `recovery` (empty in messages from before it).
+    #[serde(default)]
+    pub tilt_policy: String,
+    /// 3DOF apogee lost against the altitude policy's tilt (m); 0 under `altitude`.
+    #[serde(default)]
+    pub altitude_cost_m: f64,
     /// GO (true) or NO-GO.
     pub go: bool,
     /// Why NO-GO; empty when GO.
@@ -107,7 +128,7 @@ impl LaunchAdvice {
         self.stamp.validate("stamp")?;
         keys::validate_name("site", &self.site)?;
         keys::validate_name("pad", &self.pad)?;
-        let numbers: [(&'static str, f64); 29] = [
+        let numbers: [(&'static str, f64); 35] = [
             ("age_s", self.age_s),
             ("launcher_m", self.launcher_m),
             ("wind_speed_mps", self.wind_speed_mps),
@@ -137,6 +158,21 @@ impl LaunchAdvice {
             ("landing_north_m", self.landing_north_m),
             ("landing_distance_m", self.landing_distance_m),
             ("landing_bearing_deg", self.landing_bearing_deg),
+            ("landing_ellipse_east_m", self.landing_ellipse_east_m),
+            ("landing_ellipse_north_m", self.landing_ellipse_north_m),
+            (
+                "landing_ellipse_semi_major_m",
+                self.landing_ellipse_semi_major_m,
+            ),
+            (
+                "landing_ellipse_semi_minor_m",
+                self.landing_ellipse_semi_minor_m,
+            ),
+            (
+                "landing_ellipse_bearing_deg",
+                self.landing_ellipse_bearing_deg,
+            ),
+            ("altitude_cost_m", self.altitude_cost_m),
         ];
         for (field, v) in numbers {
             check_finite(field, v)?;

@@ -76,6 +76,27 @@ pub struct TrajectorySummary {
     /// Landing bearing from the pad, deg clockwise from north.
     #[serde(default)]
     pub landing_bearing_deg: f64,
+    /// Flights of the landing ellipse; 0 when none was computed.
+    #[serde(default)]
+    pub ellipse_flights: u32,
+    /// Of them, the flights that came down whole.
+    #[serde(default)]
+    pub ellipse_landed: u32,
+    /// Centre of the landing ellipse east of the pad (m).
+    #[serde(default)]
+    pub ellipse_east_m: f64,
+    /// Its centre north of the pad (m).
+    #[serde(default)]
+    pub ellipse_north_m: f64,
+    /// Its semi-major axis (m).
+    #[serde(default)]
+    pub ellipse_semi_major_m: f64,
+    /// Its semi-minor axis (m).
+    #[serde(default)]
+    pub ellipse_semi_minor_m: f64,
+    /// Bearing of its major axis, deg clockwise from north, 0 to 180.
+    #[serde(default)]
+    pub ellipse_major_bearing_deg: f64,
 }
 
 /// A 3DOF preview of the flight under one advice. Field order as in `TrajectoryPreview.msg`.
@@ -126,6 +147,14 @@ impl TrajectoryPreview {
             ("summary.landing_north_m", s.landing_north_m),
             ("summary.landing_distance_m", s.landing_distance_m),
             ("summary.landing_bearing_deg", s.landing_bearing_deg),
+            ("summary.ellipse_east_m", s.ellipse_east_m),
+            ("summary.ellipse_north_m", s.ellipse_north_m),
+            ("summary.ellipse_semi_major_m", s.ellipse_semi_major_m),
+            ("summary.ellipse_semi_minor_m", s.ellipse_semi_minor_m),
+            (
+                "summary.ellipse_major_bearing_deg",
+                s.ellipse_major_bearing_deg,
+            ),
         ] {
             check_finite(field, v)?;
         }

@@ -29,8 +29,11 @@ use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel};
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::motor::{Catalog, Motor, ejection_delay_from_name};
 use tipoff_estimator::rocket::Rocket;
+use tipoff_estimator::sim::dispersion::{DispersionConfig, LandingEllipse, MIN_LANDED};
 use tipoff_estimator::sim::{LandingOptions, WindProfile};
-use tipoff_msgs::{LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, WindSample};
+use tipoff_msgs::{
+    LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, TrajectoryPreview, WindSample,
+};
 
 /// Slots of the wind window per `span_s` (bounds its memory under a flood of samples).
 pub const WINDOW_SLOTS: usize = 1000;
@@ -80,6 +83,8 @@ pub struct LandingSettings {
     pub default_delay_s: Option<f64>,
     /// The recovery field (`[field]`); none: no field check.
     pub field: Option<tipoff_estimator::field::Field>,
+    /// The landing ellipse's Monte Carlo (`[dispersion]`), run with each preview.
+    pub dispersion: DispersionConfig,
 }
 
 /// Counters reported in [`NodeStatus`].
@@ -120,6 +125,10 @@ pub struct PreviewRequest {
     pub estimate: Estimate,
     /// Wind profile and ejection delay of the flight to the ground.
     pub landing: LandingOptions,
+    /// Circular standard deviation of the window's wind direction (deg), for the dispersion.
+    pub wind_from_spread_deg: f64,
+    /// The landing ellipse's Monte Carlo; none: no ellipse wanted (no field configured).
+    pub dispersion: Option<DispersionConfig>,
 }
 
 /// What to publish after an event.
@@ -194,6 +203,15 @@ struct ActiveMotor {
     delay_s: Option<f64>,
 }
 
+/// The latest landing ellipse, with the predicted landing it was computed about (its shape is
+/// carried with the landing point until the next one).
+#[derive(Clone, Copy, Debug)]
+struct KnownEllipse {
+    ellipse: LandingEllipse,
+    nominal_east_m: f64,
+    nominal_north_m: f64,
+}
+
 #[derive(Clone, Debug)]
 struct Current {
     advice: LaunchAdvice,
@@ -216,6 +234,10 @@ pub struct Advisor {
     last_error: Option<(Time, String)>,
     input_bad: bool,
     counters: Counters,
+    /// The latest landing ellipse of the motor in force.
+    ellipse: Option<KnownEllipse>,
+    /// Advice up to this seq belong to an earlier motor (their previews' ellipses are not used).
+    motor_seq: u64,
 }
 
 impl Advisor {
@@ -240,6 +262,8 @@ impl Advisor {
             last_error: None,
             input_bad: false,
             counters: Counters::default(),
+            ellipse: None,
+            motor_seq: 0,
         };
         if let Some(m) = motor {
             let delay = advisor.settings.landing.default_delay_s;
@@ -419,6 +443,8 @@ impl Advisor {
         match active {
             Ok(active) => {
                 self.motor = Some(active);
+                self.ellipse = None;
+                self.motor_seq = self.seq;
                 self.input_bad = false;
                 self.recompute(now)
             }
@@ -434,6 +460,50 @@ impl Advisor {
             _ => {}
         }
         self.bad_input(now, topic, error)
+    }
+
+    /// A preview was computed (by the transport's previewer, off this thread, at a bounded
+    /// rate; or read back from a record): its landing ellipse, when it has one and belongs to
+    /// the motor in force, becomes the field check's, and the advice is recomputed with it.
+    pub fn on_preview(&mut self, now: Time, preview: &TrajectoryPreview) -> Update {
+        let s = &preview.summary;
+        let ellipse = LandingEllipse {
+            east_m: s.ellipse_east_m,
+            north_m: s.ellipse_north_m,
+            semi_major_m: s.ellipse_semi_major_m,
+            semi_minor_m: s.ellipse_semi_minor_m,
+            major_bearing_deg: s.ellipse_major_bearing_deg,
+            scale: 0.0,
+            flights: s.ellipse_flights as usize,
+            landed: s.ellipse_landed as usize,
+        };
+        let finite = [
+            ellipse.east_m,
+            ellipse.north_m,
+            ellipse.semi_major_m,
+            ellipse.semi_minor_m,
+            ellipse.major_bearing_deg,
+            s.landing_east_m,
+            s.landing_north_m,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+        let usable = finite
+            && ellipse.landed >= MIN_LANDED
+            && ellipse.semi_major_m >= 0.0
+            && ellipse.semi_minor_m >= 0.0
+            && s.outcome == "landed"
+            && preview.advice_seq > self.motor_seq
+            && preview.advice_seq <= self.seq;
+        if !usable {
+            return Update::default();
+        }
+        self.ellipse = Some(KnownEllipse {
+            ellipse,
+            nominal_east_m: s.landing_east_m,
+            nominal_north_m: s.landing_north_m,
+        });
+        self.recompute(now)
     }
 
     /// The heartbeat: prune the window, turn stale advice NO-GO, and repeat advice and status.
@@ -575,6 +645,17 @@ impl Advisor {
         Some((speed / n, direction, gust))
     }
 
+    /// Circular standard deviation of the window's wind direction (deg).
+    fn wind_from_spread_deg(&self) -> f64 {
+        let (mut speed, mut east, mut north) = (0.0, 0.0, 0.0);
+        for w in &self.window {
+            speed += w.speed_sum;
+            east += w.east_sum;
+            north += w.north_sum;
+        }
+        tipoff_estimator::sim::dispersion::circular_spread_deg(east, north, speed)
+    }
+
     fn recompute(&mut self, now: Time) -> Update {
         let mut update = Update::default();
         let (Some(active), Some((speed, from_deg, gust))) =
@@ -636,6 +717,13 @@ impl Advisor {
                     wind_profile: self.settings.landing.wind_profile,
                     ejection_delay_s: active.delay_s,
                 },
+                wind_from_spread_deg: self.wind_from_spread_deg(),
+                dispersion: self
+                    .settings
+                    .landing
+                    .field
+                    .as_ref()
+                    .map(|_| self.settings.landing.dispersion),
             });
         }
         self.current = Some(Current {
@@ -706,8 +794,22 @@ impl Advisor {
             _ => (None, est.apogee_m),
         };
         est.landing = point;
+        // The latest ellipse, moved with the predicted landing since it was computed.
+        est.landing_ellipse = match (&self.ellipse, &point) {
+            (Some(k), Some(p)) => Some(
+                k.ellipse
+                    .shifted(p.east_m - k.nominal_east_m, p.north_m - k.nominal_north_m),
+            ),
+            _ => None,
+        };
         est.field = self.settings.landing.field.as_ref().map(|f| {
-            tipoff_estimator::landing::check_field(f, point.as_ref(), 0.0, &active.motor, apogee)
+            tipoff_estimator::landing::check_field(
+                f,
+                point.as_ref(),
+                est.landing_ellipse.as_ref(),
+                &active.motor,
+                apogee,
+            )
         });
     }
 
@@ -753,6 +855,13 @@ impl Advisor {
             landing_distance_m: e.landing.map_or(0.0, |p| p.distance_m),
             landing_bearing_deg: e.landing.map_or(0.0, |p| p.bearing_deg),
             landing_inside_field: e.field.is_some_and(|f| f.landing_inside()),
+            landing_ellipse_east_m: e.landing_ellipse.map_or(0.0, |l| l.east_m),
+            landing_ellipse_north_m: e.landing_ellipse.map_or(0.0, |l| l.north_m),
+            landing_ellipse_semi_major_m: e.landing_ellipse.map_or(0.0, |l| l.semi_major_m),
+            landing_ellipse_semi_minor_m: e.landing_ellipse.map_or(0.0, |l| l.semi_minor_m),
+            landing_ellipse_bearing_deg: e.landing_ellipse.map_or(0.0, |l| l.major_bearing_deg),
+            tilt_policy: "altitude".to_string(),
+            altitude_cost_m: 0.0,
             go: e.go,
             reasons: e.reasons.clone(),
         }
@@ -775,7 +884,8 @@ fn same_content(a: &LaunchAdvice, b: &LaunchAdvice) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tipoff_msgs::NodeState;
+    use crate::preview::Previewer;
+    use tipoff_msgs::{NodeState, TrajectorySummary};
 
     const ROCKET: &str = include_str!("../../config/rockets/report-validation.toml");
 
@@ -1076,6 +1186,81 @@ mod tests {
                 assert!(!adv.go);
             }
         }
+    }
+
+    #[test]
+    fn the_landing_ellipse_comes_back_with_the_preview_and_enters_the_field_check() {
+        let mut s = settings();
+        s.landing.field = Some(tipoff_estimator::field::Field::circle(2000.0));
+        s.landing.dispersion.flights = 30;
+        let mut a = advisor_with(s);
+        let u = a.on_wind(t(1.0), wind(4.0, 270.0, Some(6.0)));
+        let adv = u.advice.expect("advice");
+        // No ellipse yet: NO-GO until the dispersion is in, whatever the point's margin.
+        assert!(!adv.go);
+        assert!(
+            adv.reasons
+                .contains(&tipoff_estimator::advice::LANDING_ELLIPSE_PENDING_REASON.to_string()),
+            "{:?}",
+            adv.reasons
+        );
+        assert_eq!(adv.landing_ellipse_semi_major_m, 0.0);
+        // The preview the transport would run on this request, with its ellipse.
+        let request = u.preview.expect("a preview is asked for");
+        let d = request.dispersion.expect("a field asks for the ellipse");
+        assert_eq!(d.flights, 30);
+        let (summary, samples) = crate::preview::SimPreviewer
+            .preview(&request)
+            .expect("preview");
+        assert_eq!(summary.ellipse_flights, 30);
+        assert_eq!(summary.ellipse_landed, 30);
+        assert!(summary.ellipse_semi_major_m > summary.ellipse_semi_minor_m);
+        assert!(summary.ellipse_semi_major_m > 5.0, "{summary:?}");
+        let msg = crate::preview::preview_message(&request, t(1.5), summary.clone(), samples);
+        let u = a.on_preview(t(1.5), &msg);
+        let adv = u.advice.expect("the advice changes with the ellipse");
+        assert!(adv.go, "{:?}", adv.reasons);
+        assert!(adv.landing_inside_field);
+        assert_eq!(
+            adv.landing_ellipse_semi_major_m,
+            summary.ellipse_semi_major_m
+        );
+        // Same wind, same nominal landing: the ellipse is where the preview put it.
+        assert!((adv.landing_ellipse_east_m - summary.ellipse_east_m).abs() < 1e-6);
+        // A field that holds the point but not the ellipse: NO-GO, ellipse included.
+        let tight = adv.landing_distance_m + 0.5 * summary.ellipse_semi_major_m;
+        let mut s = settings();
+        s.landing.field = Some(tipoff_estimator::field::Field::circle(tight));
+        let mut b = advisor_with(s);
+        let u = b.on_wind(t(1.0), wind(4.0, 270.0, Some(6.0)));
+        let msg = TrajectoryPreview {
+            advice_seq: u.advice.expect("advice").seq,
+            ..msg
+        };
+        let adv = b.on_preview(t(1.5), &msg).advice.expect("advice");
+        assert!(!adv.go);
+        assert!(!adv.landing_inside_field);
+        assert!(
+            adv.reasons
+                .iter()
+                .any(|r| r.starts_with("predicted landing outside the field (ellipse included")),
+            "{:?}",
+            adv.reasons
+        );
+        // A preview of another motor's advice, or without an ellipse, is not used.
+        let mut c = advisor_with(settings());
+        assert!(
+            c.on_preview(t(2.0), &msg).advice.is_none(),
+            "no advice of that seq"
+        );
+        let none = TrajectoryPreview {
+            summary: TrajectorySummary {
+                ellipse_landed: 0,
+                ..msg.summary.clone()
+            },
+            ..msg.clone()
+        };
+        assert!(b.on_preview(t(2.0), &none).advice.is_none());
     }
 
     #[test]

@@ -12,6 +12,7 @@ use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::field::Field;
 use tipoff_estimator::sim::WindProfile;
+use tipoff_estimator::sim::dispersion::DispersionConfig;
 use tipoff_msgs::{Encoding, keys};
 
 use crate::error::{Error, Result};
@@ -353,6 +354,10 @@ pub struct RawConfig {
     /// The recovery field (`[field]`: `radius_m` or `polygon_m`); none: no field check.
     #[serde(default)]
     pub field: Option<Field>,
+    /// The landing ellipse's Monte Carlo (`[dispersion]`), run with each preview when a field
+    /// is configured.
+    #[serde(default)]
+    pub dispersion: DispersionConfig,
     /// Heartbeat.
     #[serde(default)]
     pub publish: PublishSection,
@@ -406,6 +411,8 @@ pub struct NodeConfig {
     pub wind_profile: WindProfile,
     /// The recovery field.
     pub field: Option<Field>,
+    /// The landing ellipse's Monte Carlo.
+    pub dispersion: DispersionConfig,
     /// Heartbeat.
     pub publish: PublishSection,
     /// Encodings per topic.
@@ -487,6 +494,16 @@ impl NodeConfig {
         if let Some(Err(e)) = raw.field.as_ref().map(Field::validate) {
             errors.push(e.to_string());
         }
+        if let Err(e) = raw.dispersion.validate() {
+            errors.push(e.to_string());
+        }
+        if raw.field.is_some() && !raw.preview.enabled {
+            errors.push(
+                "[field] needs [preview] enabled = true: the landing ellipse the field check \
+                 uses is computed with the preview"
+                    .into(),
+            );
+        }
         check_positive(
             &mut errors,
             "publish.heartbeat_s",
@@ -538,6 +555,7 @@ impl NodeConfig {
             wind: raw.wind,
             wind_profile: raw.wind_profile,
             field: raw.field,
+            dispersion: raw.dispersion,
             publish: raw.publish,
             encoding: raw.encoding,
             preview: raw.preview,
@@ -566,6 +584,7 @@ impl NodeConfig {
             wind: WindSection::default(),
             wind_profile: WindProfile::default(),
             field: None,
+            dispersion: DispersionConfig::default(),
             publish: PublishSection::default(),
             encoding: EncodingSection::default(),
             preview: PreviewSection::default(),

@@ -100,6 +100,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
                 None => rocket.reference_delay_s(),
             },
             field: config.field.clone(),
+            dispersion: config.dispersion,
         },
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)

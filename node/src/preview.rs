@@ -53,7 +53,10 @@ where
 pub const PREVIEW_SAMPLES: usize = 200;
 
 /// The estimator's 3DOF (Appendix A; accurate integrator), launched from the advised tilt toward
-/// the advised azimuth in the advice's mean wind.
+/// the advised azimuth in the advice's mean wind; and, when the request asks for it (a field is
+/// configured), the landing ellipse of `[dispersion] flights` flights over the wind window and
+/// Table 3's error ranges (`tipoff_estimator::sim::dispersion`), run in parallel here, off the
+/// input path, at the preview's bounded rate.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SimPreviewer;
 
@@ -93,7 +96,31 @@ impl Previewer for SimPreviewer {
             landing_north_m: s.landing_north_m.unwrap_or(0.0),
             landing_distance_m: s.landing_distance_m.unwrap_or(0.0),
             landing_bearing_deg: s.landing_bearing_deg.unwrap_or(0.0),
+            ..TrajectorySummary::default()
         };
+        let mut summary = summary;
+        if let Some(config) = &request.dispersion {
+            let ellipse = tipoff_estimator::sim::dispersion::landing_ellipse(
+                &request.rocket,
+                &request.motor,
+                &request.conditions,
+                request.wind_from_spread_deg,
+                e.tilt_deg,
+                e.tilt_azimuth_deg,
+                &request.landing,
+                config,
+            )
+            .map_err(|err| format!("landing ellipse: {err}"))?;
+            summary.ellipse_flights = u32::try_from(config.flights).unwrap_or(u32::MAX);
+            if let Some(l) = ellipse {
+                summary.ellipse_landed = u32::try_from(l.landed).unwrap_or(u32::MAX);
+                summary.ellipse_east_m = l.east_m;
+                summary.ellipse_north_m = l.north_m;
+                summary.ellipse_semi_major_m = l.semi_major_m;
+                summary.ellipse_semi_minor_m = l.semi_minor_m;
+                summary.ellipse_major_bearing_deg = l.major_bearing_deg;
+            }
+        }
         let samples = result
             .samples
             .iter()
@@ -174,6 +201,8 @@ mod tests {
             limits,
             estimate: e.clone(),
             landing: tipoff_estimator::sim::LandingOptions::default(),
+            wind_from_spread_deg: 0.0,
+            dispersion: None,
         };
         let previewer = default_previewer().expect("the binary has a 3DOF");
         let (summary, samples) = previewer.preview(&request).expect("preview");

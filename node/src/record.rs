@@ -1035,7 +1035,11 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
                     }),
                 }
             }
-            Entry::Status(_) | Entry::Preview(_) => {}
+            // A preview's landing ellipse entered the live advisor (the field check): so here.
+            Entry::Preview(p) => {
+                advisor.on_preview(now, p);
+            }
+            Entry::Status(_) => {}
         }
     }
     report

@@ -62,6 +62,7 @@
 //! tip-off, i.e. no positive static margin), or when the time or step cap is reached
 //! ([`Outcome::Truncated`]). It never hangs.
 
+pub mod dispersion;
 mod integrate;
 mod model;
 pub mod wind;

@@ -432,6 +432,9 @@ pub async fn start_node(
     let latest_preview: Arc<Mutex<Option<TrajectoryPreview>>> = Arc::new(Mutex::new(None));
     let (stop_tx, stop_rx) = watch::channel(false);
     let (preview_tx, preview_rx) = watch::channel::<Option<PreviewRequest>>(None);
+    // Previews back to the inputs task (latest wins): their landing ellipse enters the advice
+    // there, in order with the other events.
+    let (computed_tx, mut computed_rx) = watch::channel::<Option<TrajectoryPreview>>(None);
     let heartbeat = Duration::from_secs_f64(config.publish.heartbeat_s);
     let mut tasks = Vec::new();
 
@@ -441,7 +444,10 @@ pub async fn start_node(
         let mut stop = stop_rx.clone();
         let previews_on = options.previewer.is_some();
         let rec = recorder.clone();
+        // Held here so that `changed` waits (never errs) when no previewer runs.
+        let computed_keep = computed_tx.clone();
         tasks.push(tokio::spawn(async move {
+            let _computed_keep = computed_keep;
             let mut tick = tokio::time::interval(heartbeat);
             tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
             loop {
@@ -456,6 +462,13 @@ pub async fn start_node(
                         Err(_) => break,
                     },
                     _ = tick.tick() => lock(&advisor).tick(now()),
+                    r = computed_rx.changed() => match r {
+                        Ok(()) => match computed_rx.borrow_and_update().clone() {
+                            Some(p) => lock(&advisor).on_preview(now(), &p),
+                            None => continue,
+                        },
+                        Err(_) => continue,
+                    },
                 };
                 if let Some(r) = &rec {
                     r.update(now(), &update);
@@ -587,6 +600,7 @@ pub async fn start_node(
                         if put(&preview_pub, enc.preview, &msg).await {
                             lock(&advisor).preview_published();
                         }
+                        let _ = computed_tx.send(Some(msg));
                     }
                     Ok((_, Err(e))) => {
                         warn!(error = %e, "preview failed");

@@ -48,5 +48,16 @@ float64 landing_north_m         # north of the pad (m)
 float64 landing_distance_m      # from the pad (m)
 float64 landing_bearing_deg     # from the pad, deg clockwise from north
 bool landing_inside_field       # inside the configured field (false when none is configured)
+# The landing ellipse the field check used (the dispersion's, moved with the predicted landing
+# since it was computed); all 0 when none is known
+float64 landing_ellipse_east_m          # centre east of the pad (m)
+float64 landing_ellipse_north_m         # centre north of the pad (m)
+float64 landing_ellipse_semi_major_m    # (m)
+float64 landing_ellipse_semi_minor_m    # (m)
+float64 landing_ellipse_bearing_deg     # major axis, deg clockwise from north, 0 to 180
+# The tilt policy: "altitude" (tilt with the wind by gamma) or "recovery" (the tilt that keeps
+# the landing ellipse inside the field with the most margin, or closest to the pad)
+string tilt_policy
+float64 altitude_cost_m         # 3DOF apogee lost against the altitude policy's tilt (m); 0 for "altitude"
 bool go
 string[] reasons                # why NO-GO (empty when GO); may also carry warnings

@@ -19,3 +19,13 @@ float64 landing_east_m          # landing point east of the pad (m)
 float64 landing_north_m         # landing point north of the pad (m)
 float64 landing_distance_m      # from the pad (m)
 float64 landing_bearing_deg     # from the pad, deg clockwise from north
+
+# The landing ellipse (the dispersion: flights over the wind window and Table 3's error ranges);
+# all 0 when none was computed
+uint32 ellipse_flights          # flights flown
+uint32 ellipse_landed           # flights that came down whole (the ellipse is theirs)
+float64 ellipse_east_m          # centre east of the pad (m)
+float64 ellipse_north_m         # centre north of the pad (m)
+float64 ellipse_semi_major_m    # (m)
+float64 ellipse_semi_minor_m    # (m)
+float64 ellipse_major_bearing_deg   # major axis, deg clockwise from north, 0 to 180
