@@ -81,6 +81,7 @@ const EPS: f64 = 1e-9;
 #[case::field_dimension_nan("field dimension NaN", Some("field too small"))]
 #[case::field_dimension_inf("field dimension inf", Some("field too small"))]
 #[case::field_required_inf("field required inf", Some("field too small"))]
+#[case::field_no_ellipse("field no ellipse", Some("landing ellipse not computed yet"))]
 fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
     let limits = Limits::default();
     let site = limits.site_wind_limit_mps;
@@ -116,6 +117,7 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
                 margin_m: 10.0,
                 dimension_m: 200.0,
                 required_dimension_m: 400.0 * 0.3048,
+                ellipse_included: true,
             };
             match field {
                 "field inside" => {}
@@ -129,6 +131,7 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
                 "field dimension NaN" => f.dimension_m = f64::NAN,
                 "field dimension inf" => f.dimension_m = f64::INFINITY,
                 "field required inf" => f.required_dimension_m = f64::INFINITY,
+                "field no ellipse" => f.ellipse_included = false,
                 other => panic!("unknown case {other}"),
             }
             v.field = Some(f);
@@ -155,7 +158,7 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
 
 #[test]
 fn verdict_lists_every_reason_in_order() {
-    // All ten reasons, the field's two last.
+    // All eleven reasons, the field's three last.
     let v = VerdictInputs {
         wind_mps: 9.0,
         gust_mps: 12.0,
@@ -169,6 +172,7 @@ fn verdict_lists_every_reason_in_order() {
             margin_m: -5.0,
             dimension_m: 10.0,
             required_dimension_m: 100.0,
+            ellipse_included: false,
         }),
     };
     let (ok, reasons) = verdict(&v, &Limits::default());
@@ -189,6 +193,7 @@ fn verdict_lists_every_reason_in_order() {
             "static",
             "tilt",
             "predicted",
+            "landing",
             "field"
         ],
         "{reasons:?}"
