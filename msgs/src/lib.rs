@@ -223,6 +223,10 @@ message!(
         ("ellipse_semi_major_m", "float64"),
         ("ellipse_semi_minor_m", "float64"),
         ("ellipse_major_bearing_deg", "float64"),
+        ("tilt_policy", "string"),
+        ("recovery_tilt_deg", "float64"),
+        ("recovery_tilt_azimuth_deg", "float64"),
+        ("altitude_tilt_apogee_m", "float64"),
     ],
     |s| {
         let p = TrajectoryPreview {

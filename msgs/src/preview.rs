@@ -97,6 +97,19 @@ pub struct TrajectorySummary {
     /// Bearing of its major axis, deg clockwise from north, 0 to 180.
     #[serde(default)]
     pub ellipse_major_bearing_deg: f64,
+    /// The tilt policy the preview flew: `altitude` (the advised tilt) or `recovery` (its
+    /// choice, below); empty in messages from before it.
+    #[serde(default)]
+    pub tilt_policy: String,
+    /// The recovery policy's tilt from vertical (deg); 0 under `altitude`.
+    #[serde(default)]
+    pub recovery_tilt_deg: f64,
+    /// Its azimuth, deg clockwise from north.
+    #[serde(default)]
+    pub recovery_tilt_azimuth_deg: f64,
+    /// 3DOF apogee from the altitude policy's tilt (m); 0 under `altitude`.
+    #[serde(default)]
+    pub altitude_tilt_apogee_m: f64,
 }
 
 /// A 3DOF preview of the flight under one advice. Field order as in `TrajectoryPreview.msg`.
@@ -155,6 +168,12 @@ impl TrajectoryPreview {
                 "summary.ellipse_major_bearing_deg",
                 s.ellipse_major_bearing_deg,
             ),
+            ("summary.recovery_tilt_deg", s.recovery_tilt_deg),
+            (
+                "summary.recovery_tilt_azimuth_deg",
+                s.recovery_tilt_azimuth_deg,
+            ),
+            ("summary.altitude_tilt_apogee_m", s.altitude_tilt_apogee_m),
         ] {
             check_finite(field, v)?;
         }

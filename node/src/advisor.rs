@@ -27,9 +27,12 @@ use std::sync::Arc;
 
 use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel};
 use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::landing::TiltPolicy;
 use tipoff_estimator::motor::{Catalog, Motor, ejection_delay_from_name};
 use tipoff_estimator::rocket::Rocket;
-use tipoff_estimator::sim::dispersion::{DispersionConfig, LandingEllipse, MIN_LANDED};
+use tipoff_estimator::sim::dispersion::{
+    DispersionConfig, EllipseShape, LandingEllipse, MIN_LANDED,
+};
 use tipoff_estimator::sim::{LandingOptions, WindProfile};
 use tipoff_msgs::{
     LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, TrajectoryPreview, WindSample,
@@ -85,6 +88,8 @@ pub struct LandingSettings {
     pub field: Option<tipoff_estimator::field::Field>,
     /// The landing ellipse's Monte Carlo (`[dispersion]`), run with each preview.
     pub dispersion: DispersionConfig,
+    /// How the tilt is chosen (`tilt_policy`).
+    pub tilt_policy: TiltPolicy,
 }
 
 /// Counters reported in [`NodeStatus`].
@@ -129,6 +134,14 @@ pub struct PreviewRequest {
     pub wind_from_spread_deg: f64,
     /// The landing ellipse's Monte Carlo; none: no ellipse wanted (no field configured).
     pub dispersion: Option<DispersionConfig>,
+    /// The tilt policy; under `recovery` the previewer searches the tilt.
+    pub tilt_policy: TiltPolicy,
+    /// The altitude policy's tilt from vertical (deg) and azimuth (deg): the estimate's.
+    pub altitude_tilt_deg: (f64, f64),
+    /// The recovery field, for the recovery search.
+    pub field: Option<tipoff_estimator::field::Field>,
+    /// The latest landing ellipse with the landing it was computed about (its shape).
+    pub shape: Option<EllipseShape>,
 }
 
 /// What to publish after an event.
@@ -203,13 +216,13 @@ struct ActiveMotor {
     delay_s: Option<f64>,
 }
 
-/// The latest landing ellipse, with the predicted landing it was computed about (its shape is
-/// carried with the landing point until the next one).
+/// The recovery policy's latest choice (from a preview).
 #[derive(Clone, Copy, Debug)]
-struct KnownEllipse {
-    ellipse: LandingEllipse,
-    nominal_east_m: f64,
-    nominal_north_m: f64,
+struct RecoveryChoice {
+    tilt_deg: f64,
+    tilt_azimuth_deg: f64,
+    /// 3DOF apogee lost against the altitude policy's tilt (m).
+    altitude_cost_m: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -234,8 +247,11 @@ pub struct Advisor {
     last_error: Option<(Time, String)>,
     input_bad: bool,
     counters: Counters,
-    /// The latest landing ellipse of the motor in force.
-    ellipse: Option<KnownEllipse>,
+    /// The latest landing ellipse of the motor in force, with the landing it was computed about
+    /// (its shape is carried with the landing point until the next one).
+    ellipse: Option<EllipseShape>,
+    /// The recovery policy's latest tilt, for the motor in force.
+    recovery: Option<RecoveryChoice>,
     /// Advice up to this seq belong to an earlier motor (their previews' ellipses are not used).
     motor_seq: u64,
 }
@@ -263,6 +279,7 @@ impl Advisor {
             input_bad: false,
             counters: Counters::default(),
             ellipse: None,
+            recovery: None,
             motor_seq: 0,
         };
         if let Some(m) = motor {
@@ -444,6 +461,7 @@ impl Advisor {
             Ok(active) => {
                 self.motor = Some(active);
                 self.ellipse = None;
+                self.recovery = None;
                 self.motor_seq = self.seq;
                 self.input_bad = false;
                 self.recompute(now)
@@ -498,12 +516,37 @@ impl Advisor {
         if !usable {
             return Update::default();
         }
-        self.ellipse = Some(KnownEllipse {
+        self.ellipse = Some(EllipseShape {
             ellipse,
             nominal_east_m: s.landing_east_m,
             nominal_north_m: s.landing_north_m,
         });
+        self.take_recovery_choice(preview);
         self.recompute(now)
+    }
+
+    /// Keeps the recovery policy's tilt from a preview that searched it.
+    fn take_recovery_choice(&mut self, preview: &TrajectoryPreview) {
+        let s = &preview.summary;
+        let finite = [
+            s.recovery_tilt_deg,
+            s.recovery_tilt_azimuth_deg,
+            s.altitude_tilt_apogee_m,
+            s.apogee_m,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+        if self.settings.landing.tilt_policy == TiltPolicy::Recovery
+            && s.tilt_policy == TiltPolicy::Recovery.name()
+            && finite
+            && (0.0..=self.settings.limits.max_tilt_deg).contains(&s.recovery_tilt_deg)
+        {
+            self.recovery = Some(RecoveryChoice {
+                tilt_deg: s.recovery_tilt_deg,
+                tilt_azimuth_deg: s.recovery_tilt_azimuth_deg.rem_euclid(360.0),
+                altitude_cost_m: s.altitude_tilt_apogee_m - s.apogee_m,
+            });
+        }
     }
 
     /// The heartbeat: prune the window, turn stale advice NO-GO, and repeat advice and status.
@@ -682,6 +725,15 @@ impl Advisor {
             Ok(Err(e)) => return self.estimate_error(now, &e.to_string()),
             Err(_) => return self.estimate_error(now, "the estimator panicked on these inputs"),
         };
+        let altitude_tilt_deg = (est.tilt_deg, est.tilt_azimuth_deg);
+        // Under the recovery policy, its latest tilt (the previewer searches it at the preview's
+        // rate); the landing below is flown from it, so the field check judges the tilt advised.
+        if self.settings.landing.tilt_policy == TiltPolicy::Recovery
+            && let Some(r) = &self.recovery
+        {
+            est.tilt_deg = r.tilt_deg;
+            est.tilt_azimuth_deg = r.tilt_azimuth_deg;
+        }
         self.predict_landing(&mut est, &active, &conditions);
         est.reassess(&limits, stale);
         let advice = self.to_advice(now, &est, &active);
@@ -718,6 +770,10 @@ impl Advisor {
                     ejection_delay_s: active.delay_s,
                 },
                 wind_from_spread_deg: self.wind_from_spread_deg(),
+                tilt_policy: self.settings.landing.tilt_policy,
+                altitude_tilt_deg,
+                field: self.settings.landing.field.clone(),
+                shape: self.ellipse,
                 dispersion: self
                     .settings
                     .landing
@@ -796,10 +852,7 @@ impl Advisor {
         est.landing = point;
         // The latest ellipse, moved with the predicted landing since it was computed.
         est.landing_ellipse = match (&self.ellipse, &point) {
-            (Some(k), Some(p)) => Some(
-                k.ellipse
-                    .shifted(p.east_m - k.nominal_east_m, p.north_m - k.nominal_north_m),
-            ),
+            (Some(k), Some(p)) => Some(k.about(p.east_m, p.north_m)),
             _ => None,
         };
         est.field = self.settings.landing.field.as_ref().map(|f| {
@@ -860,8 +913,11 @@ impl Advisor {
             landing_ellipse_semi_major_m: e.landing_ellipse.map_or(0.0, |l| l.semi_major_m),
             landing_ellipse_semi_minor_m: e.landing_ellipse.map_or(0.0, |l| l.semi_minor_m),
             landing_ellipse_bearing_deg: e.landing_ellipse.map_or(0.0, |l| l.major_bearing_deg),
-            tilt_policy: "altitude".to_string(),
-            altitude_cost_m: 0.0,
+            tilt_policy: self.settings.landing.tilt_policy.name().to_string(),
+            altitude_cost_m: match (self.settings.landing.tilt_policy, &self.recovery) {
+                (TiltPolicy::Recovery, Some(r)) => r.altitude_cost_m,
+                _ => 0.0,
+            },
             go: e.go,
             reasons: e.reasons.clone(),
         }
@@ -1261,6 +1317,51 @@ mod tests {
             ..msg.clone()
         };
         assert!(b.on_preview(t(2.0), &none).advice.is_none());
+    }
+
+    #[test]
+    fn recovery_policy_takes_the_previewers_tilt_and_reports_its_altitude_cost() {
+        let mut s = settings();
+        s.landing.field = Some(tipoff_estimator::field::Field::circle(2000.0));
+        s.landing.dispersion.flights = 20;
+        s.landing.tilt_policy = TiltPolicy::Recovery;
+        let mut a = advisor_with(s);
+        let u = a.on_wind(t(1.0), wind(4.0, 270.0, Some(5.0)));
+        let first = u.advice.expect("advice");
+        // Until the first search: the altitude tilt, downwind.
+        assert_eq!(first.tilt_policy, "recovery");
+        assert_eq!(first.tilt_azimuth_deg, 90.0);
+        assert_eq!(first.altitude_cost_m, 0.0);
+        let request = u.preview.expect("preview");
+        assert_eq!(request.tilt_policy, TiltPolicy::Recovery);
+        let (summary, samples) = crate::preview::SimPreviewer
+            .preview(&request)
+            .expect("preview");
+        assert_eq!(summary.tilt_policy, "recovery");
+        // The streamer drifts east: the most margin in a circle about the pad is the landing
+        // nearest the pad, nearer than the altitude tilt's (this rocket weathercocks hard into
+        // the wind: the search lands it nearest from close to vertical).
+        assert!(
+            summary.landing_distance_m < first.landing_distance_m,
+            "{summary:?} {first:?}"
+        );
+        assert!(summary.recovery_tilt_deg < first.tilt_deg, "{summary:?}");
+        let msg = crate::preview::preview_message(&request, t(1.5), summary.clone(), samples);
+        assert_eq!(msg.tilt_deg, summary.recovery_tilt_deg);
+        let adv = a.on_preview(t(1.5), &msg).advice.expect("advice");
+        assert_eq!(adv.tilt_deg, summary.recovery_tilt_deg);
+        assert_eq!(adv.tilt_azimuth_deg, summary.recovery_tilt_azimuth_deg);
+        // The advisor flies the advised (recovery) tilt in-line: the preview's landing.
+        assert!(
+            (adv.landing_distance_m - summary.landing_distance_m).abs() < 1.0,
+            "{adv:?}"
+        );
+        assert!(
+            adv.altitude_cost_m > 0.0
+                && adv.altitude_cost_m == summary.altitude_tilt_apogee_m - summary.apogee_m,
+            "{adv:?}"
+        );
+        assert!(adv.go, "{:?}", adv.reasons);
     }
 
     #[test]

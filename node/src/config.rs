@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::field::Field;
+use tipoff_estimator::landing::TiltPolicy;
 use tipoff_estimator::sim::WindProfile;
 use tipoff_estimator::sim::dispersion::DispersionConfig;
 use tipoff_msgs::{Encoding, keys};
@@ -358,6 +359,9 @@ pub struct RawConfig {
     /// is configured.
     #[serde(default)]
     pub dispersion: DispersionConfig,
+    /// How the tilt is chosen: `altitude` (default) or `recovery`.
+    #[serde(default)]
+    pub tilt_policy: TiltPolicy,
     /// Heartbeat.
     #[serde(default)]
     pub publish: PublishSection,
@@ -413,6 +417,8 @@ pub struct NodeConfig {
     pub field: Option<Field>,
     /// The landing ellipse's Monte Carlo.
     pub dispersion: DispersionConfig,
+    /// How the tilt is chosen.
+    pub tilt_policy: TiltPolicy,
     /// Heartbeat.
     pub publish: PublishSection,
     /// Encodings per topic.
@@ -497,6 +503,13 @@ impl NodeConfig {
         if let Err(e) = raw.dispersion.validate() {
             errors.push(e.to_string());
         }
+        if raw.tilt_policy == TiltPolicy::Recovery && !raw.preview.enabled {
+            errors.push(
+                "tilt_policy = \"recovery\" needs [preview] enabled = true: the recovery tilt is \
+                 searched with the preview"
+                    .into(),
+            );
+        }
         if raw.field.is_some() && !raw.preview.enabled {
             errors.push(
                 "[field] needs [preview] enabled = true: the landing ellipse the field check \
@@ -556,6 +569,7 @@ impl NodeConfig {
             wind_profile: raw.wind_profile,
             field: raw.field,
             dispersion: raw.dispersion,
+            tilt_policy: raw.tilt_policy,
             publish: raw.publish,
             encoding: raw.encoding,
             preview: raw.preview,
@@ -585,6 +599,7 @@ impl NodeConfig {
             wind_profile: WindProfile::default(),
             field: None,
             dispersion: DispersionConfig::default(),
+            tilt_policy: TiltPolicy::default(),
             publish: PublishSection::default(),
             encoding: EncodingSection::default(),
             preview: PreviewSection::default(),

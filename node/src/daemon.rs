@@ -101,6 +101,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
             },
             field: config.field.clone(),
             dispersion: config.dispersion,
+            tilt_policy: config.tilt_policy,
         },
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)

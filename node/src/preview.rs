@@ -10,6 +10,7 @@
 use std::fmt::Debug;
 use std::sync::Arc;
 
+use tipoff_estimator::landing::TiltPolicy;
 use tipoff_msgs::{Time, TrajectoryPreview, TrajectorySample, TrajectorySummary};
 
 pub use crate::advisor::PreviewRequest;
@@ -66,12 +67,32 @@ impl Previewer for SimPreviewer {
         request: &PreviewRequest,
     ) -> Result<(TrajectorySummary, Vec<TrajectorySample>), String> {
         let e = &request.estimate;
+        // Under the recovery policy, search the tilt first (21 flights to the ground), with the
+        // latest ellipse's shape carried to each candidate's landing.
+        let recovery = match request.tilt_policy {
+            TiltPolicy::Altitude => None,
+            TiltPolicy::Recovery => tipoff_estimator::landing::recovery_tilt(
+                &request.rocket,
+                &request.motor,
+                &request.conditions,
+                request.limits.max_tilt_deg,
+                &request.landing,
+                request.field.as_ref(),
+                request.shape.as_ref(),
+            )
+            .map_err(|err| format!("recovery tilt: {err}"))?,
+        };
+        let (tilt_deg, tilt_azimuth_deg) = recovery
+            .as_ref()
+            .map_or((e.tilt_deg, e.tilt_azimuth_deg), |r| {
+                (r.tilt_deg, r.tilt_azimuth_deg)
+            });
         let result = tipoff_estimator::sim::preview(
             &request.rocket,
             &request.motor,
             &request.conditions,
-            e.tilt_deg,
-            e.tilt_azimuth_deg,
+            tilt_deg,
+            tilt_azimuth_deg,
             &request.landing,
             PREVIEW_SAMPLES,
         )
@@ -99,14 +120,30 @@ impl Previewer for SimPreviewer {
             ..TrajectorySummary::default()
         };
         let mut summary = summary;
+        summary.tilt_policy = request.tilt_policy.name().to_string();
+        if recovery.is_some() {
+            summary.recovery_tilt_deg = tilt_deg;
+            summary.recovery_tilt_azimuth_deg = tilt_azimuth_deg;
+            let (alt, alt_az) = request.altitude_tilt_deg;
+            let (_, apogee) = tipoff_estimator::landing::predict_landing(
+                &request.rocket,
+                &request.motor,
+                &request.conditions,
+                alt,
+                alt_az,
+                &request.landing,
+            )
+            .map_err(|err| format!("altitude tilt: {err}"))?;
+            summary.altitude_tilt_apogee_m = apogee;
+        }
         if let Some(config) = &request.dispersion {
             let ellipse = tipoff_estimator::sim::dispersion::landing_ellipse(
                 &request.rocket,
                 &request.motor,
                 &request.conditions,
                 request.wind_from_spread_deg,
-                e.tilt_deg,
-                e.tilt_azimuth_deg,
+                tilt_deg,
+                tilt_azimuth_deg,
                 &request.landing,
                 config,
             )
@@ -144,20 +181,26 @@ pub fn default_previewer() -> Option<Arc<dyn Previewer>> {
     Some(Arc::new(SimPreviewer))
 }
 
-/// The message for a computed preview.
+/// The message for a computed preview: the tilt flown is the advice's, or the recovery policy's
+/// choice when the previewer searched one.
 pub fn preview_message(
     request: &PreviewRequest,
     now: Time,
     summary: TrajectorySummary,
     samples: Vec<TrajectorySample>,
 ) -> TrajectoryPreview {
+    let (tilt_deg, tilt_azimuth_deg) = if summary.tilt_policy == TiltPolicy::Recovery.name() {
+        (summary.recovery_tilt_deg, summary.recovery_tilt_azimuth_deg)
+    } else {
+        (request.estimate.tilt_deg, request.estimate.tilt_azimuth_deg)
+    };
     TrajectoryPreview {
         stamp: now,
         site: request.site.clone(),
         pad: request.pad.clone(),
         advice_seq: request.advice_seq,
-        tilt_deg: request.estimate.tilt_deg,
-        tilt_azimuth_deg: request.estimate.tilt_azimuth_deg,
+        tilt_deg,
+        tilt_azimuth_deg,
         summary,
         samples,
     }
@@ -203,6 +246,10 @@ mod tests {
             landing: tipoff_estimator::sim::LandingOptions::default(),
             wind_from_spread_deg: 0.0,
             dispersion: None,
+            tilt_policy: TiltPolicy::Altitude,
+            altitude_tilt_deg: (e.tilt_deg, e.tilt_azimuth_deg),
+            field: None,
+            shape: None,
         };
         let previewer = default_previewer().expect("the binary has a 3DOF");
         let (summary, samples) = previewer.preview(&request).expect("preview");

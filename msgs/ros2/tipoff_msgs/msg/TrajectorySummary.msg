@@ -29,3 +29,10 @@ float64 ellipse_north_m         # centre north of the pad (m)
 float64 ellipse_semi_major_m    # (m)
 float64 ellipse_semi_minor_m    # (m)
 float64 ellipse_major_bearing_deg   # major axis, deg clockwise from north, 0 to 180
+
+# The tilt policy: "altitude" (the preview flies the advised tilt) or "recovery" (it flies the
+# recovery policy's choice, below)
+string tilt_policy
+float64 recovery_tilt_deg       # the recovery policy's tilt, from vertical (deg); 0 under "altitude"
+float64 recovery_tilt_azimuth_deg
+float64 altitude_tilt_apogee_m  # 3DOF apogee from the altitude policy's tilt (m); 0 under "altitude"
