@@ -97,6 +97,23 @@ pub struct LandingView {
     pub landing_time_s: Option<f64>,
     /// Speed at the ground hit (m/s), from the preview of the same seq.
     pub landing_speed_mps: Option<f64>,
+    /// The landing ellipse the advice's field check used, when it had one.
+    pub ellipse: Option<EllipseView>,
+}
+
+/// A landing ellipse in metres east and north of the pad.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq)]
+pub struct EllipseView {
+    /// Centre east of the pad (m).
+    pub east_m: f64,
+    /// Centre north of the pad (m).
+    pub north_m: f64,
+    /// Semi-major axis (m).
+    pub semi_major_m: f64,
+    /// Semi-minor axis (m).
+    pub semi_minor_m: f64,
+    /// Bearing of the major axis, deg clockwise from north.
+    pub major_bearing_deg: f64,
 }
 
 /// One bin of the wind history.
@@ -565,6 +582,13 @@ impl PadState {
                 inside_field: field.map(|_| a.landing_inside_field),
                 landing_time_s: preview.map(|p| p.summary.landing_time_s),
                 landing_speed_mps: preview.map(|p| p.summary.landing_speed_mps),
+                ellipse: (a.landing_ellipse_semi_major_m > 0.0).then_some(EllipseView {
+                    east_m: a.landing_ellipse_east_m,
+                    north_m: a.landing_ellipse_north_m,
+                    semi_major_m: a.landing_ellipse_semi_major_m,
+                    semi_minor_m: a.landing_ellipse_semi_minor_m,
+                    major_bearing_deg: a.landing_ellipse_bearing_deg,
+                }),
             })
         });
         PadDetail {
@@ -767,6 +791,23 @@ mod tests {
         assert_eq!((l.east_m, l.north_m, l.advice_seq), (488.0, -1.5, 7));
         assert_eq!(l.inside_field, Some(false));
         assert_eq!(l.landing_time_s, None);
+        assert_eq!(l.ellipse, None, "no ellipse in the advice: none drawn");
+        a.landing_ellipse_east_m = 480.0;
+        a.landing_ellipse_north_m = 2.0;
+        a.landing_ellipse_semi_major_m = 60.0;
+        a.landing_ellipse_semi_minor_m = 20.0;
+        a.landing_ellipse_bearing_deg = 95.0;
+        p.on_advice(a.clone(), t0);
+        let e = p
+            .detail(t0, &LIMITS, Some(&field))
+            .landing
+            .expect("l")
+            .ellipse;
+        let e = e.expect("the advice's ellipse");
+        assert_eq!(
+            (e.east_m, e.semi_major_m, e.major_bearing_deg),
+            (480.0, 60.0, 95.0)
+        );
         // The preview of the same seq adds its time and speed; its own point is not used.
         p.on_preview(landed_preview(7, 10.0, 0.0), t0);
         let d = p.detail(t0, &LIMITS, Some(&field));

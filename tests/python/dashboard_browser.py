@@ -45,7 +45,7 @@ XSS = "<img src=x onerror=alert(1)>"
 WAIT_S = 30.0
 NO_DATA_WITHIN_S = 2.0
 # pad1's recovery field, a circle about the pad (m): drawn on its pad page.
-FIELD_RADIUS_M = 150.0
+FIELD_RADIUS_M = 800.0
 
 
 def free_port():
@@ -276,12 +276,17 @@ def main():
                 "const c = document.querySelector('#landing-point');"
                 "const f = document.querySelector('#field-outline');"
                 "if (!c || !f) return null;"
+                "const e = document.querySelector('#landing-ellipse');"
                 "return [c.dataset.seq, c.dataset.eastM, c.dataset.northM, f.getAttribute('r'),"
-                " document.querySelector('#landing-summary').textContent];"
+                " document.querySelector('#landing-summary').textContent,"
+                " e ? e.dataset.semiMajorM : null];"
             )
             if not got:
                 return None
-            seq, east, north, r, text = got
+            seq, east, north, r, text, semi_major = got
+            # Wait for the advice that carries the ellipse (the first ones precede it).
+            if semi_major is None:
+                return None
             with lock:
                 a = advices.get(("pad1", int(seq)))
                 p = previews.get(("pad1", int(seq)))
@@ -290,6 +295,13 @@ def main():
         a, p, east, north, r, text = wait_for("the landing point of an advice", landing_shown)
         assert east == a["landing_east_m"] and north == a["landing_north_m"], (east, north, a)
         assert a["landing_distance_m"] > 0, a["landing_distance_m"]
+        drawn_major = float(driver.execute_script(
+            "return document.querySelector('#landing-ellipse').dataset.semiMajorM;"))
+        seq_now = int(driver.execute_script(
+            "return document.querySelector('#landing-point').dataset.seq;"))
+        with lock:
+            a_now = advices.get(("pad1", seq_now))
+        assert a_now and drawn_major == a_now["landing_ellipse_semi_major_m"] > 0, (drawn_major, a_now)
         assert r > 0, r
         verdict = "inside the field" if a["landing_inside_field"] else "OUTSIDE the field"
         assert verdict in text, (verdict, text)
@@ -300,7 +312,8 @@ def main():
             assert abs(s["landing_east_m"] - east) <= 1e-6 * max(1.0, abs(east)), (s, east)
         checks.append(f"pad page plan view: field r = {FIELD_RADIUS_M} m drawn, landing point"
                       f" {east:.0f} m E {north:.0f} m N = the node's advice #{a['seq']},"
-                      f" '{verdict}' as that advice says")
+                      f" '{verdict}' as that advice says, its ellipse"
+                      f" ({a_now['landing_ellipse_semi_major_m']:.0f} m semi-major) drawn")
         errors = console_errors(driver)
         assert not errors, f"console errors on the pad page: {errors}"
         checks.append("pad page draws its chart, compass (wind, lean) and trajectory")

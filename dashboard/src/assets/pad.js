@@ -205,7 +205,7 @@
     for (const p of poly) extent = Math.max(extent, Math.abs(p[0]), Math.abs(p[1]));
     if (l && T.num(l.east_m) && T.num(l.north_m)) {
       extent = Math.max(extent, Math.abs(l.east_m), Math.abs(l.north_m));
-      if (e) extent = Math.max(extent, Math.abs(l.east_m) + e.semi_major_m, Math.abs(l.north_m) + e.semi_major_m);
+      if (e && T.num(e.east_m) && T.num(e.north_m)) extent = Math.max(extent, Math.abs(e.east_m) + e.semi_major_m, Math.abs(e.north_m) + e.semi_major_m);
     }
     const k = 130 / extent;
     const X = (east) => east * k;
@@ -227,7 +227,7 @@
         const rot = T.num(e.major_bearing_deg) ? e.major_bearing_deg - 90 : 0;
         const cx = T.num(e.east_m) ? X(e.east_m) : X(l.east_m);
         const cy = T.num(e.north_m) ? Y(e.north_m) : Y(l.north_m);
-        g.appendChild(S("ellipse", { cx, cy, rx: e.semi_major_m * k, ry: e.semi_minor_m * k, class: "ellipse", id: "landing-ellipse", transform: `rotate(${rot} ${cx} ${cy})` }));
+        g.appendChild(S("ellipse", { cx, cy, rx: e.semi_major_m * k, ry: e.semi_minor_m * k, class: "ellipse", id: "landing-ellipse", "data-semi-major-m": e.semi_major_m, "data-semi-minor-m": e.semi_minor_m, transform: `rotate(${rot} ${cx} ${cy})` }));
       }
       const x = X(l.east_m), y = Y(l.north_m);
       g.appendChild(S("line", { x1: 0, y1: 0, x2: x, y2: y, class: "drift" }));
