@@ -11,7 +11,7 @@ replaced, written to a temporary file). The wind is uniform with height in both 
 
 Compared, with the issue's goals: descent rate at the ground hit (within 3 %), flight time
 (within 5 %) and landing distance from the pad (within 10 %). The script exits 1 when a goal is
-missed. Needs RocketPy (tests/python/requirements.txt pins it) and a built `tipoff`:
+missed. Needs RocketPy (bench/requirements.txt pins it) and a built `tipoff`:
 
     cargo build -p tipoff-node --bin tipoff      # or --release, then --tipoff target/release/tipoff
     .venv/bin/python bench/rocketpy_landing.py [--markdown]
