@@ -113,7 +113,7 @@ def main() -> int:
     try:
         import rocketpy  # noqa: F401
     except ImportError:
-        print("RocketPy is not installed: pip install -r tests/python/requirements.txt", file=sys.stderr)
+        print("RocketPy is not installed: pip install -r bench/requirements.txt", file=sys.stderr)
         return 2
     if not args.tipoff.exists():
         print(f"{args.tipoff} not found: cargo build -p tipoff-node --bin tipoff", file=sys.stderr)
