@@ -642,6 +642,31 @@ mod tests {
     }
 
     #[test]
+    fn node_field_toml_parses_with_its_field_and_policy() {
+        let path = repo_root().join("config/node-field.toml");
+        let c = NodeConfig::from_file(&path).expect("config/node-field.toml is valid");
+        assert!(c.rocket.exists(), "{}", c.rocket.display());
+        assert_eq!(c.tilt_policy, TiltPolicy::Recovery);
+        assert_eq!(c.dispersion.flights, 200);
+        let motor = c.motor.as_deref().expect("a motor");
+        tipoff_estimator::motor::Catalog::bundled()
+            .find(motor, None)
+            .expect("the bundled catalog has it");
+        let f = c.field.expect("a field");
+        assert_eq!(f.polygon_m.as_ref().map(Vec::len), Some(4));
+        // 300 m across at its narrowest; the pad 150 m from the west and south edges.
+        assert!((f.min_dimension_m() - 300.0).abs() < 1e-9);
+        assert!((f.margin_m(0.0, 0.0) - 150.0).abs() < 1e-9);
+        // The field needs the preview (the ellipse is computed with it).
+        let text = std::fs::read_to_string(&path).expect("read");
+        let off = format!("{text}\n[preview]\nenabled = false\n");
+        let err = NodeConfig::from_toml_str(&off, "x.toml", &repo_root().join("config"))
+            .expect_err("a field without previews");
+        assert!(err.to_string().contains("[field] needs [preview]"), "{err}");
+        assert!(err.to_string().contains("tilt_policy"), "{err}");
+    }
+
+    #[test]
     fn zenoh_json5_examples_parse() {
         for entry in std::fs::read_dir(repo_root().join("config/zenoh")).expect("config/zenoh") {
             let path = entry.expect("entry").path();
