@@ -6,6 +6,9 @@
 //! ([`TrajectoryPreview`](crate::TrajectoryPreview), also a queryable), `status`
 //! ([`NodeStatus`](crate::NodeStatus)). A dashboard for a whole site subscribes to
 //! [`all_pads`]`(site, Topic::Advice)` = `tipoff/<site>/*/advice`.
+//!
+//! A site has one key of its own, [`site_wind`] = `tipoff/<site>/wind`: the field's anemometer,
+//! for every pad (a pad's own `wind` key, when fresh, wins over it).
 
 use std::fmt;
 
@@ -99,6 +102,22 @@ pub fn key(site: &str, pad: &str, topic: Topic) -> String {
     format!("{ROOT}/{site}/{pad}/{topic}")
 }
 
+/// Last chunk of the site-wide wind key.
+pub const SITE_WIND: &str = "wind";
+
+/// The site-wide wind key `tipoff/<site>/wind`: samples of the field's anemometer, for every
+/// pad of the site. Three chunks, so no pad key (four chunks) or `all_pads` pattern matches it.
+pub fn site_wind(site: &str) -> String {
+    format!("{ROOT}/{site}/{SITE_WIND}")
+}
+
+/// `Some(site)` when `key` is a site-wide wind key `tipoff/<site>/wind`.
+pub fn parse_site_wind(key: &str) -> Option<&str> {
+    let mut it = key.split('/');
+    let (root, site, topic) = (it.next()?, it.next()?, it.next()?);
+    (root == ROOT && topic == SITE_WIND && it.next().is_none()).then_some(site)
+}
+
 /// The key expression matching one topic of every pad of a site: `tipoff/<site>/*/<topic>`.
 pub fn all_pads(site: &str, topic: Topic) -> String {
     format!("{ROOT}/{site}/*/{topic}")
@@ -132,6 +151,16 @@ mod tests {
         assert_eq!(parse_key("tipoff/field/pad1/nope"), None);
         assert_eq!(parse_key("other/field/pad1/wind"), None);
         assert_eq!(parse_key("tipoff/field/pad1/wind/x"), None);
+    }
+
+    #[test]
+    fn site_wind_key_is_no_pad_key() {
+        let k = site_wind("field");
+        assert_eq!(k, "tipoff/field/wind");
+        assert_eq!(parse_key(&k), None);
+        assert_eq!(parse_site_wind(&k), Some("field"));
+        assert_eq!(parse_site_wind("tipoff/field/pad1/wind"), None);
+        assert_eq!(parse_site_wind("tipoff/field/advice"), None);
     }
 
     #[test]

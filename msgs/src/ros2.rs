@@ -31,6 +31,9 @@ pub fn dds_topic(pad: &str, topic: Topic) -> String {
     format!("rt/tipoff/{pad}/{topic}")
 }
 
+/// The ROS 2 topic of the site-wide wind (the field's anemometer for every pad).
+pub const SITE_WIND_TOPIC: &str = "/tipoff/wind";
+
 /// Reliability of a topic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Reliability {

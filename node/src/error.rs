@@ -30,6 +30,12 @@ pub enum Error {
     /// ROS 2 (DDS) refused something, or a ROS 2 setting or argument is bad.
     #[error("ros2: {0}")]
     Ros2(String),
+    /// An anemometer setting or input that cannot be used (a bad device spec, a port taken).
+    #[error("anemometer: {0}")]
+    Anemometer(String),
+    /// A bad sensor mounting.
+    #[error(transparent)]
+    Sensors(#[from] tipoff_sensors::Error),
     /// The estimator refused an input.
     #[error(transparent)]
     Estimator(#[from] tipoff_estimator::Error),

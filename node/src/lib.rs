@@ -4,6 +4,8 @@
 //!
 //! # Layout
 //! - [`config`]: `config/node.toml`, raw → validated, every bad key reported at once.
+//! - [`anemometer`]: field anemometers read by this process (serial, TCP, UDP, HTTP) through
+//!   the decoders of `tipoff-sensors`; samples out on a channel, no Zenoh.
 //! - [`advisor`]: the pure advisor state machine (no async, no clock: `now` is passed in).
 //! - [`preview`]: the 3DOF preview hook ([`preview::Previewer`]).
 //! - [`transport`]: the only code that touches Zenoh.
@@ -15,6 +17,7 @@
 //! - [`certs`]: the field's CA and device certificates (mutual TLS, `tipoff certs`).
 //! - [`rocket_file`]: rocket files, our TOML or an OpenRocket `.ork` (through `tipoff-ork`).
 //! - [`record`]: the flight-line record (MCAP, ROS 2 schemas) and its replay.
+//! - [`wind_source`]: a fresh pad-specific wind wins over the site's (`tipoff/<site>/wind`).
 //! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
 //!   of the fuzz and property tests, and of `tipoff replay`).
 //!
@@ -23,6 +26,7 @@
 //! vertical, toward the wind heading. Degrees only at the edges (messages, CLI, config).
 
 pub mod advisor;
+pub mod anemometer;
 pub mod certs;
 pub mod cli;
 pub mod config;
@@ -37,5 +41,6 @@ pub mod record;
 pub mod rocket_file;
 pub mod safety;
 pub mod transport;
+pub mod wind_source;
 
 pub use error::{Error, Result};

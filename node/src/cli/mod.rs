@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod anemometer;
 pub mod certs;
 pub mod common;
 pub mod dashboard;
@@ -40,6 +41,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the pad node: wind and motor in, launch advice out, over Zenoh.
     Run(run::RunArgs),
+    /// Read a field anemometer (NMEA, Gill, Tempest, Ecowitt) and publish its wind.
+    Anemometer(anemometer::AnemometerArgs),
     /// Publish a wind sample or a motor selection to a node.
     #[command(subcommand)]
     Pub(harness::PubCommand),
@@ -93,6 +96,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(args),
         Command::Dashboard(args) => dashboard::run(args),
+        Command::Anemometer(args) => anemometer::run(args),
         Command::Pub(cmd) => harness::run_pub(cmd),
         Command::Echo(args) => harness::run_echo(args),
         Command::Get(args) => harness::run_get(args),

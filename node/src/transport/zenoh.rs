@@ -1,6 +1,7 @@
 //! The node over Zenoh, and the client side the harness commands, the demo and the tests use.
 //!
-//! One session per node. Inputs: subscribers on `wind` and `motor`, decoded by the encoding each
+//! One session per node. Inputs: subscribers on `wind` (the pad's, and the site's
+//! `tipoff/<site>/wind` unless the pad's own is fresh: [`crate::wind_source`]) and `motor`, decoded by the encoding each
 //! sample carries (the configured one when it carries none). Outputs: publishers on `advice`,
 //! `status` and `preview`, with the configured encoding told in the Zenoh encoding field (with
 //! the ROS type name as schema, e.g. `application/cdr;tipoff_msgs/msg/LaunchAdvice`); queryables
@@ -33,6 +34,7 @@ use crate::config::{
 use crate::error::{Error, Result};
 use crate::preview::{Previewer, preview_message};
 use crate::record::{Entry, RecordFile, Recorder};
+use crate::wind_source::{WindOrigin, WindSelector};
 
 /// Which defaults fill what neither the settings nor a json5 file say.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -404,6 +406,10 @@ pub async fn start_node(
         .declare_subscriber(key(Topic::Wind))
         .await
         .map_err(|e| declare_err("wind", e))?;
+    let site_wind = session
+        .declare_subscriber(keys::site_wind(site))
+        .await
+        .map_err(|e| declare_err("site wind", e))?;
     let motor = session
         .declare_subscriber(key(Topic::Motor))
         .await
@@ -446,6 +452,7 @@ pub async fn start_node(
         let rec = recorder.clone();
         // Held here so that `changed` waits (never errs) when no previewer runs.
         let computed_keep = computed_tx.clone();
+        let mut selector = WindSelector::new(lock(&advisor).settings().staleness_s);
         tasks.push(tokio::spawn(async move {
             let _computed_keep = computed_keep;
             let mut tick = tokio::time::interval(heartbeat);
@@ -454,7 +461,17 @@ pub async fn start_node(
                 let update = tokio::select! {
                     _ = stop.changed() => break,
                     s = wind.recv_async() => match s {
-                        Ok(s) => on_wind_burst(&advisor, s, &wind, enc.wind, rec.as_ref()),
+                        Ok(s) => {
+                            selector.accept(WindOrigin::Pad, now());
+                            on_wind_burst(&advisor, s, &wind, enc.wind, rec.as_ref())
+                        }
+                        Err(_) => break,
+                    },
+                    s = site_wind.recv_async() => match s {
+                        Ok(s) if selector.accept(WindOrigin::Site, now()) => {
+                            on_wind_burst(&advisor, s, &site_wind, enc.wind, rec.as_ref())
+                        }
+                        Ok(_) => Update::default(),
                         Err(_) => break,
                     },
                     s = motor.recv_async() => match s {
@@ -490,7 +507,7 @@ pub async fn start_node(
                     let _ = preview_tx.send(Some(p));
                 }
             }
-            drop((wind, motor, advice_pub, status_pub));
+            drop((wind, site_wind, motor, advice_pub, status_pub));
         }));
     }
 

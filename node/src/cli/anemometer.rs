@@ -1,0 +1,187 @@
+//! `tipoff anemometer`: reads a field anemometer and publishes its `WindSample`s, on the site
+//! key `tipoff/<site>/wind` (every pad of the site) or, with `--pad`, on that pad's key. For the
+//! machine the sensor is plugged into; the device I/O is [`crate::anemometer`], the decoders
+//! `tipoff-sensors`.
+
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{ArgGroup, Args};
+use tipoff_msgs::{Encoding, WindSample, keys};
+use tipoff_sensors::Mounting;
+use tokio::sync::mpsc;
+use tracing::{info, warn};
+
+use super::common::ZenohArgs;
+use crate::anemometer::{
+    DEFAULT_GILL_BAUD, DEFAULT_NMEA_BAUD, DEFAULT_TEMPEST_ADDR, Driver, Input, SensorSpec,
+};
+use crate::transport::zenoh::{self as zt, Role};
+
+/// How often the counters are logged (s).
+pub const STATS_PERIOD_S: f64 = 10.0;
+
+/// Arguments of `tipoff anemometer`.
+#[derive(Args, Debug)]
+#[command(group(ArgGroup::new("input").required(true).args(["nmea", "gill", "tempest", "ecowitt"])))]
+pub struct AnemometerArgs {
+    /// NMEA 0183 (MWV, MWD): a serial DEVICE, tcp:HOST:PORT or udp:ADDR:PORT (10110).
+    #[arg(long, value_name = "DEVICE|tcp:HOST:PORT|udp:ADDR:PORT")]
+    pub nmea: Option<String>,
+    /// Gill WindSonic polar continuous on a serial DEVICE.
+    #[arg(long, value_name = "DEVICE")]
+    pub gill: Option<String>,
+    /// WeatherFlow Tempest UDP broadcasts [default: udp:0.0.0.0:50222].
+    #[arg(long, value_name = "udp:ADDR:PORT", num_args = 0..=1, default_missing_value = "")]
+    pub tempest: Option<String>,
+    /// Ecowitt/Ambient custom-server uploads: the HTTP address to listen on.
+    #[arg(long, value_name = "http:ADDR:PORT")]
+    pub ecowitt: Option<String>,
+    /// Serial baud rate, 8N1 [default: 4800 for NMEA, 9600 for Gill].
+    #[arg(long)]
+    pub baud: Option<u32>,
+    /// NMEA: accept sentences without a checksum (DIY sensors).
+    #[arg(long)]
+    pub allow_no_checksum: bool,
+    /// Tempest: only this station (ST-…).
+    #[arg(long, value_name = "ST-…")]
+    pub serial: Option<String>,
+    /// Bearing of the sensor's north mark from true north (deg, clockwise).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        value_name = "DEG"
+    )]
+    pub north_offset_deg: f64,
+    /// Magnetic declination, east positive (deg), for magnetic directions (NMEA MWD).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        value_name = "DEG"
+    )]
+    pub declination_deg: f64,
+    /// Height of the sensor above the ground (m).
+    #[arg(long, value_name = "M")]
+    pub height_m: Option<f64>,
+    /// Source name carried in every sample.
+    #[arg(long, default_value = "anemometer")]
+    pub source: String,
+    /// Payload encoding: json or cdr.
+    #[arg(long, default_value = "json", value_parser = parse_encoding)]
+    pub encoding: Encoding,
+    /// Stop after this many seconds (default: until SIGINT or SIGTERM).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration_s: Option<f64>,
+    /// Zenoh flags (`--pad` publishes on that pad's key instead of the site's).
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+fn parse_encoding(s: &str) -> Result<Encoding, String> {
+    match s {
+        "json" => Ok(Encoding::Json),
+        "cdr" => Ok(Encoding::Cdr),
+        _ => Err(format!("encoding must be json or cdr, got {s:?}")),
+    }
+}
+
+impl AnemometerArgs {
+    /// The sensor these flags describe, validated.
+    pub fn spec(&self) -> anyhow::Result<SensorSpec> {
+        let input = if let Some(n) = &self.nmea {
+            Input::nmea(n, self.baud.unwrap_or(DEFAULT_NMEA_BAUD))?
+        } else if let Some(g) = &self.gill {
+            Input::gill(g, self.baud.unwrap_or(DEFAULT_GILL_BAUD))?
+        } else if let Some(t) = &self.tempest {
+            let t = if t.is_empty() {
+                format!("udp:{DEFAULT_TEMPEST_ADDR}")
+            } else {
+                t.clone()
+            };
+            Input::tempest(&t, self.serial.clone())?
+        } else if let Some(e) = &self.ecowitt {
+            Input::ecowitt(e)?
+        } else {
+            anyhow::bail!("one of --nmea, --gill, --tempest or --ecowitt is required");
+        };
+        tipoff_msgs::WindSample {
+            source: self.source.clone(),
+            ..WindSample::default()
+        }
+        .validate()?;
+        Ok(SensorSpec {
+            input,
+            allow_no_checksum: self.allow_no_checksum,
+            mounting: Mounting::new(self.north_offset_deg, self.declination_deg, self.height_m)?,
+            source: self.source.clone(),
+        })
+    }
+}
+
+/// Runs `tipoff anemometer`.
+pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
+    let spec = args.spec()?;
+    let site = args.zenoh.site()?;
+    let key = match &args.zenoh.pad {
+        Some(_) => keys::key(&site, &args.zenoh.pad()?, tipoff_msgs::Topic::Wind),
+        None => keys::site_wind(&site),
+    };
+    let duration = match args.duration_s {
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => anyhow::bail!("--duration-s must be > 0 s, got {s}"),
+        None => None,
+    };
+    super::runtime()?.block_on(async move {
+        let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
+        let publisher =
+            zt::declare_publisher::<WindSample>(&session, key.clone(), args.encoding).await?;
+        let (tx, mut rx) = mpsc::channel::<WindSample>(64);
+        let driver = Driver::start(spec, tx).await?;
+        info!(key = %key, source = %driver.source, "publishing wind");
+        let shutdown = super::run::shutdown_signal(duration);
+        tokio::pin!(shutdown);
+        let mut tick = tokio::time::interval(Duration::from_secs_f64(STATS_PERIOD_S));
+        tick.tick().await;
+        loop {
+            tokio::select! {
+                _ = &mut shutdown => break,
+                s = rx.recv() => match s {
+                    Some(s) => {
+                        if !zt::put(&publisher, args.encoding, &s).await {
+                            warn!(key = %key, "wind sample not published");
+                        }
+                    }
+                    None => break,
+                },
+                _ = tick.tick() => {
+                    let s = driver.stats.snapshot();
+                    info!(
+                        samples = s.samples,
+                        rate_hz = s.rate_hz,
+                        last_sample_age_s = s.last_sample_age_s.unwrap_or(f64::NAN),
+                        bad_checksum = s.bad_checksum,
+                        invalid = s.invalid,
+                        ignored = s.ignored,
+                        last_error = s.last_error.as_deref().unwrap_or(""),
+                        "anemometer"
+                    );
+                }
+            }
+        }
+        let s = driver.stats.snapshot();
+        driver.stop().await;
+        eprintln!(
+            "anemometer {}: {} samples, {} bad checksums, {} invalid, {} ignored",
+            key, s.samples, s.bad_checksum, s.invalid, s.ignored
+        );
+        drop(publisher);
+        session
+            .close()
+            .await
+            .map_err(|e| anyhow::anyhow!("closing the session: {e}"))?;
+        Ok::<_, anyhow::Error>(())
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
