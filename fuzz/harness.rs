@@ -295,6 +295,7 @@ impl Setup {
             } else {
                 vec![RANGE_SAFETY.to_string()]
             },
+            allowed_card_sources: Vec::new(),
             landing: Default::default(),
         };
         Some(Setup {

@@ -122,6 +122,7 @@ pub fn settings() -> AdvisorSettings {
         limits: Limits::default(),
         preview: false,
         allowed_motor_sources: Vec::new(),
+        allowed_card_sources: Vec::new(),
         landing: Default::default(),
     }
 }

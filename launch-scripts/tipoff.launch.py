@@ -18,7 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ARGUMENTS = {
     "tipoff": ("tipoff", "the tipoff binary: a name on PATH or a path"),
     "config": (os.path.join(HERE, "..", "config", "ros2.toml"), "node config (TOML)"),
-    "pad": ("pad1", "pad name: topics /tipoff/PAD/{wind,motor,advice,preview,status}"),
+    "pad": ("pad1", "pad name: topics /tipoff/PAD/{wind,motor,rocket,advice,preview,status}"),
     "namespace": ("/", "the node's namespace, e.g. /pad2"),
     "node_name": ("", "the node's name (empty: tipoff_PAD)"),
     "wind_topic": ("", "where wind samples arrive (empty: /tipoff/PAD/wind)"),

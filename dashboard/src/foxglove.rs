@@ -146,7 +146,7 @@ impl FoxgloveServer {
             Topic::Status => schema::<NodeStatus>(),
             Topic::Preview => schema::<TrajectoryPreview>(),
             Topic::Wind => schema::<WindSample>(),
-            Topic::Motor => return None,
+            Topic::Motor | Topic::Rocket => return None,
         };
         let built = self
             .ctx

@@ -172,7 +172,7 @@ impl Hub {
                 Event::Preview(p)
             }
             Topic::Wind => Event::Wind(decode(bytes, encoding, MAX_PAYLOAD_BYTES)?),
-            Topic::Motor => return Err(bad_key()),
+            Topic::Motor | Topic::Rocket => return Err(bad_key()),
         };
         Ok((pad.to_string(), event))
     }

@@ -107,6 +107,23 @@ impl Walk<'_> {
         } else {
             suffix.parse().unwrap_or(usize::MAX)
         };
+        if let Some(size) = primitive_size(base) {
+            // A sequence of primitives (a flight card's file bytes): one bounds check, no loop.
+            if count == 0 {
+                return Ok(());
+            }
+            let aligned = self.pos.div_ceil(size) * size;
+            let left = self.body.len().saturating_sub(aligned);
+            return match count.checked_mul(size) {
+                Some(n) if n <= left => {
+                    self.pos = aligned + n;
+                    Ok(())
+                }
+                _ => Err(format!(
+                    "{name}: {count} elements of {size} bytes, only {left} bytes left in the payload"
+                )),
+            };
+        }
         for _ in 0..count {
             // Every element takes at least one byte, so a bad count ends here quickly.
             self.element(name, base)?;
@@ -139,7 +156,9 @@ pub fn check<T: Message>(bytes: &[u8]) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Encoding, LaunchAdvice, MotorSelection, TrajectoryPreview, WindSample};
+    use crate::{
+        Encoding, FlightCard, LaunchAdvice, MotorSelection, TrajectoryPreview, WindSample,
+    };
 
     #[test]
     fn own_encodings_pass() {
@@ -166,6 +185,29 @@ mod tests {
             .encode(&LaunchAdvice::default())
             .expect("encodes");
         check::<LaunchAdvice>(&bytes).expect("passes");
+        let card = FlightCard::new("F", "r.toml", vec![7u8; 1001]).with_motor("C6-5");
+        let bytes = Encoding::Cdr.encode(&card).expect("encodes");
+        check::<FlightCard>(&bytes).expect("passes");
+        // Cut inside the file's bytes.
+        let e = check::<FlightCard>(&bytes[..bytes.len() - 100]).expect_err("truncated");
+        assert!(
+            e.starts_with("rocket: 1001 elements of 1 bytes, only "),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn flight_card_longer_than_its_bound_refused() {
+        // stamp, flyer "F", rocket_file "r", then a rocket claiming 2 MiB + 1 bytes.
+        let mut bytes = vec![0x00, 0x01, 0x00, 0x00];
+        bytes.extend_from_slice(&[0; 8]);
+        bytes.extend_from_slice(&2u32.to_le_bytes());
+        bytes.extend_from_slice(b"F\0\0\0");
+        bytes.extend_from_slice(&2u32.to_le_bytes());
+        bytes.extend_from_slice(b"r\0\0\0");
+        bytes.extend_from_slice(&(2_097_153u32).to_le_bytes());
+        let e = check::<FlightCard>(&bytes).expect_err("refused");
+        assert_eq!(e, "rocket: 2097153 elements, at most 2097152 allowed");
     }
 
     #[test]

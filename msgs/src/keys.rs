@@ -1,7 +1,8 @@
 //! Key expressions of tipoff: the only place they are spelled.
 //!
-//! Every pad has five keys, `tipoff/<site>/<pad>/{wind,motor,advice,preview,status}`. Inputs:
-//! `wind` ([`WindSample`](crate::WindSample)), `motor` ([`MotorSelection`](crate::MotorSelection)).
+//! Every pad has six keys, `tipoff/<site>/<pad>/{wind,motor,rocket,advice,preview,status}`.
+//! Inputs: `wind` ([`WindSample`](crate::WindSample)), `motor`
+//! ([`MotorSelection`](crate::MotorSelection)), `rocket` ([`FlightCard`](crate::FlightCard)).
 //! Outputs: `advice` ([`LaunchAdvice`](crate::LaunchAdvice), also a queryable), `preview`
 //! ([`TrajectoryPreview`](crate::TrajectoryPreview), also a queryable), `status`
 //! ([`NodeStatus`](crate::NodeStatus)). A dashboard for a whole site subscribes to
@@ -24,6 +25,8 @@ pub enum Topic {
     Wind,
     /// Motor selections in.
     Motor,
+    /// Flight cards (rocket, motor, flyer) in.
+    Rocket,
     /// Launch advice out (and queryable).
     Advice,
     /// 3DOF trajectory preview out (and queryable).
@@ -34,9 +37,10 @@ pub enum Topic {
 
 impl Topic {
     /// All topics, inputs first.
-    pub const ALL: [Topic; 5] = [
+    pub const ALL: [Topic; 6] = [
         Topic::Wind,
         Topic::Motor,
+        Topic::Rocket,
         Topic::Advice,
         Topic::Preview,
         Topic::Status,
@@ -47,13 +51,14 @@ impl Topic {
         match self {
             Topic::Wind => "wind",
             Topic::Motor => "motor",
+            Topic::Rocket => "rocket",
             Topic::Advice => "advice",
             Topic::Preview => "preview",
             Topic::Status => "status",
         }
     }
 
-    /// Parses `"wind"`, `"motor"`, `"advice"`, `"preview"` or `"status"`.
+    /// Parses `"wind"`, `"motor"`, `"rocket"`, `"advice"`, `"preview"` or `"status"`.
     pub fn parse(s: &str) -> Option<Topic> {
         Topic::ALL.into_iter().find(|t| t.as_str() == s)
     }
@@ -148,6 +153,10 @@ mod tests {
             "tipoff/field/pad1/advice"
         );
         assert_eq!(all_pads("field", Topic::Advice), "tipoff/field/*/advice");
+        assert_eq!(
+            key("field", "pad1", Topic::Rocket),
+            "tipoff/field/pad1/rocket"
+        );
         assert_eq!(parse_key("tipoff/field/pad1/nope"), None);
         assert_eq!(parse_key("other/field/pad1/wind"), None);
         assert_eq!(parse_key("tipoff/field/pad1/wind/x"), None);

@@ -6,11 +6,11 @@
 //! [`Message::FIELDS`], the `.msg` file and the JSON the struct serializes to.
 //!
 //! # Layout
-//! - [`WindSample`], [`MotorSelection`]: inputs of a node.
+//! - [`WindSample`], [`MotorSelection`], [`FlightCard`]: inputs of a node.
 //! - [`LaunchAdvice`], [`TrajectoryPreview`] (with [`TrajectorySummary`], [`TrajectorySample`]),
 //!   [`NodeStatus`]: outputs.
 //! - [`Time`]: stamps, as ROS 2 `builtin_interfaces/Time`.
-//! - [`keys`]: key expressions `tipoff/<site>/<pad>/{wind,motor,advice,preview,status}`.
+//! - [`keys`]: key expressions `tipoff/<site>/<pad>/{wind,motor,rocket,advice,preview,status}`.
 //! - [`ros2`]: ROS 2 package, type and topic names, QoS.
 //! - [`rihs`]: REP 2011 type-description hashes (`RIHS01_…`) computed from the `.msg` files.
 //! - [`Encoding`]: JSON (`application/json`) or CDR (`application/cdr`), encode and decode.
@@ -27,6 +27,7 @@ pub mod advice;
 mod cdr_check;
 pub mod encoding;
 pub mod error;
+pub mod flight_card;
 pub mod keys;
 pub mod motor;
 pub mod optional;
@@ -40,6 +41,7 @@ pub mod wind;
 pub use advice::LaunchAdvice;
 pub use encoding::Encoding;
 pub use error::{Error, Result};
+pub use flight_card::FlightCard;
 pub use keys::Topic;
 pub use motor::MotorSelection;
 pub use preview::{TrajectoryPreview, TrajectorySample, TrajectorySummary};
@@ -105,6 +107,21 @@ message!(
         ("motor", "string"),
         ("manufacturer", "string[<=1]"),
         ("count", "uint8"),
+        ("source", "string"),
+    ],
+    |s| s.validate()
+);
+
+message!(
+    FlightCard,
+    "FlightCard.msg",
+    [
+        ("stamp", "builtin_interfaces/Time"),
+        ("flyer", "string"),
+        ("rocket_file", "string"),
+        ("rocket", "uint8[<=2097152]"),
+        ("motor", "string"),
+        ("motor_manufacturer", "string[<=1]"),
         ("source", "string"),
     ],
     |s| s.validate()

@@ -30,8 +30,8 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{Error, Result};
 use crate::{
-    LaunchAdvice, Message, MotorSelection, NodeStatus, TrajectoryPreview, TrajectorySample,
-    TrajectorySummary, WindSample,
+    FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, TrajectoryPreview,
+    TrajectorySample, TrajectorySummary, WindSample,
 };
 
 /// The `type_id` constants of `type_description_interfaces/msg/FieldType`.
@@ -364,9 +364,10 @@ fn write_json_str(out: &mut String, s: &str) {
 }
 
 /// Every `tipoff_msgs` message: short name and `.msg` text.
-pub const TIPOFF_DEFINITIONS: [(&str, &str); 7] = [
+pub const TIPOFF_DEFINITIONS: [(&str, &str); 8] = [
     (WindSample::NAME, WindSample::DEFINITION),
     (MotorSelection::NAME, MotorSelection::DEFINITION),
+    (FlightCard::NAME, FlightCard::DEFINITION),
     (LaunchAdvice::NAME, LaunchAdvice::DEFINITION),
     (TrajectorySample::NAME, TrajectorySample::DEFINITION),
     (TrajectorySummary::NAME, TrajectorySummary::DEFINITION),
@@ -795,6 +796,7 @@ mod tests {
         let r = TypeRegistry::tipoff().expect("tipoff types parse");
         check::<WindSample>(&r);
         check::<MotorSelection>(&r);
+        check::<FlightCard>(&r);
         check::<LaunchAdvice>(&r);
         check::<TrajectorySample>(&r);
         check::<TrajectorySummary>(&r);

@@ -88,7 +88,7 @@ impl Qos {
             depth: 10,
         }
     }
-    /// Commands (motor selection): reliable, keep-last 1, transient-local.
+    /// Commands (motor selection, flight card): reliable, keep-last 1, transient-local.
     pub const fn command() -> Self {
         Self::advice()
     }
@@ -96,7 +96,7 @@ impl Qos {
     pub const fn of(topic: Topic) -> Self {
         match topic {
             Topic::Wind => Self::sensor(),
-            Topic::Motor => Self::command(),
+            Topic::Motor | Topic::Rocket => Self::command(),
             Topic::Advice => Self::advice(),
             Topic::Preview => Self::preview(),
             Topic::Status => Self::status(),

@@ -66,7 +66,7 @@ fn json_kinds(ros_type: &str) -> &'static [&'static str] {
         "string" => &["string"],
         "float64[<=1]" => &["null", "number"],
         "string[<=1]" => &["null", "string"],
-        t if t.ends_with("[]") => &["array"],
+        t if t.ends_with(']') => &["array"],
         _ => &["object"],
     }
 }
@@ -179,6 +179,12 @@ fn msg_files_fields_and_serde_order_agree() {
         manufacturer: Some("Estes".into()),
         ..MotorSelection::new("C6")
     });
+    check(&FlightCard::new("A. Flyer", "r.ork", vec![0x50, 0x4b, 3, 4]).with_motor("C6-5"));
+    check(&FlightCard {
+        motor_manufacturer: Some("Estes".into()),
+        source: "range-safety".into(),
+        ..FlightCard::new("F", "r.toml", b"name = 1".to_vec())
+    });
     check(&advice());
     check(&preview());
     check(&preview().summary);
@@ -208,7 +214,7 @@ fn cmakelists_lists_every_msg_file() {
         );
         n += 1;
     }
-    assert_eq!(n, 7);
+    assert_eq!(n, 8);
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The advisor: a pure state machine from wind and motor inputs to launch advice.
+//! The advisor: a pure state machine from wind, motor and flight-card inputs to launch advice.
 //!
 //! No async, no clock, no I/O: every event carries `now` (a wall-clock [`Time`]) and returns an
 //! [`Update`] saying what to publish. The transport feeds it and publishes what it returns.
@@ -19,6 +19,10 @@
 //! - **Bad input** (undecodable, invalid field, unknown motor, estimator refusal): a named error
 //!   kept as `last_error`, counters incremented, state `error`; the last good advice is kept and
 //!   repeated by the heartbeat with its growing `age_s`.
+//! - **Flight cards** ([`Advisor::on_flight_card`]): a card brings the next flight's rocket file
+//!   (TOML or .ork), its motor and delay, and the flyer's name. It is accepted only from
+//!   `allowed_card_sources` (when any are named), and only whole: the file must load, the motor
+//!   must be in the catalog and fit the rocket; else a named error and nothing changes.
 //! - **Preview.** After each recompute that changed the advice, [`Update::preview`] carries what a
 //!   3DOF needs; the transport runs it off this thread at a bounded rate (see `crate::preview`).
 
@@ -35,7 +39,8 @@ use tipoff_estimator::sim::dispersion::{
 };
 use tipoff_estimator::sim::{LandingOptions, WindProfile};
 use tipoff_msgs::{
-    LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic, TrajectoryPreview, WindSample,
+    FlightCard, LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic,
+    TrajectoryPreview, WindSample,
 };
 
 /// Slots of the wind window per `span_s` (bounds its memory under a flood of samples).
@@ -70,6 +75,9 @@ pub struct AdvisorSettings {
     pub preview: bool,
     /// `source` names a motor selection must carry to be accepted; empty: any.
     pub allowed_motor_sources: Vec<String>,
+    /// `source` names a flight card must carry to be accepted; empty: any.
+    #[serde(default)]
+    pub allowed_card_sources: Vec<String>,
     /// The flight to the ground: wind profile, ejection delay.
     #[serde(default)]
     pub landing: LandingSettings,
@@ -99,6 +107,8 @@ pub struct Counters {
     pub wind_received: u64,
     /// Motor selections received, good and bad.
     pub motor_received: u64,
+    /// Flight cards received, good and bad.
+    pub card_received: u64,
     /// Bad inputs (undecodable, invalid, unknown motor).
     pub bad_inputs: u64,
     /// Inputs the estimator refused.
@@ -225,6 +235,22 @@ struct RecoveryChoice {
     altitude_cost_m: f64,
 }
 
+/// The flight card in force: whose flight, which file, sent by whom and when.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CardInForce {
+    /// The flyer's name (shown escaped: `{:?}` in logs, `textContent` on the dashboard).
+    pub flyer: String,
+    /// The rocket file's name.
+    pub rocket_file: String,
+    /// Who sent the card.
+    pub source: String,
+    /// When it was accepted.
+    pub accepted_at: Time,
+}
+
+/// Longest rocket name a flight card may bring (bytes): it travels in every advice.
+pub const MAX_CARD_ROCKET_NAME_LEN: usize = 128;
+
 #[derive(Clone, Debug)]
 struct Current {
     advice: LaunchAdvice,
@@ -240,6 +266,7 @@ pub struct Advisor {
     rocket: Arc<Rocket>,
     catalog: Catalog,
     motor: Option<ActiveMotor>,
+    card: Option<CardInForce>,
     window: VecDeque<ReceivedWind>,
     current: Option<Current>,
     seq: u64,
@@ -271,6 +298,7 @@ impl Advisor {
             rocket: Arc::new(rocket),
             catalog,
             motor: None,
+            card: None,
             window: VecDeque::new(),
             current: None,
             seq: 0,
@@ -284,7 +312,7 @@ impl Advisor {
         };
         if let Some(m) = motor {
             let delay = advisor.settings.landing.default_delay_s;
-            advisor.motor = Some(advisor.activate(m, None, delay)?);
+            advisor.motor = Some(advisor.activate(&advisor.rocket, m, None, delay)?);
         }
         Ok(advisor)
     }
@@ -300,10 +328,11 @@ impl Advisor {
         }
     }
 
-    /// Prepares the estimator's model for `motor`: the wind-independent part of the advice,
-    /// computed once per motor, so each wind sample costs only the wind's share.
+    /// Prepares the estimator's model for `rocket` with `motor`: the wind-independent part of the
+    /// advice, computed once per motor, so each wind sample costs only the wind's share.
     fn activate(
         &self,
+        rocket: &Rocket,
         motor: Motor,
         selected_at: Option<Time>,
         delay_s: Option<f64>,
@@ -311,7 +340,7 @@ impl Advisor {
         let cond = self.calm_conditions();
         let limits = self.settings.limits;
         let model = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            PadModel::new(&self.rocket, &motor, &cond, &limits)
+            PadModel::new(rocket, &motor, &cond, &limits)
         }))
         .unwrap_or_else(|_| {
             Err(tipoff_estimator::Error::invalid(
@@ -345,6 +374,11 @@ impl Advisor {
     /// The motor in force (none before a selection when no default is configured).
     pub fn motor(&self) -> Option<&Motor> {
         self.motor.as_ref().map(|m| m.motor.as_ref())
+    }
+
+    /// The flight card in force (none before the first accepted card).
+    pub fn flight_card(&self) -> Option<&CardInForce> {
+        self.card.as_ref()
     }
 
     /// The counters.
@@ -450,12 +484,13 @@ impl Advisor {
         let active = found.and_then(|motor| {
             let name = motor.designation.clone();
             let delay = ejection_delay_from_name(&selection.motor);
-            self.activate(motor, Some(now), delay).map_err(|e| {
-                tipoff_estimator::Error::invalid(
-                    "motor",
-                    format!("{name} does not fit this rocket: {e}"),
-                )
-            })
+            self.activate(&self.rocket, motor, Some(now), delay)
+                .map_err(|e| {
+                    tipoff_estimator::Error::invalid(
+                        "motor",
+                        format!("{name} does not fit this rocket: {e}"),
+                    )
+                })
         });
         match active {
             Ok(active) => {
@@ -470,11 +505,93 @@ impl Advisor {
         }
     }
 
+    /// A flight card arrived (already decoded; validated, loaded and looked up here). Accepted
+    /// whole or not at all: a refused card leaves rocket, motor and advice as they were.
+    pub fn on_flight_card(&mut self, now: Time, card: FlightCard) -> Update {
+        self.counters.card_received += 1;
+        match self.load_card(now, &card) {
+            Ok((rocket, active)) => {
+                self.rocket = Arc::new(rocket);
+                self.motor = Some(active);
+                // As for a new motor: the ellipse of the old flight no longer applies.
+                self.ellipse = None;
+                self.motor_seq = self.seq;
+                self.card = Some(CardInForce {
+                    flyer: card.flyer,
+                    rocket_file: card.rocket_file,
+                    source: card.source,
+                    accepted_at: now,
+                });
+                self.input_bad = false;
+                self.recompute(now)
+            }
+            Err(e) => self.bad_input(now, Topic::Rocket, &e),
+        }
+    }
+
+    /// The rocket and the active motor of a card, or what is wrong with it (texts from the card
+    /// escaped with `{:?}`).
+    fn load_card(&self, now: Time, card: &FlightCard) -> Result<(Rocket, ActiveMotor), String> {
+        card.validate().map_err(|e| e.to_string())?;
+        let allowed = &self.settings.allowed_card_sources;
+        if !allowed.is_empty() && !allowed.contains(&card.source) {
+            return Err(format!(
+                "source {:?} may not send a flight card (allowed: {})",
+                card.source,
+                allowed.join(", ")
+            ));
+        }
+        // The importer is fuzzed and returns errors; a bug must still not take the node down.
+        let loaded = std::panic::catch_unwind(|| {
+            crate::rocket_file::from_bytes(&card.rocket, &card.rocket_file)
+        })
+        .unwrap_or_else(|_| {
+            Err(crate::error::Error::Config {
+                file: card.rocket_file.clone(),
+                message: "the rocket file's importer panicked".into(),
+            })
+        })
+        .map_err(|e| format!("rocket_file {:?}: {e}", card.rocket_file))?;
+        let rocket = loaded.rocket;
+        if rocket.name.len() > MAX_CARD_ROCKET_NAME_LEN || rocket.name.chars().any(char::is_control)
+        {
+            return Err(format!(
+                "rocket_file {:?}: the rocket's name must be at most {MAX_CARD_ROCKET_NAME_LEN}                  bytes without control characters, got {:?}",
+                card.rocket_file, rocket.name
+            ));
+        }
+        let (motor, delay) = if card.motor.trim().is_empty() {
+            let own = rocket
+                .reference_motor(&self.catalog)
+                .map_err(|e| format!("motor: the rocket file's motor: {e}"))?
+                .ok_or_else(|| {
+                    format!(
+                        "motor: the card names none and rocket_file {:?} pins none in the catalog                          (name one, e.g. C6-5)",
+                        card.rocket_file
+                    )
+                })?;
+            (own, rocket.reference_delay_s())
+        } else {
+            let found = self
+                .catalog
+                .find(&card.motor, card.motor_manufacturer.as_deref())
+                .map_err(|e| format!("motor: {e}"))?
+                .clone();
+            (found, ejection_delay_from_name(&card.motor))
+        };
+        let name = motor.designation.clone();
+        let active = self
+            .activate(&rocket, motor, Some(now), delay)
+            .map_err(|e| format!("motor: {name} does not fit rocket {:?}: {e}", rocket.name))?;
+        Ok((rocket, active))
+    }
+
     /// A payload on `topic` could not be decoded.
     pub fn on_undecodable(&mut self, now: Time, topic: Topic, error: &str) -> Update {
         match topic {
             Topic::Wind => self.counters.wind_received += 1,
             Topic::Motor => self.counters.motor_received += 1,
+            Topic::Rocket => self.counters.card_received += 1,
             _ => {}
         }
         self.bad_input(now, topic, error)
@@ -962,6 +1079,7 @@ mod tests {
             limits: Limits::default(),
             preview: true,
             allowed_motor_sources: Vec::new(),
+            allowed_card_sources: Vec::new(),
             landing: LandingSettings::default(),
         }
     }

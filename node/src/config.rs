@@ -248,6 +248,9 @@ pub struct EncodingSection {
     /// Motor selections in.
     #[serde(default)]
     pub motor: Encoding,
+    /// Flight cards in.
+    #[serde(default)]
+    pub rocket: Encoding,
     /// Advice out.
     #[serde(default)]
     pub advice: Encoding,
@@ -296,6 +299,29 @@ pub struct MotorSelectionSection {
     /// (the default): any source. A refused selection is a status error; the advice is unchanged.
     #[serde(default)]
     pub allowed_sources: Vec<String>,
+}
+
+/// The `[flight_card]` section: who may send the next flight's rocket and motor.
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FlightCardSection {
+    /// `source` names a card must carry to be accepted, e.g. `["range-safety"]`; empty (the
+    /// default): those of `[motor_selection] allowed_sources` (a card selects the motor too),
+    /// and when that is empty as well, any source. A refused card is a status error; the rocket,
+    /// the motor and the advice are unchanged.
+    #[serde(default)]
+    pub allowed_sources: Vec<String>,
+}
+
+impl FlightCardSection {
+    /// The sources a card is accepted from: this section's, else the motor selection's.
+    pub fn effective_sources(&self, motor_selection: &MotorSelectionSection) -> Vec<String> {
+        if self.allowed_sources.is_empty() {
+            motor_selection.allowed_sources.clone()
+        } else {
+            self.allowed_sources.clone()
+        }
+    }
 }
 
 /// The `[record]` section: the flight-line record (MCAP, see `crate::record`).
@@ -383,6 +409,9 @@ pub struct RawConfig {
     /// Who may select the motor.
     #[serde(default)]
     pub motor_selection: MotorSelectionSection,
+    /// Who may send flight cards.
+    #[serde(default)]
+    pub flight_card: FlightCardSection,
     /// Flight-line record.
     #[serde(default)]
     pub record: RecordSection,
@@ -433,6 +462,8 @@ pub struct NodeConfig {
     pub ros2: Ros2Settings,
     /// Who may select the motor.
     pub motor_selection: MotorSelectionSection,
+    /// Who may send flight cards.
+    pub flight_card: FlightCardSection,
     /// Flight-line record (the folder resolved).
     pub record: RecordSection,
 }
@@ -538,12 +569,23 @@ impl NodeConfig {
         if let Err(e) = raw.zenoh.tls_files() {
             errors.push(format!("zenoh: {e}"));
         }
-        for s in &raw.motor_selection.allowed_sources {
-            if s.trim().is_empty() || s.len() > tipoff_msgs::motor::MAX_SOURCE_LEN {
-                errors.push(format!(
-                    "motor_selection.allowed_sources entries must be 1 to {} bytes and not blank, got {s:?}",
-                    tipoff_msgs::motor::MAX_SOURCE_LEN
-                ));
+        for (key, sources) in [
+            (
+                "motor_selection.allowed_sources",
+                &raw.motor_selection.allowed_sources,
+            ),
+            (
+                "flight_card.allowed_sources",
+                &raw.flight_card.allowed_sources,
+            ),
+        ] {
+            for s in sources {
+                if s.trim().is_empty() || s.len() > tipoff_msgs::motor::MAX_SOURCE_LEN {
+                    errors.push(format!(
+                        "{key} entries must be 1 to {} bytes and not blank, got {s:?}",
+                        tipoff_msgs::motor::MAX_SOURCE_LEN
+                    ));
+                }
             }
         }
         if !errors.is_empty() {
@@ -577,6 +619,7 @@ impl NodeConfig {
             transport: raw.transport,
             ros2: raw.ros2,
             motor_selection: raw.motor_selection,
+            flight_card: raw.flight_card,
             record: RecordSection {
                 dir: raw.record.dir.map(resolve),
             },
@@ -607,6 +650,7 @@ impl NodeConfig {
             transport: TransportKind::default(),
             ros2: Ros2Settings::default(),
             motor_selection: MotorSelectionSection::default(),
+            flight_card: FlightCardSection::default(),
             record: RecordSection::default(),
         }
     }

@@ -93,6 +93,9 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
         limits: config.limits,
         preview: config.preview.enabled,
         allowed_motor_sources: config.motor_selection.allowed_sources.clone(),
+        allowed_card_sources: config
+            .flight_card
+            .effective_sources(&config.motor_selection),
         landing: crate::advisor::LandingSettings {
             wind_profile: config.wind_profile,
             default_delay_s: match config.motor.as_deref() {

@@ -3,12 +3,15 @@
 //! # The file
 //! - One file per run, `tipoff-<site>-<pad>-<UTC start, YYYYMMDDTHHMMSSZ>.mcap` in the record
 //!   folder (`tipoff run --record-dir DIR`, or `[record] dir`), profile `ros2`.
-//! - Channels are the pad's ROS 2 topics (`/tipoff/<pad>/{wind,motor,advice,preview,status}`),
+//! - Channels are the pad's ROS 2 topics
+//!   (`/tipoff/<pad>/{wind,motor,rocket,advice,preview,status}`; `rocket` holds each flight card
+//!   received, the rocket file's bytes in it),
 //!   message encoding `cdr`, with `ros2msg` schemas: the `.msg` text of
 //!   `msgs/ros2/tipoff_msgs/msg/` followed by each type it uses (`MSG: builtin_interfaces/Time`,
 //!   …), as rosbag2 writes them, so Foxglove and `ros2 bag` read the file. Payloads are the CDR
 //!   of [`tipoff_msgs`] (the bytes a ROS 2 subscriber would get).
-//! - Inputs that do not decode are kept raw on `/tipoff/<pad>/<topic>/undecodable` (no schema).
+//! - Inputs that do not decode are kept raw on `/tipoff/<pad>/<topic>/undecodable` (no schema;
+//!   a payload past its topic's size limit only by its first 4 KiB).
 //! - `log_time` is when the node received an input or produced an output (ns since the epoch);
 //!   `publish_time` is the message's own stamp. `sequence` numbers the messages of the file.
 //! - Metadata `tipoff.setup` holds what a replay needs: the advisor's settings (JSON), the
@@ -42,8 +45,8 @@ use serde::{Deserialize, Serialize};
 use tipoff_estimator::motor::Catalog;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic, TrajectoryPreview,
-    TrajectorySample, TrajectorySummary, WindSample, ros2,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
+    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, ros2,
 };
 use tracing::{info, warn};
 
@@ -215,6 +218,8 @@ pub enum Entry {
     Wind(WindSample),
     /// A motor selection received.
     Motor(MotorSelection),
+    /// A flight card received.
+    FlightCard(FlightCard),
     /// An input that did not decode: its topic and payload.
     Undecodable(Topic, Vec<u8>),
     /// Advice published.
@@ -313,6 +318,10 @@ impl Channels {
             add_channel::<MotorSelection>(w, pad, Topic::Motor)?,
         );
         ids.insert(
+            (Topic::Rocket, false),
+            add_channel::<FlightCard>(w, pad, Topic::Rocket)?,
+        );
+        ids.insert(
             (Topic::Advice, false),
             add_channel::<LaunchAdvice>(w, pad, Topic::Advice)?,
         );
@@ -324,7 +333,7 @@ impl Channels {
             (Topic::Status, false),
             add_channel::<NodeStatus>(w, pad, Topic::Status)?,
         );
-        for topic in [Topic::Wind, Topic::Motor] {
+        for topic in [Topic::Wind, Topic::Motor, Topic::Rocket] {
             let name = format!("{}/undecodable", ros2::topic(pad, topic));
             let id = w.add_channel(0, &name, RAW_ENCODING, &BTreeMap::new())?;
             ids.insert((topic, true), (id, name));
@@ -335,7 +344,7 @@ impl Channels {
     fn get(&self, topic: Topic, raw: bool) -> &(u16, String) {
         self.ids
             .get(&(topic, raw))
-            .expect("every topic has a channel, and wind and motor a raw one")
+            .expect("every topic has a channel, and every input a raw one")
     }
 }
 
@@ -344,6 +353,7 @@ fn encode_entry(entry: &Entry) -> tipoff_msgs::Result<(Topic, bool, Time, Vec<u8
     Ok(match entry {
         Entry::Wind(m) => (Topic::Wind, false, m.stamp, cdr.encode(m)?),
         Entry::Motor(m) => (Topic::Motor, false, m.stamp, cdr.encode(m)?),
+        Entry::FlightCard(m) => (Topic::Rocket, false, m.stamp, cdr.encode(m)?),
         Entry::Undecodable(t, bytes) => (*t, true, Time::ZERO, bytes.clone()),
         Entry::Advice(m) => (Topic::Advice, false, m.stamp, cdr.encode(m)?),
         Entry::Status(m) => (Topic::Status, false, m.stamp, cdr.encode(m)?),
@@ -635,6 +645,7 @@ fn decode_entry(topic: &str, data: &[u8]) -> std::result::Result<Option<Entry>, 
         ["tipoff", _, t] => match Topic::parse(t) {
             Some(Topic::Wind) => Some(Entry::Wind(cdr.decode(data).map_err(e)?)),
             Some(Topic::Motor) => Some(Entry::Motor(cdr.decode(data).map_err(e)?)),
+            Some(Topic::Rocket) => Some(Entry::FlightCard(cdr.decode(data).map_err(e)?)),
             Some(Topic::Advice) => Some(Entry::Advice(cdr.decode(data).map_err(e)?)),
             Some(Topic::Status) => Some(Entry::Status(cdr.decode(data).map_err(e)?)),
             Some(Topic::Preview) => Some(Entry::Preview(cdr.decode(data).map_err(e)?)),
@@ -997,6 +1008,18 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
                     oracle.motor(&found);
                 }
                 advisor.on_motor(now, m.clone());
+            }
+            Entry::FlightCard(card) => {
+                report.inputs += 1;
+                advisor.on_flight_card(now, card.clone());
+                // An accepted card changes the rocket: the oracle's physics follows it, for the
+                // motor now in force.
+                if advisor.flight_card().is_some_and(|c| c.accepted_at == now) {
+                    oracle.rocket(advisor.rocket());
+                    if let Some(m) = advisor.motor() {
+                        oracle.motor(m);
+                    }
+                }
             }
             Entry::Undecodable(topic, _) => {
                 report.inputs += 1;

@@ -89,6 +89,16 @@ impl WindOracle {
         self
     }
 
+    /// A new rocket on the same launcher (a flight card): from now on GO is judged for it, with
+    /// the motors the oracle is told of after this (their physics for the old rocket is dropped).
+    /// Without [`WindOracle::with_pad`] nothing happens.
+    pub fn rocket(&mut self, rocket: &Rocket) {
+        if let Some((r, _)) = &mut self.pad {
+            *r = rocket.clone();
+            self.motors.clear();
+        }
+    }
+
     /// A motor the advice may be for (the configured one, or one a selection names, looked up
     /// as the advisor would). Its physics is computed once; without [`WindOracle::with_pad`]
     /// nothing happens.

@@ -8,6 +8,7 @@ find_package(builtin_interfaces REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/WindSample.msg"
   "msg/MotorSelection.msg"
+  "msg/FlightCard.msg"
   "msg/LaunchAdvice.msg"
   "msg/TrajectorySample.msg"
   "msg/TrajectorySummary.msg"

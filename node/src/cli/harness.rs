@@ -1,4 +1,4 @@
-//! Harness commands: `tipoff pub wind|motor`, `tipoff echo advice|status|preview`,
+//! Harness commands: `tipoff pub wind|motor|rocket`, `tipoff echo advice|status|preview`,
 //! `tipoff get advice|preview`. Each opens its own Zenoh session (peer, connecting to
 //! `tcp/127.0.0.1:7447` unless told, multicast scouting off) and closes it when done.
 
@@ -7,8 +7,8 @@ use std::time::Duration;
 
 use clap::{Args, Subcommand, ValueEnum};
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic, TrajectoryPreview,
-    WindSample, keys,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic,
+    TrajectoryPreview, WindSample, keys,
 };
 use zenoh::Session;
 use zenoh::sample::Sample;
@@ -31,6 +31,86 @@ pub enum PubCommand {
     Wind(PubWindArgs),
     /// Publish a motor selection.
     Motor(PubMotorArgs),
+    /// Publish a flight card: the next flight's rocket file (our TOML or an OpenRocket .ork),
+    /// its motor with the delay, and the flyer's name.
+    Rocket(PubRocketArgs),
+}
+
+/// Arguments of `tipoff pub rocket`.
+#[derive(Args, Debug)]
+pub struct PubRocketArgs {
+    /// The rocket file: our TOML or an OpenRocket .ork (zip, gzip or XML), at most 2 MiB. It is
+    /// loaded here first, so a file the node would refuse is refused before it is sent.
+    pub file: std::path::PathBuf,
+    /// Motor with its ejection delay, e.g. C6-5 (default: the file's own motor and delay).
+    #[arg(long)]
+    pub motor: Option<String>,
+    /// Manufacturer of the motor, when the name is ambiguous.
+    #[arg(long)]
+    pub manufacturer: Option<String>,
+    /// The flyer's name.
+    #[arg(long, default_value = "anonymous")]
+    pub flyer: String,
+    /// Source name carried in the card (a node may accept only some, `[flight_card]
+    /// allowed_sources`).
+    #[arg(long, default_value = "tipoff-cli")]
+    pub source: String,
+    /// Payload encoding: json or cdr.
+    #[arg(long, default_value = "json", value_parser = parse_encoding)]
+    pub encoding: Encoding,
+    /// How long to wait for the node's subscriber (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub wait_s: f64,
+    /// Zenoh flags.
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// The flight card of `tipoff pub rocket`, checked as the node would check its fields and its
+/// rocket file (the motor is the node's catalog's business).
+pub fn flight_card(a: &PubRocketArgs) -> anyhow::Result<FlightCard> {
+    let path = &a.file;
+    let bytes = crate::rocket_file::read_bounded(path)?;
+    if bytes.len() > tipoff_msgs::flight_card::MAX_ROCKET_BYTES {
+        anyhow::bail!(
+            "{}: {} bytes is larger than the {}-byte limit of a flight card's rocket file",
+            path.display(),
+            bytes.len(),
+            tipoff_msgs::flight_card::MAX_ROCKET_BYTES
+        );
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string());
+    let loaded = crate::rocket_file::from_bytes(&bytes, &name)?;
+    let card = FlightCard {
+        stamp: zt::now(),
+        flyer: a.flyer.clone(),
+        rocket_file: name,
+        rocket: bytes,
+        motor: a.motor.clone().unwrap_or_default(),
+        motor_manufacturer: a.manufacturer.clone(),
+        source: a.source.clone(),
+    };
+    card.validate()?;
+    eprintln!(
+        "flight card: {:?} flies {:?} ({} bytes of {}) on {}",
+        card.flyer,
+        loaded.rocket.name,
+        card.rocket.len(),
+        if loaded.import.is_some() {
+            ".ork"
+        } else {
+            "TOML"
+        },
+        if card.motor.is_empty() {
+            "the file's own motor".to_string()
+        } else {
+            format!("{:?}", card.motor)
+        }
+    );
+    Ok(card)
 }
 
 /// Arguments of `tipoff pub wind`.
@@ -225,6 +305,18 @@ pub fn run_pub(cmd: PubCommand) -> anyhow::Result<ExitCode> {
                     })
                     .collect();
                 publish(&a.zenoh, Topic::Wind, a.encoding, a.wait_s, msgs, period).await
+            }
+            PubCommand::Rocket(a) => {
+                let card = flight_card(&a)?;
+                publish(
+                    &a.zenoh,
+                    Topic::Rocket,
+                    a.encoding,
+                    a.wait_s,
+                    vec![card],
+                    Duration::ZERO,
+                )
+                .await
             }
             PubCommand::Motor(a) => {
                 let m = MotorSelection {

@@ -39,7 +39,7 @@ pub struct Cli {
 /// The commands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Run the pad node: wind and motor in, launch advice out, over Zenoh.
+    /// Run the pad node: wind, motor and flight cards in, launch advice out, over Zenoh.
     Run(run::RunArgs),
     /// Read a field anemometer (NMEA, Gill, Tempest, Ecowitt) and publish its wind.
     Anemometer(anemometer::AnemometerArgs),

@@ -6,7 +6,7 @@
 //!   e.g. `0/tipoff/pad1/advice/tipoff_msgs::msg::dds_::LaunchAdvice_/RIHS01_e584…`, with the
 //!   REP 2011 hash computed from our `.msg` files ([`tipoff_msgs::rihs`]). Outputs (advice, preview,
 //!   status) are put there as CDR with rmw_zenoh's 33-byte attachment ([`attachment`]: sequence
-//!   number, source timestamp, source GID); inputs (wind, motor) are taken from there and handed to
+//!   number, source timestamp, source GID); inputs (wind, motor, rocket) are taken from there and handed to
 //!   the advisor like any other input.
 //! - **Liveliness tokens** for the ROS graph (`ros2 node list`, `ros2 topic list`): a node token
 //!   `@ros2_lv/<domain>/<zid>/0/0/NN/%/<ns>/<node>` and one `MP`/`MS` token per topic, with the
@@ -33,8 +33,8 @@ use zenoh::liveliness::LivelinessToken;
 use tipoff_msgs::rihs::{TypeHash, type_hash};
 use tipoff_msgs::ros2::{self as names, Durability, Qos, Reliability};
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic, TrajectoryPreview,
-    WindSample, keys,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic,
+    TrajectoryPreview, WindSample, keys,
 };
 
 use crate::config::NodeConfig;
@@ -247,6 +247,7 @@ pub async fn start(config: &NodeConfig, session: &Session) -> Result<RmwZenohBri
     }
     input!(WindSample, Topic::Wind, 4);
     input!(MotorSelection, Topic::Motor, 5);
+    input!(FlightCard, Topic::Rocket, 6);
 
     info!(zid = %ids.zid, keys = ?data_keys, "rmw_zenoh keys declared");
     Ok(RmwZenohBridge {

@@ -2,7 +2,7 @@
 //! session so that one advisor serves Zenoh and ROS 2 alike.
 //!
 //! # Topics and types
-//! `/tipoff/<pad>/{wind,motor}` in, `/tipoff/<pad>/{advice,preview,status}` out (each renamable
+//! `/tipoff/<pad>/{wind,motor,rocket}` in, `/tipoff/<pad>/{advice,preview,status}` out (each renamable
 //! with `[ros2] remap` or `--ros-args -r from:=to`), of types `tipoff_msgs/msg/<Name>` (DDS
 //! `tipoff_msgs::msg::dds_::<Name>_` on `rt/tipoff/<pad>/<topic>`), CDR as rosidl lays it out.
 //! Optionally a plain anemometer driver's `geometry_msgs/msg/Vector3Stamped` or
@@ -12,7 +12,7 @@
 //! Writers use the named constructors of [`tipoff_msgs::ros2::Qos`] through [`writer_qos`]:
 //! advice, preview and status reliable, transient-local, keep-last 1 (a dashboard that starts
 //! late gets the last one at once); readers use [`reader_qos`]: wind best-effort keep-last 10,
-//! motor reliable, both volatile, so any ordinary writer (`ros2 topic pub`'s reliable volatile
+//! motor and rocket (flight cards) reliable, all volatile, so any ordinary writer (`ros2 topic pub`'s reliable volatile
 //! default, a best-effort sensor driver for wind) matches.
 //!
 //! # How it joins the advisor
@@ -56,8 +56,8 @@ use zenoh::Session;
 
 use tipoff_msgs::ros2::{self as names, Qos};
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic, TrajectoryPreview,
-    WindSample, keys,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Topic,
+    TrajectoryPreview, WindSample, keys,
 };
 
 use self::anemometer::{Float64, Vector3Stamped};
@@ -286,6 +286,13 @@ pub async fn start(
         Topic::Motor,
         reader_qos(Topic::Motor),
     )?;
+    let card_sub = tipoff_subscription::<FlightCard>(
+        &mut node,
+        s,
+        pad,
+        Topic::Rocket,
+        reader_qos(Topic::Rocket),
+    )?;
     let advice_pub = tipoff_publisher::<LaunchAdvice>(&mut node, s, pad, Topic::Advice)?;
     let preview_pub = tipoff_publisher::<TrajectoryPreview>(&mut node, s, pad, Topic::Preview)?;
     let status_pub = tipoff_publisher::<NodeStatus>(&mut node, s, pad, Topic::Status)?;
@@ -298,6 +305,12 @@ pub async fn start(
     let wind_zpub = Arc::new(wind_zpub);
     let motor_zpub =
         zt::declare_publisher::<MotorSelection>(session, motor_key, Encoding::Cdr).await?;
+    let card_zpub = zt::declare_publisher::<FlightCard>(
+        session,
+        keys::key(site, pad, Topic::Rocket),
+        Encoding::Cdr,
+    )
+    .await?;
 
     let mut tasks = vec![
         spawn_input(
@@ -315,6 +328,14 @@ pub async fn start(
             Arc::clone(&advisor),
             Topic::Motor,
             |m| m,
+        ),
+        spawn_input(
+            card_sub,
+            Arc::new(card_zpub),
+            stop_rx.clone(),
+            Arc::clone(&advisor),
+            Topic::Rocket,
+            |c| c,
         ),
     ];
 

@@ -1,8 +1,11 @@
 //! The node over Zenoh, and the client side the harness commands, the demo and the tests use.
 //!
 //! One session per node. Inputs: subscribers on `wind` (the pad's, and the site's
-//! `tipoff/<site>/wind` unless the pad's own is fresh: [`crate::wind_source`]) and `motor`, decoded by the encoding each
-//! sample carries (the configured one when it carries none). Outputs: publishers on `advice`,
+//! `tipoff/<site>/wind` unless the pad's own is fresh: [`crate::wind_source`]), `motor` and
+//! `rocket` (flight cards), decoded by the encoding each sample carries (the configured one when
+//! it carries none); a card payload past [`tipoff_msgs::flight_card::MAX_PAYLOAD_BYTES`] is
+//! refused before decoding, and the card subscriber keeps only the latest [`CARD_QUEUE`] cards
+//! (a flood cannot pile up megabytes). Outputs: publishers on `advice`,
 //! `status` and `preview`, with the configured encoding told in the Zenoh encoding field (with
 //! the ROS type name as schema, e.g. `application/cdr;tipoff_msgs/msg/LaunchAdvice`); queryables
 //! on `advice` and `preview` answer a `get` with the latest at once. A heartbeat republishes
@@ -23,8 +26,8 @@ use zenoh::qos::CongestionControl;
 use zenoh::sample::Sample;
 
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic, TrajectoryPreview,
-    WindSample, keys,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
+    TrajectoryPreview, WindSample, keys,
 };
 
 use crate::advisor::{Advisor, PreviewRequest, Update};
@@ -414,6 +417,11 @@ pub async fn start_node(
         .declare_subscriber(key(Topic::Motor))
         .await
         .map_err(|e| declare_err("motor", e))?;
+    let rocket = session
+        .declare_subscriber(key(Topic::Rocket))
+        .with(zenoh::handlers::RingChannel::new(CARD_QUEUE))
+        .await
+        .map_err(|e| declare_err("rocket", e))?;
     let advice_pub =
         declare_publisher::<LaunchAdvice>(&session, key(Topic::Advice), enc.advice).await?;
     let status_pub =
@@ -478,6 +486,10 @@ pub async fn start_node(
                         Ok(s) => on_sample::<MotorSelection>(&advisor, &s, enc.motor, Topic::Motor, rec.as_ref()),
                         Err(_) => break,
                     },
+                    s = rocket.recv_async() => match s {
+                        Ok(s) => on_sample::<FlightCard>(&advisor, &s, enc.rocket, Topic::Rocket, rec.as_ref()),
+                        Err(_) => break,
+                    },
                     _ = tick.tick() => lock(&advisor).tick(now()),
                     r = computed_rx.changed() => match r {
                         Ok(()) => match computed_rx.borrow_and_update().clone() {
@@ -507,7 +519,7 @@ pub async fn start_node(
                     let _ = preview_tx.send(Some(p));
                 }
             }
-            drop((wind, site_wind, motor, advice_pub, status_pub));
+            drop((wind, site_wind, motor, rocket, advice_pub, status_pub));
         }));
     }
 
@@ -653,6 +665,27 @@ fn on_sample<T: Message + Input>(
     rec: Option<&Recorder>,
 ) -> Update {
     let now = now();
+    let size = sample.payload().len();
+    if size > T::MAX_PAYLOAD_BYTES {
+        let error = format!(
+            "payload of {size} bytes is larger than the {}-byte limit of a {}",
+            T::MAX_PAYLOAD_BYTES,
+            T::NAME
+        );
+        if let Some(r) = rec {
+            // Only its head: the record must not take what the node refused to decode.
+            let head = sample
+                .payload()
+                .to_bytes()
+                .iter()
+                .take(UNDECODABLE_HEAD_BYTES)
+                .copied()
+                .collect();
+            r.record(now, Entry::Undecodable(topic, head));
+        }
+        warn!(topic = %topic, %error, "oversized input");
+        return lock(advisor).on_undecodable(now, topic, &error);
+    }
     let decoded = decode_sample::<T>(sample, fallback);
     if let Some(r) = rec {
         let entry = match &decoded {
@@ -680,6 +713,12 @@ fn on_sample<T: Message + Input>(
         }
     }
 }
+
+/// Flight cards the subscriber holds at most (the oldest is dropped beyond): each may be
+/// megabytes, and only the latest card matters.
+pub const CARD_QUEUE: usize = 4;
+/// Bytes of an oversized input kept in the record (its head, for a look at what it was).
+pub const UNDECODABLE_HEAD_BYTES: usize = 4096;
 
 /// Most wind samples taken from the subscriber's queue at once.
 pub const MAX_WIND_BURST: usize = 256;
@@ -739,6 +778,8 @@ fn on_wind_burst(
 
 /// An input message: which advisor event it is.
 trait Input {
+    /// Largest payload decoded (bytes); larger is refused unread.
+    const MAX_PAYLOAD_BYTES: usize = usize::MAX;
     fn apply(self, advisor: &mut Advisor, now: Time) -> Update;
     /// The input as a record entry.
     fn entry(&self) -> Entry;
@@ -759,6 +800,35 @@ impl Input for MotorSelection {
     }
     fn entry(&self) -> Entry {
         Entry::Motor(self.clone())
+    }
+}
+
+impl Input for FlightCard {
+    const MAX_PAYLOAD_BYTES: usize = tipoff_msgs::flight_card::MAX_PAYLOAD_BYTES;
+    fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
+        let (flyer, file, source, motor) = (
+            self.flyer.clone(),
+            self.rocket_file.clone(),
+            self.source.clone(),
+            self.motor.clone(),
+        );
+        let update = advisor.on_flight_card(now, self);
+        if advisor.flight_card().is_some_and(|c| c.accepted_at == now) {
+            // Texts from the card are logged escaped (`?`: Debug quoting).
+            info!(
+                flyer = ?flyer,
+                rocket_file = ?file,
+                rocket = ?advisor.rocket().name,
+                motor = ?advisor.motor().map(|m| m.designation.as_str()),
+                card_motor = ?motor,
+                source = ?source,
+                "flight card accepted"
+            );
+        }
+        update
+    }
+    fn entry(&self) -> Entry {
+        Entry::FlightCard(self.clone())
     }
 }
 

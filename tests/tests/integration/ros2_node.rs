@@ -19,7 +19,7 @@ use tipoff_estimator::motor::Catalog;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::rihs::type_hash;
 use tipoff_msgs::{
-    Encoding, LaunchAdvice, Message, MotorSelection, NodeState, NodeStatus, Topic,
+    Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeState, NodeStatus, Topic,
     TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, keys,
 };
 use tipoff_node::config::{NodeConfig, TransportKind, ZenohMode, ZenohSettings};
@@ -709,6 +709,7 @@ fn ros2_type_hashes_match_rosbags() {
     let ours = [
         (WindSample::TYPE_NAME, type_hash::<WindSample>()),
         (MotorSelection::TYPE_NAME, type_hash::<MotorSelection>()),
+        (FlightCard::TYPE_NAME, type_hash::<FlightCard>()),
         (LaunchAdvice::TYPE_NAME, type_hash::<LaunchAdvice>()),
         (TrajectorySample::TYPE_NAME, type_hash::<TrajectorySample>()),
         (

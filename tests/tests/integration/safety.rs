@@ -107,6 +107,7 @@ fn setup(
             } else {
                 Vec::new()
             },
+            allowed_card_sources: Vec::new(),
             landing: Default::default(),
         },
     })
