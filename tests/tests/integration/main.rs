@@ -4,6 +4,7 @@ mod cli;
 mod common;
 mod dashboard;
 mod faults;
+mod flight_card;
 mod fuzz;
 mod plots;
 mod replay;

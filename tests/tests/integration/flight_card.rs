@@ -1,0 +1,383 @@
+//! Flight cards (issue 15): the `tipoff` binary as a pad node serves two cards in a row (an
+//! OpenRocket .ork, zipped as OpenRocket writes it, then our Alpha III TOML), each sent with
+//! `tipoff pub rocket`, and publishes advice for each; a card from a source not allowed, a card
+//! whose file is not a rocket, a card with a control character in the flyer's name and an
+//! oversized payload are refused with a status error naming what is wrong, the advice unchanged.
+//! The run's record holds every card, and `tipoff replay` finds no difference and no violation.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::Duration;
+
+use tipoff_msgs::{Encoding, FlightCard, LaunchAdvice, NodeStatus, Topic, WindSample, keys};
+use tipoff_node::record::Record;
+use tipoff_node::transport::zenoh::{self as zt, Role};
+use zenoh::Session;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::pubsub::Subscriber;
+use zenoh::sample::Sample;
+
+use crate::common::{bounded, repo, tipoff_bin};
+
+const SITE: &str = "cards";
+const PAD: &str = "cpad";
+const ALLOWED: &str = "range-safety";
+
+type Sub = Subscriber<FifoChannelHandler<Sample>>;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tipoff-card-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free port")
+        .port()
+}
+
+/// Our hand-written OpenRocket 1.10 design, zipped as OpenRocket saves it (one entry `*.ork`).
+fn zipped_ork(dir: &Path) -> PathBuf {
+    let xml = std::fs::read(repo().join("config/rockets/tipoff-sport.ork")).expect("sport .ork");
+    let path = dir.join("sport.ork");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).expect("create the zip"));
+    zip.start_file(
+        "rocket.ork",
+        zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated),
+    )
+    .expect("zip entry");
+    zip.write_all(&xml).expect("zip data");
+    zip.finish().expect("zip finishes");
+    path
+}
+
+/// `tipoff pub rocket ARGS…` to the node at `endpoint`.
+fn pub_rocket(endpoint: &str, args: &[&str]) -> Output {
+    Command::new(tipoff_bin())
+        .args(["pub", "rocket"])
+        .args(args)
+        .args(["--site", SITE, "--pad", PAD, "--connect", endpoint])
+        .stdin(Stdio::null())
+        .output()
+        .expect("tipoff pub rocket runs")
+}
+
+fn assert_ok(out: &Output, what: &str) {
+    assert!(
+        out.status.success(),
+        "{what}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+async fn next<T: tipoff_msgs::Message>(sub: &Sub, what: &str, pred: impl Fn(&T) -> bool) -> T {
+    bounded(what, async {
+        loop {
+            let s = sub.recv_async().await.expect("subscriber open");
+            let msg: T = zt::decode_valid_sample(&s, Encoding::Json).expect("a valid message");
+            if pred(&msg) {
+                return msg;
+            }
+        }
+    })
+    .await
+}
+
+/// The next advice after a status whose last error contains `needle` (the refusal), and that
+/// status. The advice is read after the status, so it is what the node holds after the refusal.
+async fn refused(advice: &Sub, status: &Sub, needle: &str) -> (NodeStatus, LaunchAdvice) {
+    let s = next::<NodeStatus>(status, needle, |s| s.last_error.contains(needle)).await;
+    // Drain what was queued before, then take a fresh one.
+    while advice.try_recv().ok().flatten().is_some() {}
+    let a = next::<LaunchAdvice>(advice, "advice after a refused card", |_| true).await;
+    (s, a)
+}
+
+/// The same rocket, motor and figures (the wind is steady; `seq` moves with the window's count).
+fn assert_unchanged(after: &LaunchAdvice, before: &LaunchAdvice) {
+    assert_eq!(
+        (
+            after.rocket.as_str(),
+            after.motor.as_str(),
+            after.apogee_m,
+            after.tilt_deg,
+            after.critical_wind_mps
+        ),
+        (
+            before.rocket.as_str(),
+            before.motor.as_str(),
+            before.apogee_m,
+            before.tilt_deg,
+            before.critical_wind_mps
+        ),
+        "advice unchanged"
+    );
+}
+
+struct RunningNode {
+    child: Child,
+    endpoint: String,
+    records: PathBuf,
+}
+
+fn start_node(dir: &Path) -> RunningNode {
+    let port = free_port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let records = dir.join("records");
+    let cfg = dir.join("node.toml");
+    std::fs::write(
+        &cfg,
+        format!(
+            "site = {SITE:?}\npad = {PAD:?}\nrocket = {:?}\n[publish]\nheartbeat_s = 0.2\n\
+             [wind]\nstaleness_s = 30.0\n[zenoh]\nmode = \"peer\"\nlisten = [{endpoint:?}]\n\
+             scouting = false\n[flight_card]\nallowed_sources = [{ALLOWED:?}]\n",
+            repo()
+                .join("config/rockets/report-validation.toml")
+                .display()
+                .to_string()
+        ),
+    )
+    .expect("write config");
+    let child = Command::new(tipoff_bin())
+        .arg("run")
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--record-dir")
+        .arg(&records)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("tipoff run starts");
+    RunningNode {
+        child,
+        endpoint,
+        records,
+    }
+}
+
+impl RunningNode {
+    /// SIGTERM (the node finishes its record), then its exit status and stderr.
+    fn stop(self) -> (std::process::ExitStatus, String) {
+        let pid = self.child.id().to_string();
+        let killed = Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .expect("kill runs");
+        assert!(killed.success(), "kill -TERM {pid}");
+        let out = self.child.wait_with_output().expect("the node exits");
+        (
+            out.status,
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    }
+}
+
+async fn client(endpoint: &str) -> Session {
+    bounded(
+        "a client session",
+        zt::open(&zt::loopback_peer(&[endpoint.to_string()]), Role::Client),
+    )
+    .await
+    .expect("session opens")
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() {
+    let dir = scratch("two");
+    let ork = zipped_ork(&dir);
+    let alpha = repo().join("config/rockets/estes-alpha-iii.toml");
+    let node = start_node(&dir);
+    let session = client(&node.endpoint).await;
+    let key = |t| keys::key(SITE, PAD, t);
+    let advice: Sub = session
+        .declare_subscriber(key(Topic::Advice))
+        .await
+        .expect("advice sub");
+    let status: Sub = session
+        .declare_subscriber(key(Topic::Status))
+        .await
+        .expect("status sub");
+    let wind = zt::declare_publisher::<WindSample>(&session, key(Topic::Wind), Encoding::Json)
+        .await
+        .expect("wind pub");
+    assert!(
+        zt::wait_for_subscriber(&wind, Duration::from_secs(30)).await,
+        "the node subscribes to wind"
+    );
+    // A steady 3 m/s from the west every 0.25 s, for the whole test.
+    let wind_task = tokio::spawn(async move {
+        loop {
+            let w = WindSample {
+                stamp: zt::now(),
+                gust_mps: Some(4.0),
+                ..WindSample::new(3.0, 270.0)
+            };
+            let _ = wind.put(Encoding::Json.encode(&w).expect("encodes")).await;
+            tokio::time::sleep(Duration::from_millis(250)).await;
+        }
+    });
+    let first = next::<LaunchAdvice>(&advice, "the configured rocket's advice", |_| true).await;
+    assert_eq!(
+        first.rocket, "Report validation rocket (Table 1)",
+        "{first:?}"
+    );
+
+    // Card 1: the zipped .ork, its own motor (the file's default configuration, C6) and delay.
+    let out = pub_rocket(
+        &node.endpoint,
+        &[
+            ork.to_str().expect("utf-8 path"),
+            "--flyer",
+            "Ada <b>Lovelace</b>",
+            "--source",
+            ALLOWED,
+        ],
+    );
+    assert_ok(&out, "pub rocket sport.ork");
+    let sport = next::<LaunchAdvice>(&advice, "the .ork card's advice", |a| {
+        a.rocket == "Tipoff Sport"
+    })
+    .await;
+    assert!(sport.motor.starts_with("C6"), "{sport:?}");
+    assert!(sport.seq > first.seq);
+
+    // Card 2: our Alpha III TOML on a C6-5.
+    let out = pub_rocket(
+        &node.endpoint,
+        &[
+            alpha.to_str().expect("utf-8 path"),
+            "--motor",
+            "C6-5",
+            "--flyer",
+            "Grace Hopper",
+            "--source",
+            ALLOWED,
+        ],
+    );
+    assert_ok(&out, "pub rocket estes-alpha-iii.toml");
+    let alpha_advice = next::<LaunchAdvice>(&advice, "the TOML card's advice", |a| {
+        a.rocket == "Estes Alpha III"
+    })
+    .await;
+    assert!(alpha_advice.motor.starts_with("C6"), "{alpha_advice:?}");
+    assert!(alpha_advice.seq > sport.seq);
+    // Two different rockets on the same motor and wind: different figures.
+    assert!(
+        (alpha_advice.apogee_m - sport.apogee_m).abs() > 1e-3 * sport.apogee_m,
+        "{} vs {}",
+        alpha_advice.apogee_m,
+        sport.apogee_m
+    );
+
+    // A card from a source the node does not allow: refused, the advice unchanged.
+    let out = pub_rocket(
+        &node.endpoint,
+        &[
+            ork.to_str().expect("utf-8 path"),
+            "--flyer",
+            "Mallory",
+            "--source",
+            "intruder",
+        ],
+    );
+    assert_ok(
+        &out,
+        "pub rocket from an intruder (sent; the node refuses it)",
+    );
+    let (s, after) = refused(
+        &advice,
+        &status,
+        "rocket: source \"intruder\" may not send a flight card (allowed: range-safety)",
+    )
+    .await;
+    assert!(s.bad_inputs >= 1, "{s:?}");
+    assert_unchanged(&after, &alpha_advice);
+
+    // Hostile cards straight on the wire, from the allowed source.
+    let put = |card: FlightCard| {
+        let session = session.clone();
+        async move {
+            session
+                .put(
+                    key(Topic::Rocket),
+                    Encoding::Json.encode(&card).expect("encodes"),
+                )
+                .encoding(zt::zenoh_encoding::<FlightCard>(Encoding::Json))
+                .await
+                .expect("put card");
+        }
+    };
+    put(FlightCard::new(
+        "Eve",
+        "evil.toml",
+        b"name = \"<script>x</script>\"\n".to_vec(),
+    )
+    .with_motor("C6-5")
+    .from_source(ALLOWED))
+    .await;
+    let (_, after) = refused(&advice, &status, "rocket: rocket_file \"evil.toml\": ").await;
+    assert_unchanged(&after, &alpha_advice);
+    let text = std::fs::read(&alpha).expect("alpha");
+    put(FlightCard::new("Eve\u{1b}[2J", "a.toml", text.clone()).from_source(ALLOWED)).await;
+    let (_, after) = refused(
+        &advice,
+        &status,
+        "rocket: flyer must not hold control characters, got \"Eve\\u{1b}[2J\"",
+    )
+    .await;
+    assert_unchanged(&after, &alpha_advice);
+    let huge = vec![b'#'; tipoff_msgs::flight_card::MAX_PAYLOAD_BYTES + 1];
+    session
+        .put(key(Topic::Rocket), huge)
+        .await
+        .expect("put a huge payload");
+    let (_, after) = refused(&advice, &status, "larger than the 8454144-byte limit").await;
+    assert_unchanged(&after, &alpha_advice);
+
+    wind_task.abort();
+    drop((advice, status));
+    bounded("close", session.close()).await.expect("close");
+    let records = node.records.clone();
+    let (exit, stderr) = node.stop();
+    assert!(exit.success(), "the node exits cleanly: {stderr}");
+    assert!(
+        stderr.contains("flight card accepted") && stderr.contains("flyer=\"Grace Hopper\""),
+        "accepted cards are logged, names quoted: {stderr}"
+    );
+
+    // The record holds every card; a replay agrees with every advice and finds no violation.
+    let files: Vec<PathBuf> = std::fs::read_dir(&records)
+        .expect("record dir")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let record = Record::read(&files[0]).expect("the record reads");
+    let cards = record.counts.get(&format!("/tipoff/{PAD}/rocket")).copied();
+    assert_eq!(cards, Some(5), "{:?}", record.counts);
+    let raw = record
+        .counts
+        .get(&format!("/tipoff/{PAD}/rocket/undecodable"))
+        .copied();
+    assert_eq!(raw, Some(1), "{:?}", record.counts);
+    let out = Command::new(tipoff_bin())
+        .arg("replay")
+        .arg(&files[0])
+        .arg("--json")
+        .output()
+        .expect("tipoff replay runs");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "replay JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    assert_eq!(out.status.code(), Some(0), "{report:#}");
+    assert_eq!(report["differences"], serde_json::json!([]), "{report:#}");
+    assert_eq!(report["violations"], serde_json::json!([]), "{report:#}");
+}
