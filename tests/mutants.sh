@@ -5,10 +5,12 @@
 #      `estimates::critical_wind_speed`) and the tip-off velocity (C1,
 #      `estimates::tip_off_velocity`), against estimator/tests/verdict.rs;
 #   2. the safety oracle (`tipoff-safety`): its checks (check.rs), its wind window and pad
-#      (wind.rs), the combination of its physics (`pad_physics`) and its alpha_crit search,
-#      against safety/tests/oracle.rs.
-# Excluded: the one equivalent mutant, `>` → `>=` in `WindOracle::clock` (it stores a clock
-# reading equal to the one kept; docs/validation.md says why nothing can tell them apart).
+#      (wind.rs), its recovery-field geometry (field.rs), the combination of its physics
+#      (`pad_physics`) and its alpha_crit search, against safety/tests/oracle.rs.
+# Excluded: the three equivalent mutants, `>` → `>=` in `WindOracle::clock` (it stores a clock
+# reading equal to the one kept) and the strict signs of the winding number's cross products
+# (field.rs:72, 74: a point collinear with an edge inside its span is on that edge, decided
+# before the winding number); docs/validation.md says why nothing can tell them apart.
 # The oracle's model arithmetic (Barrowman sums, RK4 step, Simpson rule, the moment) is left
 # out: it is held to the estimator's figures within 1e-6 by
 # `agrees_with_the_estimator_on_every_bundled_motor` (see docs/validation.md, "Mutation testing").
@@ -30,10 +32,10 @@ cargo mutants --in-place --no-shuffle -p tipoff-estimator --test-package tipoff-
   --timeout 300 --build-timeout 900 --cargo-test-arg=--test=verdict \
   -o "$out/estimator" "$@" || status=$?
 cargo mutants --in-place --no-shuffle -p tipoff-safety --test-package tipoff-safety \
-  -f safety/src/check.rs -f safety/src/wind.rs -f safety/src/physics.rs \
-  --re 'check.rs|wind.rs|pad_physics|alpha_crit_rad' \
-  --exclude-re 'replace > with >= in WindOracle::clock' \
-  --timeout 300 --build-timeout 900 --cargo-test-arg=--test=oracle \
+  -f safety/src/check.rs -f safety/src/wind.rs -f safety/src/physics.rs -f safety/src/field.rs \
+  --re 'check.rs|wind.rs|field.rs|pad_physics|alpha_crit_rad' \
+  --exclude-re 'replace > with >= in WindOracle::clock|field.rs:72:52|field.rs:74:59' \
+  --timeout 300 --build-timeout 900 --cargo-test-arg=--lib --cargo-test-arg=--test=oracle \
   -o "$out/safety" "$@" || status=$?
 for run in estimator safety; do
   dir="$out/$run/mutants.out"

@@ -140,6 +140,19 @@ mod tests {
                 !inside(&f, 150.0, 50.0),
                 "on the line of an edge, beyond its end"
             );
+            // On the line of an edge, beyond either end.
+            for (e, n) in [
+                (150.0, 50.0),
+                (-150.0, 50.0),
+                (150.0, -50.0),
+                (-150.0, -50.0),
+                (100.0, 80.0),
+                (100.0, -80.0),
+                (-100.0, 80.0),
+                (-100.0, -80.0),
+            ] {
+                assert!(!inside(&f, e, n), "({e}, {n}) beyond an edge's end");
+            }
             for (e, n) in [
                 (f64::NAN, 0.0),
                 (0.0, f64::NAN),
@@ -178,5 +191,9 @@ mod tests {
         };
         assert!(!inside(&both, 0.1, 0.1));
         assert!(!inside(&polygon(&[[0.0, 0.0], [1.0, 1.0]]), 0.5, 0.5));
+        // A repeated point (a zero-length edge) is on the edge only where it is.
+        let repeated = polygon(&[[0.0, 0.0], [10.0, 0.0], [10.0, 0.0], [0.0, 10.0]]);
+        assert!(inside(&repeated, 10.0, 0.0) && inside(&repeated, 1.0, 1.0));
+        assert!(!inside(&repeated, 20.0, 20.0) && !inside(&repeated, -1.0, 5.0));
     }
 }

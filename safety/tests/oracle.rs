@@ -1025,6 +1025,10 @@ fn fields() -> Vec<(&'static str, Field)> {
             ]),
         ),
         (
+            "triangle (no edge along an axis)",
+            polygon(&[[-100.0, -80.0], [120.0, -60.0], [10.0, 110.0]]),
+        ),
+        (
             "L, clockwise",
             polygon(&[
                 [-80.0, -80.0],
@@ -1063,6 +1067,22 @@ fn field_geometry_agrees_with_the_estimator_off_the_edges() {
         inside > 1000 && outside > 1000,
         "{inside} inside, {outside} outside"
     );
+    // On the horizontal through the triangle's apex (10, 110), left and right of it: outside
+    // (the apex's two edges count once, not twice); on its slanted edges: inside.
+    let (_, tri) = fields().remove(2);
+    for e in [-200.0, -50.0, 50.0, 200.0] {
+        assert!(!inside_field(&tri, e, 110.0), "({e}, 110)");
+    }
+    assert!(inside_field(&tri, 10.0, 110.0), "the apex");
+    for t in [0.25, 0.5, 0.75] {
+        let (a, b) = ([120.0, -60.0], [10.0, 110.0]);
+        let (e, n) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+        assert!(inside_field(&tri, e, n), "on the edge at ({e}, {n})");
+        assert!(
+            !inside_field(&tri, e + 0.01, n + 0.01),
+            "just outside ({e}, {n})"
+        );
+    }
 }
 
 /// A right GO with its predicted landing: the 3DOF's landing of the validation rocket in the
@@ -1135,7 +1155,7 @@ fn go_landing_outside_the_field_is_flagged() {
             .any(|v| v.contains("outside the field"))
     );
     // Wrong: a landing planted in the L's notch (inside its hull, outside the field).
-    let (_, l) = fields().remove(2);
+    let (_, l) = fields().remove(3);
     let mut notch = right.clone();
     (notch.landing_east_m, notch.landing_north_m) = (40.0, 40.0);
     let v = field_violations(&notch, &l);
