@@ -39,13 +39,16 @@
 //! exactly on the thrust curve's points (so burnout is a step boundary) and locate tip-off and
 //! apogee by bisection on a cubic Hermite interpolant.
 //!
-//! # Recovery and landing ([`End::Ground`])
+//! # Recovery and landing ([`End::Ground`]; before apogee also [`End::Apogee`])
 //! - **Events.** Each recovery device of the rocket file deploys at its event: the motor's
 //!   ejection charge at [`Launch::ejection_delay_s`] after burnout (a curve knot, so a step
 //!   boundary; at apogee when no delay is known, and the summary's `notes` say so), apogee, or
 //!   descending through an altitude (at apogee when the apogee is below it). Events are located
 //!   on the step's interpolant like apogee. Inflation is instantaneous (no lag, no opening
-//!   shock model); a deployment before apogee is reported with its air speed.
+//!   shock model); a deployment before apogee is reported with its air speed. An ejection
+//!   before apogee stops the climb in an [`End::Apogee`] flight too (its apogee is then the
+//!   one under the canopy, as OpenRocket's "too short delay" simulations show); the report's
+//!   Euler integration has no events and flies on.
 //! - **Until deployment** the airframe's own drag: the 3DOF above until apogee; after apogee a
 //!   point mass falling nose-first along its air velocity with `Cdo·Sref` ([`End::Ground`] with
 //!   no device: the ballistic landing, said so in `notes`).
@@ -642,7 +645,8 @@ struct Run<'m, 'a> {
     /// falls below the tip-off speed. Near apogee the air speed goes to zero and α swings
     /// freely (to 180° straight up) with no moment worth the name: that is not the turn.
     watching: bool,
-    /// Ejection time after ignition (s); NaN: none (unknown delay, or [`End::Apogee`]).
+    /// Ejection time after ignition (s); NaN: none (unknown delay, or [`End::Apogee`] without
+    /// an ejection device).
     t_eject: f64,
     /// The ejection time passed while on the launcher: deploy at tip-off.
     eject_pending: bool,
@@ -922,11 +926,20 @@ impl<'m, 'a> Run<'m, 'a> {
             .filter(|&t| t > 0.0)
             .collect();
         knots.push(m.burn_time_s);
+        // An ejection charge opens its devices whichever end the flight has: one that fires
+        // before apogee stops the climb ([`End::Apogee`] then ends at the lower apogee under the
+        // canopy). Without an ejection device (the report's rockets) nothing changes.
+        let ejection_device = m
+            .device_event
+            .iter()
+            .any(|(e, _)| *e == DeployEvent::Ejection);
+        if let Some(d) = m.ejection_delay_s
+            && (self.config.end == End::Ground || ejection_device)
+        {
+            self.t_eject = m.burn_time_s + d;
+            knots.push(self.t_eject);
+        }
         if self.config.end == End::Ground {
-            if let Some(d) = m.ejection_delay_s {
-                self.t_eject = m.burn_time_s + d;
-                knots.push(self.t_eject);
-            }
             if m.device_event.is_empty() {
                 self.notes
                     .push("no recovery device: the rocket lands ballistically".to_string());

@@ -724,6 +724,57 @@ fn a_short_delay_deploys_at_speed_and_says_so() {
 }
 
 #[test]
+fn a_deployment_before_apogee_caps_the_apogee_of_a_flight_to_apogee() {
+    // OpenRocket's "A simple model rocket" on a C6-3 ("too short delay") climbs to 278.7 m and
+    // to 319.8 m on a C6-7: the chute opening at 32 m/s stops the climb. A flight to apogee
+    // that flew on as if no chute had opened gave the C6-7's apogee for both.
+    let (r, m) = alpha_iii();
+    let mut launch = Launch::from_scenario(&scenario(0.914, 0.0, 0.0, 0.0), 0.0);
+    let apogee = |launch: &Launch, end: End| {
+        let config = SimConfig {
+            end,
+            ..SimConfig::default()
+        };
+        simulate(&r, &m, launch, &config).expect("flight").summary
+    };
+    launch.ejection_delay_s = None;
+    let free = apogee(&launch, End::Apogee);
+    launch.ejection_delay_s = Some(1.0);
+    let early = apogee(&launch, End::Apogee);
+    let ground = apogee(&launch, End::Ground);
+    assert_eq!(early.outcome, Outcome::Nominal);
+    let td = early.deploy_time_s.expect("deployed on the way up");
+    assert!((td - (m.burn_time_s() + 1.0)).abs() < 1e-9, "{td}");
+    assert!(
+        early.apogee_m < 0.9 * free.apogee_m,
+        "{} m under the canopy vs {} m free",
+        early.apogee_m,
+        free.apogee_m
+    );
+    // The same climb as the flight to the ground's.
+    assert!(
+        rel(early.apogee_m, ground.apogee_m) < 1e-9,
+        "{} vs {}",
+        early.apogee_m,
+        ground.apogee_m
+    );
+    assert!(rel(early.time_to_apogee_s, ground.time_to_apogee_s) < 1e-9);
+    // Without an ejection device the delay changes nothing (the report's 3DOF).
+    let mut bare = r.clone();
+    bare.recovery.clear();
+    let config = SimConfig::default();
+    let a = simulate(&bare, &m, &launch, &config)
+        .expect("flight")
+        .summary;
+    launch.ejection_delay_s = None;
+    let b = simulate(&bare, &m, &launch, &config)
+        .expect("flight")
+        .summary;
+    assert_eq!((a.apogee_m, a.steps), (b.apogee_m, b.steps));
+    assert!(a.deploy_time_s.is_none());
+}
+
+#[test]
 fn no_recovery_device_lands_ballistically_and_says_so() {
     let (mut r, m) = alpha_iii();
     r.recovery.clear();
