@@ -24,7 +24,7 @@ use tipoff_msgs::{
     Encoding, Error, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
     TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample,
 };
-use tipoff_node::advisor::{Advisor, AdvisorSettings, Update};
+use tipoff_node::advisor::{Advisor, AdvisorSettings, GustMode, Update};
 use tipoff_node::safety::WindOracle;
 
 /// The rocket files of `config/rockets/`.
@@ -297,6 +297,11 @@ impl Setup {
             },
             allowed_card_sources: Vec::new(),
             landing: Default::default(),
+            gust: if b.u8().is_multiple_of(2) {
+                GustMode::Wmo3s
+            } else {
+                GustMode::Peak
+            },
         };
         Some(Setup {
             rocket,
@@ -459,6 +464,9 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
     // judged by its own physics too.
     let mut oracle =
         WindOracle::new(s.limits, s.span_s, s.staleness_s).with_pad(&setup.rocket, s.launcher_m);
+    if s.gust == GustMode::Wmo3s {
+        oracle = oracle.with_wmo_gust();
+    }
     if let Some(m) = &setup.motor {
         oracle.motor(m);
     }

@@ -124,6 +124,7 @@ pub fn settings() -> AdvisorSettings {
         allowed_motor_sources: Vec::new(),
         allowed_card_sources: Vec::new(),
         landing: Default::default(),
+        gust: Default::default(),
     }
 }
 

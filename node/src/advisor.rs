@@ -6,7 +6,9 @@
 //! - **Wind window.** Samples are kept for `span_s` after they are received (the newest is always
 //!   kept). The estimate's wind is the window's mean speed and the direction of its mean wind
 //!   vector (the speed-weighted mean of the unit vectors, so 350° and 10° average to 0°, not
-//!   180°); its gust is the window's maximum of each sample's gust (or speed when none).
+//!   180°); its gust is, by `[wind] gust` ([`GustMode`]), the highest 3-second running mean of
+//!   the speeds received (WMO's gust, the default) or the highest single sample (`peak`); a
+//!   sample's own gust (a station's, e.g. Tempest `obs_st` or Ecowitt) counts as it is.
 //!   Memory is bounded: samples received within `span_s / WINDOW_SLOTS` of each other share one
 //!   slot (their sums and their peak gust), so a flood of samples keeps at most about
 //!   [`WINDOW_SLOTS`] entries; a slot leaves the window with its newest sample (a gust is kept up
@@ -49,6 +51,47 @@ pub const WINDOW_SLOTS: usize = 1000;
 /// Reason the estimator's verdict gives for old wind, as the issue asks.
 pub const STALE_REASON: &str = "wind data stale";
 
+/// Length of WMO's gust averaging (s): the gust is the highest running mean over this span.
+pub const WMO_GUST_S: f64 = 3.0;
+
+/// Most entries of the 3-second running mean (samples received at the same instant share one).
+/// Beyond it (thousands of samples within 3 s: no anemometer) the oldest are dropped and, while
+/// they would still count, the gust is at least the highest speed among the samples in the
+/// running mean and those dropped: never below the exact running mean.
+pub const WMO_GUST_MAX_ENTRIES: usize = 4096;
+
+/// How the window's gust is formed (`[wind] gust` in `config/node.toml`).
+///
+/// `wmo3s`: with samples faster than about 1 Hz, the gust is the highest **3-second running
+/// mean** of the speeds, not the highest single sample: WMO-No. 8, *Guide to Instruments and
+/// Methods of Observation* (2008 ed., 2010 update), Part I, Chapter 5, 5.1.1 (the peak gust,
+/// and its duration set by a running average over t₀ s), and WMO-No. 306, *Manual on Codes*,
+/// Vol. I.1, Part A, 15.5.5 ("peak gusts should represent a three-second average"). Each sample,
+/// on arrival, is given the mean speed of the samples received within the 3 s up to it
+/// (itself included); the window's gust is the highest of these, and never below the window's
+/// mean wind. A sample slower than one per 3 s averages with nothing: its gust is its speed. A
+/// sample's own gust field (a station's gust) is taken as it is. `peak`: the highest single
+/// sample (its gust, else its speed): a sensor's spikes count in full.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GustMode {
+    /// The highest 3-second running mean (WMO).
+    #[default]
+    Wmo3s,
+    /// The highest single sample.
+    Peak,
+}
+
+impl GustMode {
+    /// `"wmo3s"` or `"peak"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            GustMode::Wmo3s => "wmo3s",
+            GustMode::Peak => "peak",
+        }
+    }
+}
+
 /// What the advisor needs besides the rocket and the motors (also the flight-line record's
 /// setup, `record::RecordedSetup`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -81,6 +124,9 @@ pub struct AdvisorSettings {
     /// The flight to the ground: wind profile, ejection delay.
     #[serde(default)]
     pub landing: LandingSettings,
+    /// How the gust is formed from the samples.
+    #[serde(default)]
+    pub gust: GustMode,
 }
 
 /// The node's settings for the flight to the ground.
@@ -185,7 +231,7 @@ struct ReceivedWind {
 }
 
 impl ReceivedWind {
-    fn new(at: Time, s: &WindSample) -> Self {
+    fn new(at: Time, s: &WindSample, gust_mps: f64) -> Self {
         let mut w = ReceivedWind {
             at,
             first_at: at,
@@ -196,11 +242,12 @@ impl ReceivedWind {
             peak_mps: 0.0,
             last_from_deg: 0.0,
         };
-        w.add(at, s);
+        w.add(at, s, gust_mps);
         w
     }
 
-    fn add(&mut self, at: Time, s: &WindSample) {
+    /// Adds a sample whose gust (its own, or its running mean's) is `gust_mps`.
+    fn add(&mut self, at: Time, s: &WindSample, gust_mps: f64) {
         let d = s.direction_from_deg.to_radians();
         // The newest receive time: a clock stepped back must not age the slot early.
         if at.seconds_since(self.at) > 0.0 {
@@ -210,8 +257,62 @@ impl ReceivedWind {
         self.speed_sum += s.speed_mps;
         self.east_sum += s.speed_mps * d.sin();
         self.north_sum += s.speed_mps * d.cos();
-        self.peak_mps = self.peak_mps.max(s.peak_mps());
+        self.peak_mps = self.peak_mps.max(gust_mps);
         self.last_from_deg = s.direction_from_deg;
+    }
+}
+
+/// The 3-second running mean of the speeds received ([`GustMode::Wmo3s`]): each entry the
+/// samples received at one instant (sum, count, highest). An entry leaves once a sample arrives
+/// [`WMO_GUST_S`] or more after it (and never comes back, even if the clock steps back).
+#[derive(Clone, Debug, Default)]
+struct RunningMean {
+    entries: VecDeque<(Time, f64, u32, f64)>,
+    /// Dropped for room while still within 3 s: the newest such receive time and the highest
+    /// speed among them.
+    dropped: Option<(Time, f64)>,
+}
+
+impl RunningMean {
+    /// Adds a speed received at `now`; the running mean's gust at `now`.
+    fn push(&mut self, now: Time, speed_mps: f64) -> f64 {
+        let within = |t: Time| now.seconds_since(t) < WMO_GUST_S;
+        self.entries.retain(|e| within(e.0));
+        if self.dropped.is_some_and(|(t, _)| !within(t)) {
+            self.dropped = None;
+        }
+        match self.entries.back_mut() {
+            Some(e) if e.0 == now => {
+                e.1 += speed_mps;
+                e.2 = e.2.saturating_add(1);
+                e.3 = e.3.max(speed_mps);
+            }
+            _ => {
+                if self.entries.len() >= WMO_GUST_MAX_ENTRIES
+                    && let Some((t, _, _, max)) = self.entries.pop_front()
+                {
+                    let (newest, highest) = self.dropped.unwrap_or((t, max));
+                    let newest = if t.seconds_since(newest) > 0.0 {
+                        t
+                    } else {
+                        newest
+                    };
+                    self.dropped = Some((newest, highest.max(max)));
+                }
+                self.entries.push_back((now, speed_mps, 1, speed_mps));
+            }
+        }
+        let (sum, n, max) = self
+            .entries
+            .iter()
+            .fold((0.0, 0u64, 0.0_f64), |(s, n, m), e| {
+                (s + e.1, n + u64::from(e.2), m.max(e.3))
+            });
+        let mean = sum / n.max(1) as f64;
+        match self.dropped {
+            Some((_, d)) => mean.max(max).max(d),
+            None => mean,
+        }
     }
 }
 
@@ -268,6 +369,7 @@ pub struct Advisor {
     motor: Option<ActiveMotor>,
     card: Option<CardInForce>,
     window: VecDeque<ReceivedWind>,
+    running: RunningMean,
     current: Option<Current>,
     seq: u64,
     started: Time,
@@ -300,6 +402,7 @@ impl Advisor {
             motor: None,
             card: None,
             window: VecDeque::new(),
+            running: RunningMean::default(),
             current: None,
             seq: 0,
             started: now,
@@ -436,16 +539,23 @@ impl Advisor {
     /// else as a new slot (and into the newest anyway when the window is full, e.g. after the
     /// clock stepped back).
     fn push_wind(&mut self, now: Time, sample: &WindSample) {
+        let gust = match self.settings.gust {
+            GustMode::Peak => sample.peak_mps(),
+            GustMode::Wmo3s => {
+                let mean = self.running.push(now, sample.speed_mps);
+                sample.gust_mps.map_or(mean, |g| g.max(mean))
+            }
+        };
         let slot_s = self.settings.span_s / WINDOW_SLOTS as f64;
         let full = self.window.len() >= 2 * WINDOW_SLOTS;
         if let Some(back) = self.window.back_mut() {
             let age = now.seconds_since(back.first_at);
             if (0.0..slot_s).contains(&age) || full {
-                back.add(now, sample);
+                back.add(now, sample, gust);
                 return;
             }
         }
-        self.window.push_back(ReceivedWind::new(now, sample));
+        self.window.push_back(ReceivedWind::new(now, sample, gust));
     }
 
     /// Samples in the window.
@@ -786,7 +896,7 @@ impl Advisor {
         }
     }
 
-    /// Mean speed, mean-vector direction (from, deg) and max gust of the window.
+    /// Mean speed, mean-vector direction (from, deg) and gust of the window ([`GustMode`]).
     fn wind_summary(&self) -> Option<(f64, f64, f64)> {
         let newest = self.window.back()?;
         let n = f64::from(self.wind_count().max(1));
@@ -802,7 +912,9 @@ impl Advisor {
         } else {
             newest.last_from_deg.rem_euclid(360.0)
         };
-        Some((speed / n, direction, gust))
+        // The WMO gust, a mean over 3 s, can fall below the mean of a shorter window: never.
+        let mean = speed / n;
+        Some((mean, direction, gust.max(mean)))
     }
 
     /// Circular standard deviation of the window's wind direction (deg).
@@ -1081,6 +1193,7 @@ mod tests {
             allowed_motor_sources: Vec::new(),
             allowed_card_sources: Vec::new(),
             landing: LandingSettings::default(),
+            gust: GustMode::default(),
         }
     }
 
@@ -1495,5 +1608,84 @@ mod tests {
             "{:?}",
             adv.reasons
         );
+    }
+
+    /// 4 Hz samples of `speeds` (m/s, from 090) starting at `t0`; the last update's advice.
+    fn feed_4hz(a: &mut Advisor, t0: f64, speeds: &[f64]) -> Option<LaunchAdvice> {
+        let mut last = None;
+        for (i, v) in speeds.iter().enumerate() {
+            let u = a.on_wind(t(t0 + 0.25 * i as f64), wind(*v, 90.0, None));
+            last = u.advice.or(last);
+        }
+        last.or_else(|| a.advice(t(t0 + 0.25 * (speeds.len() - 1) as f64)))
+    }
+
+    #[test]
+    fn wmo_gust_is_the_highest_3s_running_mean_not_a_spike() {
+        // 10 s window at 4 Hz: 2 m/s with one 0.25 s spike to 8 m/s.
+        let mut speeds = vec![2.0; 40];
+        speeds[20] = 8.0;
+        let gust = |mode| {
+            let mut a = advisor_with(AdvisorSettings {
+                gust: mode,
+                ..settings()
+            });
+            feed_4hz(&mut a, 1.0, &speeds).expect("advice").gust_mps
+        };
+        assert_eq!(gust(GustMode::Peak), 8.0);
+        // The spike's 3-s mean: 11 samples at 2 m/s and itself (12 samples in 3 s at 4 Hz).
+        let wmo = gust(GustMode::Wmo3s);
+        let want = (11.0 * 2.0 + 8.0) / 12.0;
+        assert!((wmo - want).abs() < 1e-12, "{wmo} vs {want}");
+
+        // A gust held for 3 s counts in full.
+        let mut held = vec![2.0; 40];
+        held[16..28].fill(6.0);
+        let mut a = advisor();
+        let adv = feed_4hz(&mut a, 1.0, &held).expect("advice");
+        assert!((adv.gust_mps - 6.0).abs() < 1e-12, "{}", adv.gust_mps);
+        assert!(adv.gust_mps >= adv.wind_speed_mps);
+    }
+
+    #[test]
+    fn wmo_gust_keeps_a_station_gust_and_slow_samples_count_whole() {
+        // A station's own gust (Tempest obs_st, Ecowitt) is taken as it is.
+        let mut a = advisor();
+        let adv = a
+            .on_wind(t(1.0), wind(2.0, 90.0, Some(4.5)))
+            .advice
+            .expect("advice");
+        assert_eq!(adv.gust_mps, 4.5);
+        // One sample every 3 s or slower averages with nothing: its speed is its gust.
+        let mut a = advisor();
+        a.on_wind(t(1.0), wind(2.0, 90.0, None));
+        a.on_wind(t(4.0), wind(5.0, 90.0, None));
+        let adv = a.advice(t(4.0)).expect("advice");
+        assert_eq!(adv.gust_mps, 5.0);
+        // Never below the window's mean, even for a window shorter than 3 s.
+        let mut a = advisor_with(AdvisorSettings {
+            span_s: 0.5,
+            ..settings()
+        });
+        let mut speeds = vec![1.0; 12];
+        speeds.extend([6.0; 2]);
+        let adv = feed_4hz(&mut a, 1.0, &speeds).expect("advice");
+        assert!(adv.gust_mps >= adv.wind_speed_mps, "{adv:?}");
+    }
+
+    #[test]
+    fn wmo_running_mean_full_is_never_below_the_exact_mean() {
+        // More samples within 3 s than it keeps: the gust is then at least the highest speed.
+        let mut r = RunningMean::default();
+        let base = t(0.0);
+        let mut g = 0.0;
+        for i in 0..(WMO_GUST_MAX_ENTRIES + 10) {
+            let now = Time::from_secs_f64(base.as_secs_f64() + 1e-4 * i as f64);
+            let v = if i == 0 { 9.0 } else { 1.0 };
+            g = r.push(now, v);
+        }
+        assert_eq!(g, 9.0, "the dropped 9 m/s sample is still within 3 s");
+        let later = Time::from_secs_f64(base.as_secs_f64() + 4.0);
+        assert_eq!(r.push(later, 1.0), 1.0);
     }
 }

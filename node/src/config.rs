@@ -16,6 +16,7 @@ use tipoff_estimator::sim::WindProfile;
 use tipoff_estimator::sim::dispersion::DispersionConfig;
 use tipoff_msgs::{Encoding, keys};
 
+use crate::advisor::GustMode;
 use crate::error::{Error, Result};
 pub use crate::transport::ros2::settings::{Ros2Settings, TransportKind};
 
@@ -197,6 +198,9 @@ pub struct WindSection {
     /// Staleness limit (s).
     #[serde(default = "default_staleness_s")]
     pub staleness_s: f64,
+    /// How the gust is formed: `"wmo3s"` (the highest 3-second running mean, WMO) or `"peak"`.
+    #[serde(default)]
+    pub gust: GustMode,
 }
 
 impl Default for WindSection {
@@ -204,6 +208,7 @@ impl Default for WindSection {
         Self {
             span_s: DEFAULT_WIND_SPAN_S,
             staleness_s: DEFAULT_STALENESS_S,
+            gust: GustMode::default(),
         }
     }
 }
@@ -334,6 +339,131 @@ pub struct RecordSection {
     pub dir: Option<PathBuf>,
 }
 
+/// One `[[anemometer]]` section: a field anemometer the node reads itself (a small field runs
+/// one laptop). The same driver as `tipoff anemometer` ([`crate::anemometer`]); exactly one of
+/// `nmea`, `gill`, `tempest`, `ecowitt`.
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawAnemometer {
+    /// NMEA 0183: a serial device, `tcp:HOST:PORT` or `udp:ADDR:PORT`.
+    #[serde(default)]
+    pub nmea: Option<String>,
+    /// Gill polar continuous on a serial device.
+    #[serde(default)]
+    pub gill: Option<String>,
+    /// WeatherFlow Tempest broadcasts, `udp:ADDR:PORT` (`udp:0.0.0.0:50222`).
+    #[serde(default)]
+    pub tempest: Option<String>,
+    /// Ecowitt custom-server uploads, `http:ADDR:PORT`.
+    #[serde(default)]
+    pub ecowitt: Option<String>,
+    /// Serial baud, 8N1; default 4800 (NMEA), 9600 (Gill).
+    #[serde(default)]
+    pub baud: Option<u32>,
+    /// NMEA: accept sentences without a checksum.
+    #[serde(default)]
+    pub allow_no_checksum: bool,
+    /// Tempest: only this station (`ST-…`).
+    #[serde(default)]
+    pub serial: Option<String>,
+    /// Bearing of the sensor's north mark from true north (deg, clockwise).
+    #[serde(default)]
+    pub north_offset_deg: f64,
+    /// Magnetic declination, east positive (deg).
+    #[serde(default)]
+    pub declination_deg: f64,
+    /// Sensor height above the ground (m).
+    #[serde(default)]
+    pub height_m: Option<f64>,
+    /// `source` of its samples; default `anemometer-<n>` (1-based).
+    #[serde(default)]
+    pub source: Option<String>,
+    /// Publish on this pad's own wind key instead of the site's `tipoff/<site>/wind`.
+    #[serde(default)]
+    pub pad_only: bool,
+}
+
+/// A validated `[[anemometer]]`.
+#[derive(Clone, Debug)]
+pub struct NodeAnemometer {
+    /// Input, decoder options, mounting, source name.
+    pub spec: crate::anemometer::SensorSpec,
+    /// On the pad's key instead of the site's.
+    pub pad_only: bool,
+}
+
+impl RawAnemometer {
+    /// The sensor this section describes; the error names the section and the key.
+    pub fn validate(&self, index: usize) -> std::result::Result<NodeAnemometer, String> {
+        use crate::anemometer::{DEFAULT_GILL_BAUD, DEFAULT_NMEA_BAUD, Input, SensorSpec};
+        let at = format!("anemometer[{index}]");
+        let given: Vec<&str> = [
+            ("nmea", &self.nmea),
+            ("gill", &self.gill),
+            ("tempest", &self.tempest),
+            ("ecowitt", &self.ecowitt),
+        ]
+        .into_iter()
+        .filter(|(_, v)| v.is_some())
+        .map(|(k, _)| k)
+        .collect();
+        if given.len() != 1 {
+            return Err(format!(
+                "{at} needs exactly one of nmea, gill, tempest, ecowitt, got {}",
+                if given.is_empty() {
+                    "none".to_string()
+                } else {
+                    given.join(", ")
+                }
+            ));
+        }
+        // The driver's messages name the command's flags (`--nmea`); here the key (`nmea`).
+        let e = |e: crate::Error| match e {
+            crate::Error::Anemometer(m) => format!("{at}: {}", m.replacen("--", "", 1)),
+            other => format!("{at}: {other}"),
+        };
+        let input = if let Some(n) = &self.nmea {
+            Input::nmea(n, self.baud.unwrap_or(DEFAULT_NMEA_BAUD)).map_err(e)?
+        } else if let Some(g) = &self.gill {
+            Input::gill(g, self.baud.unwrap_or(DEFAULT_GILL_BAUD)).map_err(e)?
+        } else if let Some(t) = &self.tempest {
+            Input::tempest(t, self.serial.clone()).map_err(e)?
+        } else if let Some(h) = &self.ecowitt {
+            Input::ecowitt(h).map_err(e)?
+        } else {
+            unreachable!("one input is given (checked above)")
+        };
+        if self.serial.is_some() && self.tempest.is_none() {
+            return Err(format!("{at}: serial is for tempest only"));
+        }
+        let source = self
+            .source
+            .clone()
+            .unwrap_or_else(|| format!("anemometer-{}", index + 1));
+        tipoff_msgs::WindSample {
+            source: source.clone(),
+            ..tipoff_msgs::WindSample::default()
+        }
+        .validate()
+        .map_err(|x| format!("{at}: {x}"))?;
+        let mounting = tipoff_sensors::Mounting::new(
+            self.north_offset_deg,
+            self.declination_deg,
+            self.height_m,
+        )
+        .map_err(|x| format!("{at}: {x}"))?;
+        Ok(NodeAnemometer {
+            spec: SensorSpec {
+                input,
+                allow_no_checksum: self.allow_no_checksum,
+                mounting,
+                source,
+            },
+            pad_only: self.pad_only,
+        })
+    }
+}
+
 fn default_site() -> String {
     DEFAULT_SITE.into()
 }
@@ -415,6 +545,9 @@ pub struct RawConfig {
     /// Flight-line record.
     #[serde(default)]
     pub record: RecordSection,
+    /// Field anemometers the node reads itself (`[[anemometer]]`).
+    #[serde(default)]
+    pub anemometer: Vec<RawAnemometer>,
 }
 
 /// A validated node configuration. Paths are resolved (relative to the config file's folder).
@@ -466,6 +599,8 @@ pub struct NodeConfig {
     pub flight_card: FlightCardSection,
     /// Flight-line record (the folder resolved).
     pub record: RecordSection,
+    /// Field anemometers read by the node (`[[anemometer]]`), publishing on the site's key.
+    pub anemometers: Vec<NodeAnemometer>,
 }
 
 fn check_positive(errors: &mut Vec<String>, key: &str, v: f64, unit: &str) {
@@ -588,6 +723,21 @@ impl NodeConfig {
                 }
             }
         }
+        let mut anemometers = Vec::new();
+        for (i, a) in raw.anemometer.iter().enumerate() {
+            match a.validate(i) {
+                Ok(a) => anemometers.push(a),
+                Err(e) => errors.push(e),
+            }
+        }
+        let mut sources: Vec<&str> = anemometers.iter().map(|a| a.spec.source.as_str()).collect();
+        sources.sort_unstable();
+        if let Some(w) = sources.windows(2).find(|w| w[0] == w[1]) {
+            errors.push(format!(
+                "anemometer sources must differ, {:?} is given twice",
+                w[0]
+            ));
+        }
         if !errors.is_empty() {
             return Err(errors);
         }
@@ -623,6 +773,7 @@ impl NodeConfig {
             record: RecordSection {
                 dir: raw.record.dir.map(resolve),
             },
+            anemometers,
         })
     }
 
@@ -652,6 +803,7 @@ impl NodeConfig {
             motor_selection: MotorSelectionSection::default(),
             flight_card: FlightCardSection::default(),
             record: RecordSection::default(),
+            anemometers: Vec::new(),
         }
     }
 }
@@ -683,6 +835,94 @@ mod tests {
         assert_eq!(c.zenoh.listen, vec![DEFAULT_NODE_LISTEN.to_string()]);
         assert_eq!(c.zenoh.mode, Some(DEFAULT_ZENOH_MODE));
         assert!(!c.zenoh.scouting);
+    }
+
+    /// The commented `[[anemometer]]` examples at the end of `config/node.toml`, uncommented.
+    #[test]
+    fn node_toml_anemometer_examples_parse() {
+        use crate::anemometer::Input;
+        let path = repo_root().join("config/node.toml");
+        let text = std::fs::read_to_string(&path).expect("config/node.toml");
+        let start = text
+            .find("# [[anemometer]]")
+            .expect("the [[anemometer]] examples");
+        let mut uncommented = text[..start].to_string();
+        for line in text[start..].lines() {
+            uncommented.push_str(line.strip_prefix("# ").expect("only examples follow"));
+            uncommented.push('\n');
+        }
+        let c = NodeConfig::from_toml_str(&uncommented, "node.toml", path.parent().expect("dir"))
+            .expect("the examples are valid");
+        let a = &c.anemometers;
+        assert_eq!(a.len(), 4);
+        assert_eq!(
+            a[0].spec.input,
+            Input::NmeaSerial {
+                path: "/dev/ttyUSB0".into(),
+                baud: 4800
+            }
+        );
+        assert_eq!(a[0].spec.source, "mast");
+        assert_eq!(a[0].spec.mounting.height_m, Some(3.0));
+        assert!(!a[0].pad_only && !a[0].spec.allow_no_checksum);
+        assert_eq!(
+            a[1].spec.input,
+            Input::Tempest {
+                addr: "0.0.0.0:50222".parse().expect("addr"),
+                serial: Some("ST-00055227".into())
+            }
+        );
+        assert_eq!(a[1].spec.source, "anemometer-2");
+        assert_eq!(
+            a[2].spec.input,
+            Input::GillSerial {
+                path: "/dev/ttyUSB1".into(),
+                baud: 9600
+            }
+        );
+        assert_eq!(
+            a[3].spec.input,
+            Input::Ecowitt("0.0.0.0:8080".parse().expect("addr"))
+        );
+        // As shipped (commented out): none.
+        assert!(
+            NodeConfig::from_file(&path)
+                .expect("valid")
+                .anemometers
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn bad_anemometer_sections_named() {
+        let text = r#"
+            rocket = "r.toml"
+            [[anemometer]]
+            nmea = "tcp:nohost"
+            [[anemometer]]
+            gill = "/dev/ttyUSB0"
+            tempest = "udp:0.0.0.0:50222"
+            [[anemometer]]
+            ecowitt = "http:0.0.0.0:8080"
+            north_offset_deg = 400.0
+            [[anemometer]]
+            tempest = "udp:0.0.0.0:50222"
+            source = "a"
+            [[anemometer]]
+            tempest = "udp:0.0.0.0:50223"
+            source = "a"
+        "#;
+        let e = NodeConfig::from_toml_str(text, "t.toml", Path::new("."))
+            .expect_err("bad")
+            .to_string();
+        for part in [
+            "anemometer[0]: nmea must be tcp:HOST:PORT, got \"tcp:nohost\"",
+            "anemometer[1] needs exactly one of nmea, gill, tempest, ecowitt, got gill, tempest",
+            "anemometer[2]: north_offset_deg",
+            "\"a\" is given twice",
+        ] {
+            assert!(e.contains(part), "{part} missing in {e}");
+        }
     }
 
     #[test]

@@ -106,6 +106,7 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
             dispersion: config.dispersion,
             tilt_policy: config.tilt_policy,
         },
+        gust: config.wind.gust,
     };
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
 }

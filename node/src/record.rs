@@ -973,6 +973,9 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
     let mut oracle = WindOracle::new(settings.limits, settings.span_s, settings.staleness_s)
         .with_pad(&pad_rocket, settings.launcher_m)
         .with_field(settings.landing.field.clone());
+    if settings.gust == crate::advisor::GustMode::Wmo3s {
+        oracle = oracle.with_wmo_gust();
+    }
     if let Some(m) = advisor.motor() {
         oracle.motor(m);
     }

@@ -17,6 +17,9 @@ use crate::physics::PadPhysics;
 /// `g·GUST_REL_TOL + GUST_REL_TOL` m/s before the gust counts as lost.
 pub const GUST_REL_TOL: f64 = 1e-9;
 
+/// WMO's gust averaging (s), the oracle's own constant: WMO-No. 306, Vol. I.1, Part A, 15.5.5.
+const GUST_MEAN_S: f64 = 3.0;
+
 /// Which motor: designation, manufacturer and source file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 struct MotorKey {
@@ -46,6 +49,8 @@ pub struct WindOracle {
     staleness_s: f64,
     samples: VecDeque<(Time, f64)>,
     newest: Option<Time>,
+    /// With WMO's 3-s gust: the speeds received within the last 3 s (receive time, m/s).
+    gust_mean: Option<Vec<(Time, f64)>>,
     /// The latest clock reading seen ([`WindOracle::clock`]).
     latest: Option<Time>,
     /// The rocket (as the advisor uses it) and the launcher length (m).
@@ -66,6 +71,7 @@ impl WindOracle {
             staleness_s,
             samples: VecDeque::new(),
             newest: None,
+            gust_mean: None,
             latest: None,
             pad: None,
             motors: Vec::new(),
@@ -78,6 +84,15 @@ impl WindOracle {
     /// ([`field_violations`](crate::field_violations)).
     pub fn with_field(mut self, field: Option<Field>) -> Self {
         self.field = field;
+        self
+    }
+
+    /// The advisor forms its gust as WMO does (`[wind] gust = "wmo3s"`): each sample's gust is
+    /// the mean speed of the samples received less than 3 s before it (itself included; a
+    /// sample leaves for good at the first one 3 s or more after it), or its own gust field if
+    /// higher. Without this call the oracle demands the highest single sample.
+    pub fn with_wmo_gust(mut self) -> Self {
+        self.gust_mean = Some(Vec::new());
         self
     }
 
@@ -180,7 +195,19 @@ impl WindOracle {
             return;
         }
         self.clock(now);
-        self.samples.push_back((now, sample.peak_mps()));
+        let gust = match &mut self.gust_mean {
+            None => sample.peak_mps(),
+            Some(recent) => {
+                recent.retain(|(t, _)| now.seconds_since(*t) < GUST_MEAN_S);
+                recent.push((now, sample.speed_mps));
+                let mean = recent.iter().map(|(_, v)| v).sum::<f64>() / recent.len() as f64;
+                match sample.gust_mps {
+                    Some(g) if g > mean => g,
+                    _ => mean,
+                }
+            }
+        };
+        self.samples.push_back((now, gust));
         self.newest = Some(now);
         while self
             .samples

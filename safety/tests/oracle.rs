@@ -1171,3 +1171,48 @@ fn go_landing_outside_the_field_is_flagged() {
     o.wind(t, &calm);
     assert_eq!(o.check(t, &says_outside), Vec::<String>::new());
 }
+
+#[test]
+fn wind_oracle_wmo_gust_is_its_own_3s_running_mean() {
+    // No pad: only the advice and the wind are judged. 4 Hz at 1 m/s, one sample at 5 m/s.
+    let t0 = 1_000.0;
+    let mut o = WindOracle::new(Limits::default(), 10.0, 5.0).with_wmo_gust();
+    let mut last = Time::from_secs_f64(t0);
+    for i in 0..20 {
+        last = Time::from_secs_f64(t0 + 0.25 * f64::from(i));
+        let v = if i == 12 { 5.0 } else { 1.0 };
+        o.wind(last, &WindSample::new(v, 270.0));
+    }
+    // The spike's 3-s mean: 11 samples at 1 m/s and itself.
+    let wmo = (11.0 + 5.0) / 12.0;
+    let advice = |gust: f64| LaunchAdvice {
+        go: false,
+        wind_speed_mps: 1.0,
+        gust_mps: gust,
+        critical_wind_mps: 20.0,
+        ..LaunchAdvice::default()
+    };
+    let lost = |v: &Vec<String>| v.iter().any(|m| m.contains("was received within"));
+    assert!(
+        !lost(&o.check(last, &advice(wmo))),
+        "the 3-s mean is enough"
+    );
+    assert!(
+        lost(&o.check(last, &advice(wmo * 0.99))),
+        "below it is flagged"
+    );
+    // Without it the oracle demands the highest sample.
+    let mut peak = WindOracle::new(Limits::default(), 10.0, 5.0);
+    peak.wind(last, &WindSample::new(5.0, 270.0));
+    assert!(lost(&peak.check(last, &advice(wmo))));
+    // A station's own gust is demanded as it is.
+    o.wind(
+        last,
+        &WindSample {
+            gust_mps: Some(3.0),
+            ..WindSample::new(1.0, 270.0)
+        },
+    );
+    assert!(lost(&o.check(last, &advice(2.9))));
+    assert!(!lost(&o.check(last, &advice(3.0))));
+}

@@ -31,6 +31,7 @@ use tipoff_msgs::{
 };
 
 use crate::advisor::{Advisor, PreviewRequest, Update};
+use crate::anemometer::Driver;
 use crate::config::{
     DEFAULT_NODE_LISTEN, DEFAULT_NODE_LISTEN_TLS, NodeConfig, ZenohMode, ZenohSettings,
 };
@@ -338,6 +339,7 @@ pub struct NodeHandle {
     locators: Vec<String>,
     advisor: Arc<Mutex<Advisor>>,
     record: Option<RecordFile>,
+    anemometers: Vec<Driver>,
 }
 
 impl NodeHandle {
@@ -362,9 +364,18 @@ impl NodeHandle {
         self.record.as_ref().map(RecordFile::path)
     }
 
+    /// The node's own anemometers (`[[anemometer]]`), with their counters.
+    pub fn anemometers(&self) -> &[Driver] {
+        &self.anemometers
+    }
+
     /// Stops every task, awaits them, closes the record, and closes the session.
     pub async fn stop(self) -> Result<()> {
         let _ = self.stop.send(true);
+        // The drivers first: their publishing tasks end when the drivers' channels close.
+        for d in self.anemometers {
+            d.stop().await;
+        }
         for task in self.tasks {
             if let Err(e) = task.await {
                 warn!(error = %e, "a node task failed");
@@ -645,8 +656,25 @@ pub async fn start_node(
         }));
     }
 
+    let anemometers = match start_anemometers(&session, config, &mut tasks).await {
+        Ok(d) => d,
+        Err(e) => {
+            let _ = stop_tx.send(true);
+            for t in tasks {
+                let _ = t.await;
+            }
+            let _ = session.close().await;
+            return Err(e);
+        }
+    };
     let locators = settings.listen.clone();
-    info!(site, pad, ?locators, "node running");
+    info!(
+        site,
+        pad,
+        ?locators,
+        anemometers = anemometers.len(),
+        "node running"
+    );
     Ok(NodeHandle {
         session,
         stop: stop_tx,
@@ -654,7 +682,57 @@ pub async fn start_node(
         locators,
         advisor,
         record,
+        anemometers,
     })
+}
+
+/// Starts the node's own anemometers (`[[anemometer]]`): each driver's samples are published on
+/// the site's wind key (or, with `pad_only`, the pad's), which this node's subscribers receive
+/// as they would another process's, and every other pad of the site too. A driver that cannot
+/// start (a UDP port or HTTP address taken) stops the others and fails the start.
+async fn start_anemometers(
+    session: &Session,
+    config: &NodeConfig,
+    tasks: &mut Vec<JoinHandle<()>>,
+) -> Result<Vec<Driver>> {
+    let mut drivers: Vec<Driver> = Vec::new();
+    for a in &config.anemometers {
+        let key = if a.pad_only {
+            keys::key(&config.site, &config.pad, Topic::Wind)
+        } else {
+            keys::site_wind(&config.site)
+        };
+        let enc = config.encoding.wind;
+        let publisher = match declare_publisher::<WindSample>(session, key.clone(), enc).await {
+            Ok(p) => p,
+            Err(e) => {
+                for d in drivers {
+                    d.stop().await;
+                }
+                return Err(e);
+            }
+        };
+        let (tx, mut rx) = tokio::sync::mpsc::channel::<WindSample>(64);
+        let driver = match Driver::start(a.spec.clone(), tx).await {
+            Ok(d) => d,
+            Err(e) => {
+                for d in drivers {
+                    d.stop().await;
+                }
+                return Err(e);
+            }
+        };
+        info!(key = %key, source = %driver.source, "anemometer publishing");
+        tasks.push(tokio::spawn(async move {
+            while let Some(sample) = rx.recv().await {
+                if !put(&publisher, enc, &sample).await {
+                    warn!(key = %key, "wind sample not published");
+                }
+            }
+        }));
+        drivers.push(driver);
+    }
+    Ok(drivers)
 }
 
 fn on_sample<T: Message + Input>(

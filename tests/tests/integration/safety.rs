@@ -109,6 +109,7 @@ fn setup(
             },
             allowed_card_sources: Vec::new(),
             landing: Default::default(),
+            gust: Default::default(),
         },
     })
 }
