@@ -643,3 +643,88 @@ async fn ecowitt_post_published_in_si_station_answered_ok() {
     assert!(answers.lock().expect("answers")[0].starts_with("HTTP/1.1 200 OK"));
     assert!(invalid >= 1);
 }
+
+/// `[[anemometer]]` in the node's config: `tipoff run` reads the sensor itself (NMEA over UDP
+/// here) and publishes on the site's key; its own pad and another pad's node that only hears
+/// the network both advise with that wind; bad datagrams are counted by the node's driver and
+/// never reach the advice.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
+    let port = free_port(true);
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = "hub".into();
+    c.zenoh = zt::loopback_peer(&[]);
+    c.publish.heartbeat_s = 0.2;
+    c.anemometers.push(
+        tipoff_node::config::RawAnemometer {
+            nmea: Some(format!("udp:127.0.0.1:{port}")),
+            north_offset_deg: 10.0,
+            source: Some("mast".into()),
+            ..Default::default()
+        }
+        .validate(0)
+        .expect("valid section"),
+    );
+    let hub = bounded(
+        "the node with the anemometer",
+        daemon::start(&c, NodeOptions::default()),
+    )
+    .await
+    .expect("node starts");
+    let mut c2 = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config");
+    c2.pad = "other".into();
+    c2.zenoh = zt::loopback_peer(hub.locators());
+    let other = bounded("a second pad", daemon::start(&c2, NodeOptions::default()))
+        .await
+        .expect("second node starts");
+    let dash = peer(&[], hub.locators()).await;
+    let sub_hub: Sub = dash
+        .declare_subscriber(keys::key(SITE, "hub", Topic::Advice))
+        .await
+        .expect("subscriber");
+    let sub_other: Sub = dash
+        .declare_subscriber(keys::key(SITE, "other", Topic::Advice))
+        .await
+        .expect("subscriber");
+
+    let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
+    let to = format!("127.0.0.1:{port}");
+    let stop = Arc::new(AtomicBool::new(false));
+    let sender = {
+        let stop = Arc::clone(&stop);
+        let good = nmea("WIMWV,260.0,R,1.5,M,A");
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let _ = tx.send_to(good.as_bytes(), &to);
+                let _ = tx.send_to(b"$WIMWV,090.0,R,60.0,M,A*00\r\n", &to); // bad checksum
+                let _ = tx.send_to(nmea("WIMWV,090.0,R,60.0,M,V").as_bytes(), &to); // status V
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        })
+    };
+    for sub in [&sub_hub, &sub_other] {
+        let a = next_advice(sub, Duration::from_secs(10), |a| {
+            a.go && close_to(a.wind_speed_mps, 1.5, 1e-9)
+        })
+        .await;
+        assert!(close_to(a.wind_from_deg, 270.0, 1e-9), "{a:?}");
+        assert!(
+            a.gust_mps < 1.5 + 1e-9,
+            "bad input never in the advice: {a:?}"
+        );
+    }
+    stop.store(true, Ordering::Relaxed);
+    sender.join().expect("sender");
+    let s = hub.anemometers()[0].stats.snapshot();
+    assert_eq!(hub.anemometers()[0].source, "mast");
+    assert!(
+        s.samples >= 1 && s.bad_checksum >= 1 && s.invalid >= 1,
+        "{s:?}"
+    );
+    drop((sub_hub, sub_other));
+    bounded("close", dash.close()).await.expect("close");
+    bounded("second node stops", other.stop())
+        .await
+        .expect("clean stop");
+    bounded("node stops", hub.stop()).await.expect("clean stop");
+}
