@@ -406,32 +406,40 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     );
     assert!(last.age_s < 1.0, "the last advice is current: {last:?}");
     // Flat: the heap the node holds (its counting allocator, exact) stops growing once the
-    // wind window has filled its slots: measured ≈ 0.6 MB at 2–4 s, at the median of the status
-    // reports after it and at the end. Samples in flight make short peaks (≈ 2 MB on a quiet
-    // machine, up to 13 MB with two busy loops beside the suite) that are gone by the next
-    // report. An unbounded queue would hold ≥ 100 bytes more for every sample received,
-    // ≥ 7 MB over the 7 s after the 3 s mark, in the median as at the peak. Allowed: 1 MB more
-    // at the median and at the end, 64 MB at the peak.
+    // wind window has filled its slots. What it holds for good is the floor of the status
+    // reports: ≈ 0.6–0.9 MB at 2–4 s and at the end. Above the floor every recompute makes
+    // short peaks (the samples in flight and, since the landing work, the in-line flight to
+    // the ground's trajectory: up to ≈ 7 MB seen under the whole suite) that are gone by a later
+    // report, so a median of the reports rises and falls with how busy the machine is. An
+    // unbounded queue would hold ≥ 100 bytes more for every sample received, ≥ 7 MB over the
+    // 7 s after the 3 s mark, and raise the floor of every later 2 s span. Allowed: 1 MB more
+    // for the floor of each 2 s span after 3 s and at the end, 64 MB at the peak.
     assert!(
         end_heap_kb > 0 && heap.len() > 20,
         "the binary counts its heap: {heap:?}"
     );
-    let mut after_3s: Vec<u64> = heap
+    let floors: Vec<(f64, u64)> = [3.0, 5.0, 7.0, 9.0]
         .iter()
-        .filter(|(t, _)| *t >= 3.0)
-        .map(|(_, kb)| *kb)
+        .filter_map(|&from| {
+            heap.iter()
+                .filter(|(t, _)| (from..from + 2.0).contains(t))
+                .map(|(_, kb)| *kb)
+                .min()
+                .map(|kb| (from, kb))
+        })
         .collect();
-    after_3s.sort_unstable();
-    let median_kb = after_3s
-        .get(after_3s.len() / 2)
-        .copied()
+    let highest_floor_kb = floors
+        .iter()
+        .map(|(_, kb)| *kb)
+        .max()
         .unwrap_or(end_heap_kb);
     assert!(
-        median_kb.saturating_sub(heap_3s_kb) < 1024
+        floors.len() >= 3
+            && highest_floor_kb.saturating_sub(heap_3s_kb) < 1024
             && end_heap_kb.saturating_sub(heap_3s_kb) < 1024
             && heap_max_kb < 64 * 1024,
-        "the node's heap grew from {heap_3s_kb} kB (3 s) to a median of {median_kb} kB, a peak \
-         of {heap_max_kb} kB, {end_heap_kb} kB at the end: {heap:?}"
+        "the node's heap grew from {heap_3s_kb} kB (3 s) to floors {floors:?} (2 s spans), a \
+         peak of {heap_max_kb} kB, {end_heap_kb} kB at the end: {heap:?}"
     );
     // RSS also steps up with glibc's arenas when the machine is busy (22 → 48 MB measured with
     // the whole test suite beside it, flat at 26 MB otherwise): bounded, loosely.
