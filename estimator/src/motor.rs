@@ -90,6 +90,9 @@ const MANUFACTURER_ALIASES: &[(&str, &[&str])] = &[
             "aerotech consumer aerospace",
             "rcs",
             "aerotech/rcs",
+            "rcs/aerotech",
+            "at-rms",
+            "aero",
         ],
     ),
     (
@@ -104,6 +107,7 @@ const MANUFACTURER_ALIASES: &[(&str, &[&str])] = &[
     ("Quest Aerospace", &["quest aerospace", "quest", "q"]),
     ("Apogee Components", &["apogee components", "apogee", "a"]),
     ("Loki Research", &["loki research", "loki", "lr"]),
+    ("Hypertek", &["hypertek", "ht"]),
 ];
 
 /// The canonical spelling of a manufacturer (`E`, `Estes` → `Estes Industries`; `AT`,
@@ -376,6 +380,11 @@ mod tests {
         assert!(manufacturer_matches("Cesaroni", "Cesaroni Technology"));
         assert!(!manufacturer_matches("AeroTech", "Cesaroni Technology"));
         assert!(!manufacturer_matches("", "AeroTech"));
+        // The RASP headers of OpenRocket's example motors (G80T, G64W, I1299N, L540).
+        for header in ["RCS/Aerotech", "AERO", "AT-RMS"] {
+            assert_eq!(canonical_manufacturer(header), "AeroTech", "{header}");
+        }
+        assert!(manufacturer_matches("HyperTEK", "HT"));
         assert_eq!(propellant_of_manufacturer("E"), PropellantKind::BlackPowder);
         assert_eq!(propellant_of_manufacturer("CTI"), PropellantKind::Composite);
         assert_eq!(

@@ -64,9 +64,41 @@ pub const PROVENANCE: &[Provenance] = &[
     prov("M1670_5f4294d20002e9000000062c.eng", false, TcSource::Cert),
     prov("M1670_5f4294d20002e90000000615.rse", false, TcSource::Cert),
     prov("G80_5f4294d20002e900000006f0.eng", false, TcSource::Cert),
+    prov("B4_5f4294d20002e900000004e5.eng", false, TcSource::User),
+    prov("C11_5f4294d20002e900000004e8.eng", false, TcSource::User),
+    prov("E12_5f4294d20002e900000007ad.eng", false, TcSource::Cert),
+    prov("F50_5f4294d20002e9000000045b.eng", false, TcSource::User),
+    prov("G40_5f4294d20002e90000000463.eng", false, TcSource::User),
+    prov("G64_5f4294d20002e9000000081a.eng", false, TcSource::User),
+    prov("G80_5f4294d20002e9000000044a.eng", false, TcSource::Cert),
+    prov("H242_5f4294d20002e9000000001b.eng", true, TcSource::Cert),
+    prov("H669_5f4294d20002e9000000026a.eng", false, TcSource::User),
+    prov("H999_5f4294d20002e9000000026b.eng", false, TcSource::User),
+    prov("I1299_5f4294d20002e90000000273.eng", false, TcSource::User),
+    prov("J570_5f4294d20002e9000000005d.eng", true, TcSource::Cert),
+    prov("L540_5f4294d20002e900000000ed.eng", true, TcSource::Cert),
     prov("Cesaroni_M1670.eng", false, TcSource::Cert),
     prov("Estes_A8.rse", false, TcSource::Cert),
 ];
+
+/// thrustcurve.org's designation of a bundled file's motor record, for the files whose own header
+/// names the motor otherwise and which OpenRocket's example rockets fly: OpenRocket's motor
+/// database, and so every .ork, names them by the record (`G80T` for the file headed `G78`).
+/// [`Catalog::find`] matches it like the designation. `SOURCES.md` lists the record's designation
+/// in its last column (checked by a test).
+pub const OPENROCKET_DESIGNATIONS: &[(&str, &str)] = &[
+    ("G64_5f4294d20002e9000000081a.eng", "G64W"),
+    ("G80_5f4294d20002e9000000044a.eng", "G80T"),
+    ("L540_5f4294d20002e900000000ed.eng", "2800CC172L-L540"),
+];
+
+/// The [`OPENROCKET_DESIGNATIONS`] name of a motor read from `source`, if any.
+fn openrocket_designation(source: &str) -> Option<&'static str> {
+    OPENROCKET_DESIGNATIONS
+        .iter()
+        .find(|(file, _)| *file == source)
+        .map(|(_, d)| *d)
+}
 
 macro_rules! bundled_files {
     ($($file:literal),* $(,)?) => {
@@ -97,6 +129,19 @@ pub const BUNDLED_FILES: &[(&str, &str)] = bundled_files![
     "M1670_5f4294d20002e9000000062c.eng",
     "M1670_5f4294d20002e90000000615.rse",
     "G80_5f4294d20002e900000006f0.eng",
+    "B4_5f4294d20002e900000004e5.eng",
+    "C11_5f4294d20002e900000004e8.eng",
+    "E12_5f4294d20002e900000007ad.eng",
+    "F50_5f4294d20002e9000000045b.eng",
+    "G40_5f4294d20002e90000000463.eng",
+    "G64_5f4294d20002e9000000081a.eng",
+    "G80_5f4294d20002e9000000044a.eng",
+    "H242_5f4294d20002e9000000001b.eng",
+    "H669_5f4294d20002e9000000026a.eng",
+    "H999_5f4294d20002e9000000026b.eng",
+    "I1299_5f4294d20002e90000000273.eng",
+    "J570_5f4294d20002e9000000005d.eng",
+    "L540_5f4294d20002e900000000ed.eng",
     "Cesaroni_M1670.eng",
     "Estes_A8.rse",
 ];
@@ -224,7 +269,8 @@ impl Catalog {
     /// Finds a motor by name, optionally restricted to a manufacturer.
     ///
     /// Matching, case-insensitive, with `12A3` read as `1/2A3`:
-    /// 1. the designation (`1/2A3T`, `H128W`, `G80-SK`);
+    /// 1. the designation (`1/2A3T`, `H128W`, `G80-SK`), or the name OpenRocket gives the file
+    ///    ([`OPENROCKET_DESIGNATIONS`]: `G80T`, `2800CC172L-L540`);
     /// 2. else the common name (`1/2A3`, `G80`); where one manufacturer has several motors of
     ///    that common name, the preferred source wins (public domain, then certification);
     /// 3. else 1 and 2 again with the name cut at its first `-` (a delay suffix: `C6-5` → `C6`).
@@ -249,8 +295,10 @@ impl Catalog {
             |m: &Motor| manufacturer.is_none_or(|q| manufacturer_matches(q, &m.manufacturer));
         let mut any_maker: Vec<&Motor> = Vec::new();
         for q in &queries {
-            let by_designation =
-                |m: &&Motor| normalize_fraction(&m.designation).eq_ignore_ascii_case(q);
+            let by_designation = |m: &&Motor| {
+                normalize_fraction(&m.designation).eq_ignore_ascii_case(q)
+                    || openrocket_designation(&m.source).is_some_and(|d| d.eq_ignore_ascii_case(q))
+            };
             let by_common = |m: &&Motor| m.common_name.eq_ignore_ascii_case(q);
             for matches in [&by_designation as &dyn Fn(&&Motor) -> bool, &by_common] {
                 let all: Vec<&Motor> = self.motors.iter().filter(|m| matches(m)).collect();
@@ -424,10 +472,10 @@ mod tests {
                 motor.manufacturer
             );
             assert_eq!(motor.delays, cols[6].replace(',', "-"), "{file}");
-            let kind = if cols[7] == "black powder" {
-                PropellantKind::BlackPowder
-            } else {
-                PropellantKind::Composite
+            let kind = match cols[7] {
+                "black powder" => PropellantKind::BlackPowder,
+                "hybrid" => PropellantKind::Unknown,
+                _ => PropellantKind::Composite,
             };
             assert_eq!(motor.propellant, kind, "{file}");
             let checks = [
@@ -559,7 +607,67 @@ mod tests {
             "J350_5f4294d20002e900000002a9.eng",
             "designation still reachable"
         );
-        assert_eq!(c.len(), 14);
+        assert_eq!(c.len(), 27);
+    }
+
+    #[test]
+    fn openrocket_example_motors_are_found_by_their_ork_names() {
+        // (manufacturer, designation) as OpenRocket's example .ork files name them, and the file
+        // whose OpenRocket digest equals the one the .ork stores (SOURCES.md).
+        let c = Catalog::bundled();
+        let cases = [
+            ("Estes", "B4", "B4_5f4294d20002e900000004e5.eng"),
+            ("Estes", "C11", "C11_5f4294d20002e900000004e8.eng"),
+            ("Estes", "E12", "E12_5f4294d20002e900000007ad.eng"),
+            ("AeroTech", "F50T", "F50_5f4294d20002e9000000045b.eng"),
+            ("AeroTech", "G40W", "G40_5f4294d20002e90000000463.eng"),
+            ("AeroTech", "G64W", "G64_5f4294d20002e9000000081a.eng"),
+            ("AeroTech", "G80T", "G80_5f4294d20002e9000000044a.eng"),
+            ("AeroTech", "H242T", "H242_5f4294d20002e9000000001b.eng"),
+            ("AeroTech", "H669N", "H669_5f4294d20002e9000000026a.eng"),
+            ("AeroTech", "H999N", "H999_5f4294d20002e9000000026b.eng"),
+            ("AeroTech", "I1299N", "I1299_5f4294d20002e90000000273.eng"),
+            ("AeroTech", "J570W", "J570_5f4294d20002e9000000005d.eng"),
+            (
+                "HyperTEK",
+                "2800CC172L-L540",
+                "L540_5f4294d20002e900000000ed.eng",
+            ),
+        ];
+        for (maker, name, file) in cases {
+            let m = c
+                .find(name, Some(maker))
+                .unwrap_or_else(|e| panic!("{maker} {name}: {e}"));
+            assert_eq!(m.source, file, "{maker} {name}");
+        }
+        // The second name is thrustcurve.org's designation of the file's motor record, as
+        // SOURCES.md's last column gives it ("<manufacturer> <designation>; ...").
+        let sources = include_str!("../../data/motors/SOURCES.md");
+        let table = sources.split("## Motor data").nth(1).expect("table");
+        for (file, name) in OPENROCKET_DESIGNATIONS {
+            let row = table
+                .lines()
+                .find(|l| l.starts_with(&format!("| `{file}`")))
+                .unwrap_or_else(|| panic!("{file} not in SOURCES.md"));
+            let record = row
+                .split('|')
+                .map(str::trim)
+                .nth(14)
+                .expect("record column");
+            let designation = record
+                .split(';')
+                .next()
+                .and_then(|r| r.split_whitespace().last())
+                .expect("designation");
+            assert_eq!(designation, *name, "{file}");
+        }
+        // The header's own designation is still found, and the AeroTech G80 by common name is
+        // still the G80NBT.
+        assert_eq!(c.find("G78", None).expect("header").source, cases[6].2);
+        assert_eq!(
+            c.find("G80", Some("AeroTech")).expect("G80").designation,
+            "G80NBT"
+        );
     }
 
     #[test]

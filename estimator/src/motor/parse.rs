@@ -178,7 +178,8 @@ fn parse_eng_header(file: &str, line: usize, tokens: &[&str]) -> Result<Header> 
         designation: tokens[0].to_string(),
         diameter_m: positive(file, line, "diameter_mm", tokens[1])? / 1000.0,
         length_m: positive(file, line, "length_mm", tokens[2])? / 1000.0,
-        delays: tokens[3].to_string(),
+        // Dash-separated like every other source (`7,10,13` → `7-10-13`).
+        delays: tokens[3].replace(',', "-"),
         propellant_mass_kg: propellant_kg,
         total_mass_kg: total_kg,
         manufacturer: tokens[6..].join(" "),
