@@ -65,6 +65,7 @@ pub const PROVENANCE: &[Provenance] = &[
     prov("M1670_5f4294d20002e90000000615.rse", false, TcSource::Cert),
     prov("G80_5f4294d20002e900000006f0.eng", false, TcSource::Cert),
     prov("B4_5f4294d20002e900000004e5.eng", false, TcSource::User),
+    prov("B6_5f4294d20002e9000000036b.rse", false, TcSource::User),
     prov("C11_5f4294d20002e900000004e8.eng", false, TcSource::User),
     prov("E12_5f4294d20002e900000007ad.eng", false, TcSource::Cert),
     prov("F50_5f4294d20002e9000000045b.eng", false, TcSource::User),
@@ -130,6 +131,7 @@ pub const BUNDLED_FILES: &[(&str, &str)] = bundled_files![
     "M1670_5f4294d20002e90000000615.rse",
     "G80_5f4294d20002e900000006f0.eng",
     "B4_5f4294d20002e900000004e5.eng",
+    "B6_5f4294d20002e9000000036b.rse",
     "C11_5f4294d20002e900000004e8.eng",
     "E12_5f4294d20002e900000007ad.eng",
     "F50_5f4294d20002e9000000045b.eng",
@@ -607,7 +609,7 @@ mod tests {
             "J350_5f4294d20002e900000002a9.eng",
             "designation still reachable"
         );
-        assert_eq!(c.len(), 27);
+        assert_eq!(c.len(), 28);
     }
 
     #[test]
@@ -617,6 +619,8 @@ mod tests {
         let c = Catalog::bundled();
         let cases = [
             ("Estes", "B4", "B4_5f4294d20002e900000004e5.eng"),
+            ("Estes", "B6", "B6_5f4294d20002e9000000036b.rse"),
+            ("Estes", "B6-0", "B6_5f4294d20002e90000000414.eng"),
             ("Estes", "C11", "C11_5f4294d20002e900000004e8.eng"),
             ("Estes", "E12", "E12_5f4294d20002e900000007ad.eng"),
             ("AeroTech", "F50T", "F50_5f4294d20002e9000000045b.eng"),
@@ -663,7 +667,7 @@ mod tests {
         }
         // The header's own designation is still found, and the AeroTech G80 by common name is
         // still the G80NBT.
-        assert_eq!(c.find("G78", None).expect("header").source, cases[6].2);
+        assert_eq!(c.find("G78", None).expect("header").source, cases[8].2);
         assert_eq!(
             c.find("G80", Some("AeroTech")).expect("G80").designation,
             "G80NBT"
