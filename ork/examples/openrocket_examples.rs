@@ -51,7 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     files.sort();
     println!(
-        "| Example (simulation, motor) | CG mm OR / ours | CP mm OR / ours (α) | CD OR / ours at M, Re | CD max diff ascent | rod exit m/s OR / ours | apogee m OR / ours |"
+        "| Example (simulation, motor) | CG mm OR / ours | CP mm OR / ours (α) | CD OR / ours at M, Re | CD max diff ascent | rod exit m/s OR stored / ours; OR at the rod's end | apogee m OR / ours |"
     );
     println!("|---|---|---|---|---|---|---|");
     let mut refused = Vec::new();
@@ -210,6 +210,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 _ => (f64::NAN, f64::NAN),
             };
             let motor_name = match (&motor, &imp.motor) {
+                (Some(m), Some(c)) if c.designation != m.designation => {
+                    format!("{} (our {})", c.designation, m.designation)
+                }
                 (Some(m), _) => m.designation.clone(),
                 (None, Some(c)) => {
                     format!("{} {}: not in our catalog", c.manufacturer, c.designation)
@@ -217,8 +220,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (None, None) => "no motor".into(),
             };
             let (rod_or, apo_or) = (attr(fd, "launchrodvelocity"), attr(fd, "maxaltitude"));
+            // OpenRocket stores the speed of its first time step past the rod's end; its rows
+            // interpolated to the rod's end (the height the rod's length reaches at its angle)
+            // give the speed there, as ours is.
+            let rod_or_at_end = match (col("Altitude"), col("Total velocity")) {
+                (Some(calt), Some(cv)) => {
+                    let top = launch.launcher_m * launch.tilt_rad.cos();
+                    rows.windows(2)
+                        .find(|w| w[0][calt] < top && w[1][calt] >= top)
+                        .map_or(f64::NAN, |w| {
+                            let f = (top - w[0][calt]) / (w[1][calt] - w[0][calt]);
+                            w[0][cv] + f * (w[1][cv] - w[0][cv])
+                        })
+                }
+                _ => f64::NAN,
+            };
             println!(
-                "| {name} ({sim_name}, {}) | {:.1} / {:.1} ({:+.1}) | {} | {} | {:.1} % | {:.2} / {:.2} ({}) | {:.1} / {:.1} ({}) |",
+                "| {name} ({sim_name}, {}) | {:.1} / {:.1} ({:+.1}) | {} | {} | {:.1} % | {:.2} / {:.2} ({}); at the rod's end {:.2} ({}) | {:.1} / {:.1} ({}) |",
                 motor_name,
                 cg_or * 1e3,
                 lo_cg * 1e3,
@@ -242,6 +260,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 rod_or,
                 rod,
                 pct(rod, rod_or),
+                rod_or_at_end,
+                pct(rod, rod_or_at_end),
                 apo_or,
                 apo,
                 if deploy_t < apogee_t - 0.1 {

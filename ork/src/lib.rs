@@ -21,6 +21,7 @@
 //!   motor clusters, flipped nose cones, body diameters the estimator's model cannot hold.
 
 pub mod container;
+pub mod stored;
 
 use std::fmt;
 

@@ -316,3 +316,166 @@ fn motor_not_in_the_catalog_is_a_warning() {
         i.warnings
     );
 }
+
+/// The sport rocket with two stored simulations of our own making (the figures are invented,
+/// the layout is OpenRocket's): one with results, a ground hit and a `NaN`, one without.
+fn sport_with_simulations(flight_time: &str) -> String {
+    let sims = format!(
+        r#"  <simulations>
+    <simulation status="uptodate">
+      <name>Windy C6</name>
+      <conditions>
+        <configid>cfg-c6</configid>
+        <launchrodlength>1.2</launchrodlength>
+        <launchintowind>true</launchintowind>
+        <launchrodangle>0.0</launchrodangle>
+        <launchroddirection>90.0</launchroddirection>
+        <windaverage>3.0</windaverage>
+        <windturbulence>0.1</windturbulence>
+        <winddirection>1.5707963267948966</winddirection>
+        <launchaltitude>120.0</launchaltitude>
+      </conditions>
+      <flightdata maxaltitude="301.5" timetoapogee="7.9" flighttime="{flight_time}" groundhitvelocity="4.9" launchrodvelocity="NaN" deploymentvelocity="12.3">
+        <databranch name="Sustainer" types="Time,Altitude,Vertical velocity,Position East of launch,Position North of launch,Lateral distance">
+          <event time="0" type="launch"/>
+          <event time="7.9" type="apogee"/>
+          <event time="8.5" type="recoverydevicedeployment"/>
+          <event time="{flight_time}" type="groundhit"/>
+          <datapoint>0,0,0,0,0,0</datapoint>
+          <datapoint>7.9,301.5,0,4.1,0.1,4.1</datapoint>
+          <datapoint>{flight_time},0,-4.2,-75.5,0.2,75.5</datapoint>
+        </databranch>
+      </flightdata>
+    </simulation>
+    <simulation status="outdated">
+      <name>B6 untouched</name>
+      <conditions>
+        <configid>cfg-b6</configid>
+        <launchrodangle>5.0</launchrodangle>
+        <launchroddirection>30.0</launchroddirection>
+        <launchintowind>false</launchintowind>
+      </conditions>
+      <simulationextensions><extension extensionid="x"/></simulationextensions>
+    </simulation>
+  </simulations>
+</openrocket>"#
+    );
+    SPORT.replace("</openrocket>", &sims)
+}
+
+#[test]
+fn stored_simulations_are_read_with_their_results() {
+    let xml = sport_with_simulations("66.0");
+    for bytes in [xml.as_bytes().to_vec(), gzip(xml.as_bytes())] {
+        let sims = stored::simulations(&bytes).expect("reads");
+        assert_eq!(sims.len(), 2);
+        let (a, b) = (&sims[0], &sims[1]);
+        assert_eq!(a.name, "Windy C6");
+        assert_eq!(a.config_id.as_deref(), Some("cfg-c6"));
+        assert!(!a.uses_extensions && b.uses_extensions);
+        let c = &a.conditions;
+        assert_relative_eq!(c.rod_length_m, 1.2);
+        assert_relative_eq!(c.wind_mean_mps, 3.0);
+        assert_relative_eq!(c.wind_turbulence, 0.1);
+        // Stored in radians: π/2 is a wind from the east.
+        assert_relative_eq!(c.wind_from_deg, 90.0, epsilon = 1e-9);
+        assert_relative_eq!(c.launch_altitude_m, 120.0);
+        let f = a.flight.as_ref().expect("results");
+        assert_eq!(f.flight_time_s, Some(66.0));
+        assert_eq!(f.max_altitude_m, Some(301.5));
+        assert_eq!(f.ground_hit_velocity_mps, Some(4.9));
+        assert_eq!(f.launch_rod_velocity_mps, None, "NaN is not stored");
+        assert_eq!(f.event_time_s("recoverydevicedeployment"), Some(8.5));
+        assert_eq!(
+            f.apogee_east_north_m,
+            Some((4.1, 0.1)),
+            "the row at the apogee event"
+        );
+        let l = f.landing.expect("the last row is the ground hit");
+        assert_eq!(
+            (
+                l.time_s,
+                l.east_m,
+                l.north_m,
+                l.distance_m,
+                l.vertical_velocity_mps
+            ),
+            (66.0, -75.5, 0.2, 75.5, -4.2)
+        );
+        // The second: defaults where the file says nothing, no results.
+        assert_relative_eq!(b.conditions.rod_length_m, 1.0);
+        assert_relative_eq!(b.conditions.wind_mean_mps, 0.0);
+        assert!(b.flight.is_none());
+        // Launched not into the wind: the rod leans to its own direction.
+        assert_relative_eq!(b.conditions.rod_azimuth_deg(), 30.0);
+        assert_relative_eq!(a.conditions.rod_azimuth_deg(), 90.0, epsilon = 1e-9);
+    }
+    // A file without simulations has none.
+    assert!(
+        stored::simulations(SPORT.as_bytes())
+            .expect("reads")
+            .is_empty()
+    );
+}
+
+#[test]
+fn stored_results_malformed_are_named_with_simulation_and_line() {
+    let xml = sport_with_simulations("1x6");
+    let err = stored::simulations(xml.as_bytes()).expect_err("bad number");
+    let text = err.to_string();
+    let line = xml
+        .lines()
+        .position(|l| l.contains("<flightdata"))
+        .expect("flightdata")
+        + 1;
+    assert!(
+        text.contains("simulation 'Windy C6'/flightdata")
+            && text.contains(&format!("line {line}"))
+            && text.contains(r#"flighttime="1x6" is not a number"#),
+        "{text}"
+    );
+    // No ground hit logged: no landing read from the last row.
+    let xml = sport_with_simulations("66.0").replace(r#"type="groundhit""#, r#"type="apogee""#);
+    let sims = stored::simulations(xml.as_bytes()).expect("reads");
+    assert!(sims[0].flight.as_ref().expect("results").landing.is_none());
+}
+
+#[test]
+fn stored_conditions_fly_downwind_of_the_pad() {
+    // A wind from the east (the file's π/2 rad) carries the sport rocket under its chute to the
+    // west; the launch plane holds the whole wind.
+    let xml = sport_with_simulations("66.0");
+    let sims = stored::simulations(xml.as_bytes()).expect("reads");
+    let launch = sims[0].conditions.launch(Some(5.0));
+    assert_relative_eq!(launch.tilt_azimuth_deg, 270.0, epsilon = 1e-9);
+    assert_relative_eq!(launch.wind_mps, 3.0, epsilon = 1e-9);
+    assert!(launch.wind_cross_mps.abs() < 1e-9);
+    assert_relative_eq!(launch.launcher_m, 1.2);
+    assert_relative_eq!(launch.site.elevation_m, 120.0);
+    let imp =
+        import_config(xml.as_bytes(), "sport", sims[0].config_id.as_deref()).expect("imports");
+    let motor = imp
+        .rocket
+        .reference_motor(&Catalog::bundled())
+        .expect("catalog")
+        .expect("C6");
+    let config = tipoff_estimator::sim::SimConfig {
+        end: tipoff_estimator::sim::End::Ground,
+        ..Default::default()
+    };
+    let run = tipoff_estimator::sim::simulate(&imp.rocket, &motor, &launch, &config)
+        .expect("flies")
+        .summary;
+    let (east, north) = (
+        run.landing_east_m.expect("landed"),
+        run.landing_north_m.expect("landed"),
+    );
+    assert!(
+        east < -20.0 && north.abs() < 0.05 * east.abs(),
+        "{east}, {north}"
+    );
+    // A tilted rod not into the wind: the plane is the rod's, the wind split along and across.
+    let tilted = sims[1].conditions.launch(None);
+    assert_relative_eq!(tilted.tilt_azimuth_deg, 30.0);
+    assert_relative_eq!(tilted.tilt_rad, 5f64.to_radians());
+}
