@@ -21,6 +21,8 @@
 //! - [`field`]: the recovery field and the safety codes' minimum site dimensions.
 //! - [`landing`]: the predicted landing and its check against the field (the 3DOF to the
 //!   ground).
+//! - [`wind_window`]: the pad's wind window: mean wind, gust (WMO's 3-s running mean or the
+//!   peak) and staleness of the samples received.
 //!
 //! # Conventions
 //! - SI units, `f64`, the unit in the name (`length_m`, `speed_mps`). Radians inside; degrees
@@ -50,6 +52,7 @@ pub mod rocket;
 mod roots;
 pub mod sim;
 pub mod stability;
+pub mod wind_window;
 
 pub use atmosphere::{AtmosphereState, Site, standard_atmosphere};
 pub use motor::{

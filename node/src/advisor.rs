@@ -3,17 +3,12 @@
 //! No async, no clock, no I/O: every event carries `now` (a wall-clock [`Time`]) and returns an
 //! [`Update`] saying what to publish. The transport feeds it and publishes what it returns.
 //!
-//! - **Wind window.** Samples are kept for `span_s` after they are received (the newest is always
-//!   kept). The estimate's wind is the window's mean speed and the direction of its mean wind
-//!   vector (the speed-weighted mean of the unit vectors, so 350° and 10° average to 0°, not
-//!   180°); its gust is, by `[wind] gust` ([`GustMode`]), the highest 3-second running mean of
-//!   the speeds received (WMO's gust, the default) or the highest single sample (`peak`); a
-//!   sample's own gust (a station's, e.g. Tempest `obs_st` or Ecowitt) counts as it is.
-//!   Memory is bounded: samples received within `span_s / WINDOW_SLOTS` of each other share one
-//!   slot (their sums and their peak gust), so a flood of samples keeps at most about
-//!   [`WINDOW_SLOTS`] entries; a slot leaves the window with its newest sample (a gust is kept up
-//!   to one slot longer, never shorter). [`Advisor::on_wind_batch`] takes a burst at once and
-//!   recomputes once (the transport's latest-value path).
+//! - **Wind window** ([`tipoff_estimator::wind_window`]): samples are kept for `span_s` after
+//!   they are received (the newest is always kept); the estimate's wind is the window's mean
+//!   speed, the direction of its mean wind vector and its gust by `[wind] gust` ([`GustMode`]:
+//!   WMO's 3-second running mean, the default, or the highest single sample). Memory is bounded
+//!   ([`WINDOW_SLOTS`]). [`Advisor::on_wind_batch`] takes a burst at once and recomputes once
+//!   (the transport's latest-value path).
 //! - **Ages** are measured from when the node received a sample, not from the sample's own stamp,
 //!   so an anemometer with a wrong clock cannot make data look fresh or stale.
 //! - **Staleness.** When the newest wind sample is older than `staleness_s`, the advice turns NO-GO
@@ -28,7 +23,6 @@
 //! - **Preview.** After each recompute that changed the advice, [`Update::preview`] carries what a
 //!   3DOF needs; the transport runs it off this thread at a bounded rate (see `crate::preview`).
 
-use std::collections::VecDeque;
 use std::sync::Arc;
 
 use tipoff_estimator::advice::{Conditions, Estimate, Limits, PadModel};
@@ -40,57 +34,15 @@ use tipoff_estimator::sim::dispersion::{
     DispersionConfig, EllipseShape, LandingEllipse, MIN_LANDED,
 };
 use tipoff_estimator::sim::{LandingOptions, WindProfile};
+pub use tipoff_estimator::wind_window::{GustMode, WINDOW_SLOTS, WMO_GUST_MAX_ENTRIES, WMO_GUST_S};
+use tipoff_estimator::wind_window::{ReceiveTime, WindWindow};
 use tipoff_msgs::{
     FlightCard, LaunchAdvice, MotorSelection, NodeState, NodeStatus, Time, Topic,
     TrajectoryPreview, WindSample,
 };
 
-/// Slots of the wind window per `span_s` (bounds its memory under a flood of samples).
-pub const WINDOW_SLOTS: usize = 1000;
-
 /// Reason the estimator's verdict gives for old wind, as the issue asks.
 pub const STALE_REASON: &str = "wind data stale";
-
-/// Length of WMO's gust averaging (s): the gust is the highest running mean over this span.
-pub const WMO_GUST_S: f64 = 3.0;
-
-/// Most entries of the 3-second running mean (samples received at the same instant share one).
-/// Beyond it (thousands of samples within 3 s: no anemometer) the oldest are dropped and, while
-/// they would still count, the gust is at least the highest speed among the samples in the
-/// running mean and those dropped: never below the exact running mean.
-pub const WMO_GUST_MAX_ENTRIES: usize = 4096;
-
-/// How the window's gust is formed (`[wind] gust` in `config/node.toml`).
-///
-/// `wmo3s`: with samples faster than about 1 Hz, the gust is the highest **3-second running
-/// mean** of the speeds, not the highest single sample: WMO-No. 8, *Guide to Instruments and
-/// Methods of Observation* (2008 ed., 2010 update), Part I, Chapter 5, 5.1.1 (the peak gust,
-/// and its duration set by a running average over t₀ s), and WMO-No. 306, *Manual on Codes*,
-/// Vol. I.1, Part A, 15.5.5 ("peak gusts should represent a three-second average"). Each sample,
-/// on arrival, is given the mean speed of the samples received within the 3 s up to it
-/// (itself included); the window's gust is the highest of these, and never below the window's
-/// mean wind. A sample slower than one per 3 s averages with nothing: its gust is its speed. A
-/// sample's own gust field (a station's gust) is taken as it is. `peak`: the highest single
-/// sample (its gust, else its speed): a sensor's spikes count in full.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum GustMode {
-    /// The highest 3-second running mean (WMO).
-    #[default]
-    Wmo3s,
-    /// The highest single sample.
-    Peak,
-}
-
-impl GustMode {
-    /// `"wmo3s"` or `"peak"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            GustMode::Wmo3s => "wmo3s",
-            GustMode::Peak => "peak",
-        }
-    }
-}
 
 /// What the advisor needs besides the rocket and the motors (also the flight-line record's
 /// setup, `record::RecordedSetup`).
@@ -211,108 +163,13 @@ pub struct Update {
     pub preview: Option<PreviewRequest>,
 }
 
-/// One slot of the wind window: the samples received within `span_s / WINDOW_SLOTS`.
-#[derive(Clone, Debug)]
-struct ReceivedWind {
-    /// When its newest sample was received.
-    at: Time,
-    /// When its first sample was received.
-    first_at: Time,
-    /// Samples in the slot.
-    count: u32,
-    /// Sums of speed and of the wind vector's east and north parts (m/s).
-    speed_sum: f64,
-    east_sum: f64,
-    north_sum: f64,
-    /// Largest gust (or speed) of its samples (m/s).
-    peak_mps: f64,
-    /// Direction (from) of its newest sample (deg).
-    last_from_deg: f64,
-}
+/// A receive time as the wind window measures it (the node's wall clock).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Received(Time);
 
-impl ReceivedWind {
-    fn new(at: Time, s: &WindSample, gust_mps: f64) -> Self {
-        let mut w = ReceivedWind {
-            at,
-            first_at: at,
-            count: 0,
-            speed_sum: 0.0,
-            east_sum: 0.0,
-            north_sum: 0.0,
-            peak_mps: 0.0,
-            last_from_deg: 0.0,
-        };
-        w.add(at, s, gust_mps);
-        w
-    }
-
-    /// Adds a sample whose gust (its own, or its running mean's) is `gust_mps`.
-    fn add(&mut self, at: Time, s: &WindSample, gust_mps: f64) {
-        let d = s.direction_from_deg.to_radians();
-        // The newest receive time: a clock stepped back must not age the slot early.
-        if at.seconds_since(self.at) > 0.0 {
-            self.at = at;
-        }
-        self.count = self.count.saturating_add(1);
-        self.speed_sum += s.speed_mps;
-        self.east_sum += s.speed_mps * d.sin();
-        self.north_sum += s.speed_mps * d.cos();
-        self.peak_mps = self.peak_mps.max(gust_mps);
-        self.last_from_deg = s.direction_from_deg;
-    }
-}
-
-/// The 3-second running mean of the speeds received ([`GustMode::Wmo3s`]): each entry the
-/// samples received at one instant (sum, count, highest). An entry leaves once a sample arrives
-/// [`WMO_GUST_S`] or more after it (and never comes back, even if the clock steps back).
-#[derive(Clone, Debug, Default)]
-struct RunningMean {
-    entries: VecDeque<(Time, f64, u32, f64)>,
-    /// Dropped for room while still within 3 s: the newest such receive time and the highest
-    /// speed among them.
-    dropped: Option<(Time, f64)>,
-}
-
-impl RunningMean {
-    /// Adds a speed received at `now`; the running mean's gust at `now`.
-    fn push(&mut self, now: Time, speed_mps: f64) -> f64 {
-        let within = |t: Time| now.seconds_since(t) < WMO_GUST_S;
-        self.entries.retain(|e| within(e.0));
-        if self.dropped.is_some_and(|(t, _)| !within(t)) {
-            self.dropped = None;
-        }
-        match self.entries.back_mut() {
-            Some(e) if e.0 == now => {
-                e.1 += speed_mps;
-                e.2 = e.2.saturating_add(1);
-                e.3 = e.3.max(speed_mps);
-            }
-            _ => {
-                if self.entries.len() >= WMO_GUST_MAX_ENTRIES
-                    && let Some((t, _, _, max)) = self.entries.pop_front()
-                {
-                    let (newest, highest) = self.dropped.unwrap_or((t, max));
-                    let newest = if t.seconds_since(newest) > 0.0 {
-                        t
-                    } else {
-                        newest
-                    };
-                    self.dropped = Some((newest, highest.max(max)));
-                }
-                self.entries.push_back((now, speed_mps, 1, speed_mps));
-            }
-        }
-        let (sum, n, max) = self
-            .entries
-            .iter()
-            .fold((0.0, 0u64, 0.0_f64), |(s, n, m), e| {
-                (s + e.1, n + u64::from(e.2), m.max(e.3))
-            });
-        let mean = sum / n.max(1) as f64;
-        match self.dropped {
-            Some((_, d)) => mean.max(max).max(d),
-            None => mean,
-        }
+impl ReceiveTime for Received {
+    fn seconds_since(self, earlier: Self) -> f64 {
+        self.0.seconds_since(earlier.0)
     }
 }
 
@@ -368,8 +225,7 @@ pub struct Advisor {
     catalog: Catalog,
     motor: Option<ActiveMotor>,
     card: Option<CardInForce>,
-    window: VecDeque<ReceivedWind>,
-    running: RunningMean,
+    wind: WindWindow<Received>,
     current: Option<Current>,
     seq: u64,
     started: Time,
@@ -395,14 +251,14 @@ impl Advisor {
         motor: Option<Motor>,
         now: Time,
     ) -> tipoff_estimator::Result<Self> {
+        let wind = WindWindow::new(settings.span_s, settings.staleness_s, settings.gust);
         let mut advisor = Self {
             settings,
             rocket: Arc::new(rocket),
             catalog,
             motor: None,
             card: None,
-            window: VecDeque::new(),
-            running: RunningMean::default(),
+            wind,
             current: None,
             seq: 0,
             started: now,
@@ -535,34 +391,19 @@ impl Advisor {
         update
     }
 
-    /// Adds a valid sample to the window: into the newest slot when it is younger than one slot,
-    /// else as a new slot (and into the newest anyway when the window is full, e.g. after the
-    /// clock stepped back).
+    /// Adds a valid sample to the window ([`WindWindow::push`]).
     fn push_wind(&mut self, now: Time, sample: &WindSample) {
-        let gust = match self.settings.gust {
-            GustMode::Peak => sample.peak_mps(),
-            GustMode::Wmo3s => {
-                let mean = self.running.push(now, sample.speed_mps);
-                sample.gust_mps.map_or(mean, |g| g.max(mean))
-            }
-        };
-        let slot_s = self.settings.span_s / WINDOW_SLOTS as f64;
-        let full = self.window.len() >= 2 * WINDOW_SLOTS;
-        if let Some(back) = self.window.back_mut() {
-            let age = now.seconds_since(back.first_at);
-            if (0.0..slot_s).contains(&age) || full {
-                back.add(now, sample, gust);
-                return;
-            }
-        }
-        self.window.push_back(ReceivedWind::new(now, sample, gust));
+        self.wind.push(
+            Received(now),
+            sample.speed_mps,
+            sample.direction_from_deg,
+            sample.gust_mps,
+        );
     }
 
     /// Samples in the window.
     fn wind_count(&self) -> u32 {
-        self.window
-            .iter()
-            .fold(0u32, |n, w| n.saturating_add(w.count))
+        self.wind.count()
     }
 
     /// A motor selection arrived (already decoded; validated and looked up here).
@@ -876,56 +717,27 @@ impl Advisor {
     }
 
     fn wind_age_s(&self, now: Time) -> Option<f64> {
-        self.window.back().map(|w| now.seconds_since(w.at).max(0.0))
+        self.wind.age_s(Received(now))
     }
 
     fn wind_stale(&self, now: Time) -> bool {
-        self.wind_age_s(now)
-            .is_none_or(|age| age > self.settings.staleness_s)
+        self.wind.is_stale(Received(now))
     }
 
     /// Drops samples received more than `span_s` ago, always keeping the newest.
     fn prune(&mut self, now: Time) {
-        while self.window.len() > 1
-            && self
-                .window
-                .front()
-                .is_some_and(|w| now.seconds_since(w.at) > self.settings.span_s)
-        {
-            self.window.pop_front();
-        }
+        self.wind.prune(Received(now));
     }
 
     /// Mean speed, mean-vector direction (from, deg) and gust of the window ([`GustMode`]).
     fn wind_summary(&self) -> Option<(f64, f64, f64)> {
-        let newest = self.window.back()?;
-        let n = f64::from(self.wind_count().max(1));
-        let (mut speed, mut east, mut north, mut gust) = (0.0, 0.0, 0.0, 0.0_f64);
-        for w in &self.window {
-            speed += w.speed_sum;
-            east += w.east_sum;
-            north += w.north_sum;
-            gust = gust.max(w.peak_mps);
-        }
-        let direction = if east.hypot(north) > 1e-9 {
-            east.atan2(north).to_degrees().rem_euclid(360.0)
-        } else {
-            newest.last_from_deg.rem_euclid(360.0)
-        };
-        // The WMO gust, a mean over 3 s, can fall below the mean of a shorter window: never.
-        let mean = speed / n;
-        Some((mean, direction, gust.max(mean)))
+        let w = self.wind.summary()?;
+        Some((w.speed_mps, w.from_deg, w.gust_mps))
     }
 
     /// Circular standard deviation of the window's wind direction (deg).
     fn wind_from_spread_deg(&self) -> f64 {
-        let (mut speed, mut east, mut north) = (0.0, 0.0, 0.0);
-        for w in &self.window {
-            speed += w.speed_sum;
-            east += w.east_sum;
-            north += w.north_sum;
-        }
-        tipoff_estimator::sim::dispersion::circular_spread_deg(east, north, speed)
+        self.wind.from_spread_deg()
     }
 
     fn recompute(&mut self, now: Time) -> Update {
@@ -1040,8 +852,7 @@ impl Advisor {
         a.stamp = now;
         a.go = cur.estimate.go;
         a.reasons.clone_from(&cur.estimate.reasons);
-        let newest = self.window.back().map(|w| w.at);
-        a.wind_age_s = newest.map_or(0.0, |t| now.seconds_since(t).max(0.0));
+        a.wind_age_s = self.wind.age_s(Received(now)).unwrap_or(0.0);
         self.counters.advice_published += 1;
         Some(a.clone())
     }
@@ -1671,21 +1482,5 @@ mod tests {
         speeds.extend([6.0; 2]);
         let adv = feed_4hz(&mut a, 1.0, &speeds).expect("advice");
         assert!(adv.gust_mps >= adv.wind_speed_mps, "{adv:?}");
-    }
-
-    #[test]
-    fn wmo_running_mean_full_is_never_below_the_exact_mean() {
-        // More samples within 3 s than it keeps: the gust is then at least the highest speed.
-        let mut r = RunningMean::default();
-        let base = t(0.0);
-        let mut g = 0.0;
-        for i in 0..(WMO_GUST_MAX_ENTRIES + 10) {
-            let now = Time::from_secs_f64(base.as_secs_f64() + 1e-4 * i as f64);
-            let v = if i == 0 { 9.0 } else { 1.0 };
-            g = r.push(now, v);
-        }
-        assert_eq!(g, 9.0, "the dropped 9 m/s sample is still within 3 s");
-        let later = Time::from_secs_f64(base.as_secs_f64() + 4.0);
-        assert_eq!(r.push(later, 1.0), 1.0);
     }
 }
