@@ -21,6 +21,7 @@
 //!   motor clusters, flipped nose cones, body diameters the estimator's model cannot hold.
 
 pub mod container;
+pub mod digest;
 pub mod stored;
 
 use std::fmt;
@@ -157,6 +158,12 @@ pub struct MotorChoice {
     pub delay_s: Option<f64>,
     /// Whether our catalog has it (else the rocket has no reference motor).
     pub in_catalog: bool,
+    /// The catalog's data file flown for it, when in the catalog.
+    pub catalog_file: Option<String>,
+    /// Whether that file's curve is the one the .ork was simulated with (its OpenRocket
+    /// digest, [`digest::openrocket_digest`], equals the file's `<digest>`); `false` when the
+    /// file gives none or the catalog has the motor by name only.
+    pub digest_matched: bool,
 }
 
 /// An imported rocket.
@@ -937,6 +944,7 @@ impl<'a, 'i> Parser<'a, 'i> {
             .collect();
 
         // Motor.
+        let mut motor_spec_name: Option<(String, String)> = None;
         let motor_choice = match motor {
             None => {
                 self.warnings.push(Warning {
@@ -947,19 +955,51 @@ impl<'a, 'i> Parser<'a, 'i> {
                 None
             }
             Some((n, manufacturer, designation, delay)) => {
-                let found = Catalog::bundled()
-                    .find(&designation, Some(&manufacturer))
-                    .is_ok();
-                if !found {
-                    self.warn(n, format!(
-                        "motor {manufacturer} {designation} is not in the catalog: no reference motor (give one with --motor)"
-                    ));
-                }
+                // The curve the file was simulated with, by its digest; else by name.
+                let catalog = Catalog::bundled();
+                let digest = text(n, "digest").filter(|d| !d.is_empty());
+                let by_digest = digest.and_then(|d| {
+                    catalog
+                        .motors()
+                        .iter()
+                        .find(|m| digest::openrocket_digest(m).eq_ignore_ascii_case(d))
+                });
+                let by_name = catalog.find(&designation, Some(&manufacturer)).ok();
+                // The catalog motor flown: the digest's, else the name's.
+                let flown = match (by_digest, by_name) {
+                    (Some(d), _) => Some(d),
+                    (None, Some(m)) => {
+                        if let Some(d) = digest {
+                            self.warn(n, format!(
+                                "motor {manufacturer} {designation}: flown with our curve {}, not the one the file was simulated with (OpenRocket digest {}): results may differ from the file's",
+                                m.source,
+                                d.chars().take(32).collect::<String>()
+                            ));
+                        }
+                        Some(m)
+                    }
+                    (None, None) => {
+                        self.warn(n, format!(
+                            "motor {manufacturer} {designation} is not in the catalog: no reference motor (give one with --motor)"
+                        ));
+                        None
+                    }
+                };
+                // The rocket names it so that the catalog finds that very curve: the file's
+                // name when it does, else the catalog's (`B6` of a file simulated with the
+                // `B6-0` curve).
+                motor_spec_name = flown.map(|f| match by_name {
+                    Some(m) if m.source == f.source => (manufacturer.clone(), designation.clone()),
+                    _ => (f.manufacturer.clone(), f.designation.clone()),
+                });
+                let file = flown.map(|f| f.source.clone());
                 Some(MotorChoice {
                     manufacturer,
                     designation,
                     delay_s: delay,
-                    in_catalog: found,
+                    in_catalog: file.is_some(),
+                    digest_matched: by_digest.is_some(),
+                    catalog_file: file,
                 })
             }
         };
@@ -1035,10 +1075,10 @@ impl<'a, 'i> Parser<'a, 'i> {
             },
             motor_choice
                 .as_ref()
-                .filter(|m| m.in_catalog)
-                .map(|m| MotorSpec {
-                    name: Some(m.designation.clone()),
-                    manufacturer: Some(m.manufacturer.clone()),
+                .zip(motor_spec_name)
+                .map(|(m, (manufacturer, name))| MotorSpec {
+                    name: Some(name),
+                    manufacturer: Some(manufacturer),
                     delay_s: m.delay_s,
                     constant: None,
                 }),

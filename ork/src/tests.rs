@@ -479,3 +479,65 @@ fn stored_conditions_fly_downwind_of_the_pad() {
     assert_relative_eq!(tilted.tilt_azimuth_deg, 30.0);
     assert_relative_eq!(tilted.tilt_rad, 5f64.to_radians());
 }
+
+#[test]
+fn the_ork_digest_picks_the_curve_the_file_was_simulated_with() {
+    let with_digest = |designation: &str, digest: &str| {
+        SPORT.replace(
+            "<designation>C6</designation>",
+            &format!("<designation>{designation}</designation><digest>{digest}</digest>"),
+        )
+    };
+    let motor_of = |i: &Import| {
+        i.rocket
+            .reference_motor(&Catalog::bundled())
+            .expect("catalog")
+            .expect("a motor")
+    };
+    // Our sport file gives no digest: the C6 by name, nothing to say.
+    let i = sport();
+    let m = i.motor.as_ref().expect("motor");
+    assert!(!m.digest_matched);
+    assert_eq!(
+        m.catalog_file.as_deref(),
+        Some("C6_69eb2379c7d63000021d8c29.eng")
+    );
+    // The digest OpenRocket stores for its Estes C6 is our C6's: the file's name is kept.
+    let i = import(
+        with_digest("C6", "c8743ef3fa99e14a89885cbe0ead47b2").as_bytes(),
+        "d.ork",
+    )
+    .expect("import");
+    let m = i.motor.as_ref().expect("motor");
+    assert!(m.digest_matched && m.in_catalog, "{m:?}");
+    assert_eq!(
+        i.rocket.motor.as_ref().and_then(|s| s.name.as_deref()),
+        Some("C6")
+    );
+    assert_eq!(motor_of(&i).source, "C6_69eb2379c7d63000021d8c29.eng");
+    // A "B6" simulated with the B6-0 curve (OpenRocket's three-stage example): by name the
+    // catalog has another B6; the digest flies the B6-0 one.
+    let i = import(
+        with_digest("B6", "ebc2af7f8c6f8665d1bec720ddc2b5e1").as_bytes(),
+        "d.ork",
+    )
+    .expect("import");
+    let m = i.motor.as_ref().expect("motor");
+    assert_eq!((m.designation.as_str(), m.digest_matched), ("B6", true));
+    assert_eq!(motor_of(&i).source, "B6_5f4294d20002e90000000414.eng");
+    // A digest of no curve of ours: flown by name, and said so.
+    let i = import(
+        with_digest("C6", "00000000000000000000000000000000").as_bytes(),
+        "d.ork",
+    )
+    .expect("import");
+    assert!(!i.motor.as_ref().expect("motor").digest_matched);
+    assert_eq!(motor_of(&i).source, "C6_69eb2379c7d63000021d8c29.eng");
+    assert!(
+        i.warnings.iter().any(|w| w
+            .message
+            .contains("not the one the file was simulated with")),
+        "{:?}",
+        i.warnings
+    );
+}
