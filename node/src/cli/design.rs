@@ -628,6 +628,34 @@ fn sweep_rows(sweep: &Sweep, chosen: f64) -> (Vec<String>, Vec<Vec<String>>) {
     (head, rows)
 }
 
+/// One sweep table of the report: its heading, columns and rows.
+struct SweepTable {
+    head: &'static str,
+    cols: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+/// The report's two sweep tables (steps 4 and 5), the grid point nearest the choice marked:
+/// one list for every format of the report.
+fn sweep_tables(o: &DesignOutcome) -> [SweepTable; 2] {
+    [
+        (
+            "Step 4: each fin span, the estimate and the 3DOF",
+            &o.fin_sweep,
+            o.fin_span_m,
+        ),
+        (
+            "Step 5: each launcher length, the estimate and the 3DOF",
+            &o.launcher_sweep,
+            o.launcher_m,
+        ),
+    ]
+    .map(|(head, sweep, chosen)| {
+        let (cols, rows) = sweep_rows(sweep, chosen);
+        SweepTable { head, cols, rows }
+    })
+}
+
 fn spec_rows(spec: &DesignSpec) -> Vec<(&'static str, String)> {
     let e = &spec.errors;
     vec![
@@ -723,19 +751,7 @@ pub fn write_report(
                 );
             }
             text.push_str("</ol>\n");
-            for (head, sweep, chosen) in [
-                (
-                    "Step 4: each fin span, the estimate and the 3DOF",
-                    &outcome.fin_sweep,
-                    outcome.fin_span_m,
-                ),
-                (
-                    "Step 5: each launcher length, the estimate and the 3DOF",
-                    &outcome.launcher_sweep,
-                    outcome.launcher_m,
-                ),
-            ] {
-                let (cols, rows) = sweep_rows(sweep, chosen);
+            for SweepTable { head, cols, rows } in sweep_tables(outcome) {
                 let _ = write!(text, "<h2>{}</h2>\n<table>\n<tr>", html_escape(head));
                 for c in &cols {
                     let _ = write!(text, "<th>{}</th>", html_escape(c));
@@ -781,19 +797,7 @@ pub fn write_report(
             for n in &outcome.notes {
                 let _ = writeln!(text, "- **Step {}**: {}", n.step, n.text);
             }
-            for (head, sweep, chosen) in [
-                (
-                    "Step 4: each fin span, the estimate and the 3DOF",
-                    &outcome.fin_sweep,
-                    outcome.fin_span_m,
-                ),
-                (
-                    "Step 5: each launcher length, the estimate and the 3DOF",
-                    &outcome.launcher_sweep,
-                    outcome.launcher_m,
-                ),
-            ] {
-                let (cols, rows) = sweep_rows(sweep, chosen);
+            for SweepTable { head, cols, rows } in sweep_tables(outcome) {
                 let _ = writeln!(text, "\n## {head}\n\n| {} |", cols.join(" | "));
                 let _ = writeln!(text, "|{}", "---:|".repeat(cols.len()));
                 for r in &rows {
