@@ -6,24 +6,14 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tipoff_estimator::advice::Conditions;
-use tipoff_estimator::motor::{Catalog, Motor};
-use tipoff_estimator::rocket::Rocket;
 use tipoff_estimator::sim::dispersion::{DispersionConfig, landing_ellipse};
 use tipoff_estimator::sim::{LandingOptions, WindProfile, preview};
 
-/// The Estes Alpha III on its C6-5 under its 30 cm parachute.
-fn alpha_iii() -> (Rocket, Motor) {
-    let r = Rocket::from_toml_str(
-        include_str!("../../config/rockets/estes-alpha-iii.toml"),
-        "a.toml",
-    )
-    .expect("Alpha III");
-    let m = r
-        .reference_motor(&Catalog::bundled())
-        .expect("motor")
-        .expect("reference motor");
-    (r, m)
-}
+// The rockets of the unit tests (alpha_iii: the Estes Alpha III on its C6-5).
+#[path = "../src/fixtures.rs"]
+#[allow(dead_code)]
+mod fixtures;
+use fixtures::alpha_iii;
 
 fn landing(c: &mut Criterion) {
     let (r, m) = alpha_iii();

@@ -10,24 +10,14 @@ use tipoff_estimator::advice::Conditions;
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::estimates::{Scenario, TABLE_2, estimate_flight};
 use tipoff_estimator::montecarlo::{self, MonteCarloConfig};
-use tipoff_estimator::motor::{Catalog, Motor};
-use tipoff_estimator::rocket::Rocket;
 use tipoff_estimator::sim::{
     End, Integrator, LandingOptions, Launch, SimConfig, WindProfile, preview, simulate,
 };
 
-fn validation() -> (Rocket, Motor) {
-    let r = Rocket::from_toml_str(
-        include_str!("../../config/rockets/report-validation.toml"),
-        "v.toml",
-    )
-    .expect("validation rocket");
-    let m = r
-        .reference_motor(&Catalog::new())
-        .expect("motor")
-        .expect("reference motor");
-    (r, m)
-}
+// The rockets of the unit tests: the design procedure's validation rocket and the Alpha III.
+#[path = "../src/fixtures.rs"]
+mod fixtures;
+use fixtures::{alpha_iii, validation};
 
 fn scenario(wind_mps: f64) -> Scenario {
     Scenario {
@@ -73,15 +63,7 @@ fn flights(c: &mut Criterion) {
     });
     // Issue 16's goal: one flight to the ground ≤ 1 ms (the Alpha III on a C6-5 under its
     // parachute, 5 m/s at 3 m with the 1/7 power law: ≈ 100 s of flight, 330 m up).
-    let alpha = Rocket::from_toml_str(
-        include_str!("../../config/rockets/estes-alpha-iii.toml"),
-        "a.toml",
-    )
-    .expect("Alpha III");
-    let c6 = alpha
-        .reference_motor(&Catalog::bundled())
-        .expect("motor")
-        .expect("reference motor");
+    let (alpha, c6) = alpha_iii();
     let mut launch = Launch::from_scenario(&scenario(0.0), 0.0);
     launch.wind_mps = 5.0;
     launch.tilt_azimuth_deg = 90.0;

@@ -193,20 +193,7 @@ pub fn recovery_tilt(
 mod tests {
     use super::*;
     use crate::advice::{Limits, estimate};
-    use crate::motor::Catalog;
-
-    fn alpha_iii() -> (Rocket, Motor) {
-        let r = Rocket::from_toml_str(
-            include_str!("../../config/rockets/estes-alpha-iii.toml"),
-            "a.toml",
-        )
-        .expect("Alpha III");
-        let m = r
-            .reference_motor(&Catalog::bundled())
-            .expect("motor")
-            .expect("reference");
-        (r, m)
-    }
+    use crate::fixtures::alpha_iii;
 
     #[test]
     fn a_field_smaller_than_the_drift_is_no_go_with_the_reason() {

@@ -42,6 +42,11 @@ pub mod drag;
 pub mod error;
 pub mod estimates;
 pub mod field;
+// The test fixtures name the crate as the benches that include them do.
+#[cfg(test)]
+extern crate self as tipoff_estimator;
+#[cfg(test)]
+mod fixtures;
 pub mod landing;
 pub mod large_angle;
 pub mod montecarlo;

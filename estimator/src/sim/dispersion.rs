@@ -364,20 +364,7 @@ pub fn circular_spread_deg(east_sum: f64, north_sum: f64, speed_sum: f64) -> f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motor::Catalog;
-
-    fn alpha_iii() -> (Rocket, Motor) {
-        let r = Rocket::from_toml_str(
-            include_str!("../../../config/rockets/estes-alpha-iii.toml"),
-            "a.toml",
-        )
-        .expect("Alpha III");
-        let m = r
-            .reference_motor(&Catalog::bundled())
-            .expect("motor")
-            .expect("reference");
-        (r, m)
-    }
+    use crate::fixtures::alpha_iii;
 
     #[test]
     fn ellipse_of_known_points_has_their_axes_and_orientation() {

@@ -538,21 +538,8 @@ impl<'a> Model<'a> {
 mod tests {
     use super::*;
 
-    use crate::motor::Catalog;
+    use crate::fixtures::validation;
     use crate::stability::stability_at_cg;
-
-    fn validation() -> (Rocket, Motor) {
-        let r = Rocket::from_toml_str(
-            include_str!("../../../config/rockets/report-validation.toml"),
-            "v.toml",
-        )
-        .expect("validation rocket");
-        let m = r
-            .reference_motor(&Catalog::new())
-            .expect("motor")
-            .expect("reference motor");
-        (r, m)
-    }
 
     #[test]
     fn fast_paths_match_the_library_definitions() {

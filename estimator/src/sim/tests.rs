@@ -3,20 +3,8 @@
 use super::*;
 use crate::advice::Conditions;
 use crate::estimates::{FlightEstimate, TABLE_2, estimate_flight};
+use crate::fixtures::{alpha_iii, validation};
 use crate::motor::Catalog;
-
-fn validation() -> (Rocket, Motor) {
-    let r = Rocket::from_toml_str(
-        include_str!("../../../config/rockets/report-validation.toml"),
-        "v.toml",
-    )
-    .expect("validation rocket");
-    let m = r
-        .reference_motor(&Catalog::new())
-        .expect("motor")
-        .expect("reference motor");
-    (r, m)
-}
 
 fn scenario(launcher_m: f64, wind: f64, psi: f64, beta: f64) -> Scenario {
     Scenario {
@@ -611,19 +599,6 @@ fn json_has_the_contract_fields() {
 }
 
 // ---- The flight to the ground ----
-
-fn alpha_iii() -> (Rocket, Motor) {
-    let r = Rocket::from_toml_str(
-        include_str!("../../../config/rockets/estes-alpha-iii.toml"),
-        "estes-alpha-iii.toml",
-    )
-    .expect("Alpha III");
-    let m = r
-        .reference_motor(&Catalog::bundled())
-        .expect("motor")
-        .expect("reference motor");
-    (r, m)
-}
 
 /// The Alpha III to the ground: wind `wind_mps` from the west (blowing east), the launcher
 /// vertical (its plane toward the east), no ψ or β, the given profile and delay.
