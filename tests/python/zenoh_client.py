@@ -16,56 +16,21 @@ Usage: zenoh_client.py --tipoff target/debug/tipoff [--config config/node.toml]
 
 import argparse
 import json
-import os
 import signal
-import socket
 import struct
-import subprocess
-import sys
 import tempfile
 import time
 
 import zenoh
 
+from tipoff_node import connect_config, free_port, next_json, show_log, start_node, stop_node, wait_for
+
 SITE = "field"
 PAD = "pypad"
-WAIT_S = 30.0
 
 
 def key(topic):
     return f"tipoff/{SITE}/{PAD}/{topic}"
-
-
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, poll, timeout=WAIT_S):
-    """Calls poll() until it returns something other than None, at most `timeout` seconds."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = poll()
-        if value is not None:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
-
-
-def next_json(sub, what, pred=lambda m: True):
-    """The next JSON message on `sub` for which pred(msg) holds."""
-
-    def poll():
-        sample = sub.try_recv()
-        if sample is None:
-            return None
-        enc = str(sample.encoding)
-        assert enc.startswith("application/json"), f"{what}: encoding {enc}"
-        msg = json.loads(sample.payload.to_bytes())
-        return msg if pred(msg) else None
-
-    return wait_for(what, poll)
 
 
 class Cdr:
@@ -123,21 +88,11 @@ def main():
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     log = tempfile.TemporaryFile(mode="w+")
-    node = subprocess.Popen(
-        [args.tipoff, "run", "--config", args.config, "--listen", endpoint, "--pad", PAD],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        env={**os.environ, "RUST_LOG": os.environ.get("RUST_LOG", "info")},
-    )
+    node = start_node(args.tipoff, ["--config", args.config, "--listen", endpoint, "--pad", PAD], log)
     checks = []
     session = None
     try:
-        conf = zenoh.Config()
-        conf.insert_json5("mode", '"peer"')
-        conf.insert_json5("connect/endpoints", json.dumps([endpoint]))
-        conf.insert_json5("listen/endpoints", "[]")
-        conf.insert_json5("scouting/multicast/enabled", "false")
-        session = zenoh.open(conf)
+        session = zenoh.open(connect_config("peer", endpoint))
 
         advice = session.declare_subscriber(key("advice"))
         status = session.declare_subscriber(key("status"))
@@ -202,15 +157,12 @@ def main():
         assert "SIGTERM received" in text and "node stopped" in text, text
         checks.append("SIGTERM -> clean shutdown, exit code 0")
     except BaseException:
-        log.seek(0)
-        sys.stderr.write("---- tipoff log ----\n" + log.read() + "--------------------\n")
+        show_log(log)
         raise
     finally:
         if session is not None:
             session.close()
-        if node.poll() is None:
-            node.kill()
-            node.wait()
+        stop_node(node)
     for c in checks:
         print(f"ok: {c}")
     print(f"python eclipse-zenoh client: all {len(checks)} checks passed")

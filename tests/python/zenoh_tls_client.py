@@ -21,40 +21,22 @@ Usage: zenoh_tls_client.py --tipoff target/debug/tipoff [--config config/node.to
 import argparse
 import json
 import os
-import signal
-import socket
 import subprocess
-import sys
 import tempfile
 import time
 
 import zenoh
 
+from tipoff_node import WAIT_S, connect_config, free_port, next_json, show_log, start_node, stop_node, wait_for
+
 SITE = "field"
 PAD = "pad1"  # the field ACL lets node-pad1 publish pad1's advice
-WAIT_S = 30.0
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 
 
 def key(topic):
     return f"tipoff/{SITE}/{PAD}/{topic}"
-
-
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, poll, timeout=WAIT_S):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = poll()
-        if value is not None:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 def certs(tipoff, out, ca, devices, *extra):
@@ -66,11 +48,7 @@ def certs(tipoff, out, ca, devices, *extra):
 
 def tls_config(mode, endpoint, ca, cert=None, key_file=None):
     """A Python zenoh config for a TLS client or peer; no cert: mutual TLS off on our side."""
-    conf = zenoh.Config()
-    conf.insert_json5("mode", json.dumps(mode))
-    conf.insert_json5("connect/endpoints", json.dumps([endpoint]))
-    conf.insert_json5("listen/endpoints", "[]")
-    conf.insert_json5("scouting/multicast/enabled", "false")
+    conf = connect_config(mode, endpoint)
     conf.insert_json5("transport/link/tls/root_ca_certificate", json.dumps(ca))
     if cert is not None:
         conf.insert_json5("transport/link/tls/connect_certificate", json.dumps(cert))
@@ -91,25 +69,6 @@ def refused(what, conf):
         return str(e)
     s.close()
     raise AssertionError(f"{what}: the session opened, the node should have refused it")
-
-
-def start_node(tipoff, args, log):
-    return subprocess.Popen(
-        [tipoff, "run", *args],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        env={**os.environ, "RUST_LOG": os.environ.get("RUST_LOG", "info")},
-    )
-
-
-def stop_node(node):
-    if node.poll() is None:
-        node.send_signal(signal.SIGTERM)
-        try:
-            node.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            node.kill()
-            node.wait()
 
 
 def main():
@@ -166,15 +125,6 @@ def main():
         station = peer("range-safety")
         advice = intruder.declare_subscriber(key("advice"))
         status = intruder.declare_subscriber(key("status"))
-
-        def next_json(sub, what, pred=lambda m: True, timeout=WAIT_S):
-            def poll():
-                sample = sub.try_recv()
-                if sample is None:
-                    return None
-                m = json.loads(sample.payload.to_bytes())
-                return m if pred(m) else None
-            return wait_for(what, poll, timeout)
 
         def put_until(session, topic, msg, what, pred):
             def poll():
@@ -241,12 +191,11 @@ def main():
         pw_port = free_port()
         # usrpwd.json5 names its dictionary relative to where the node runs: run it in `d`.
         pw_log = tempfile.TemporaryFile(mode="w+")
-        pw_node = subprocess.Popen(
-            [tipoff, "run", "--config", os.path.abspath(args.config), "--pad", "pwpad",
-             "--zenoh-config", os.path.join(REPO, "config/zenoh/usrpwd.json5"),
-             "--listen", f"tcp/127.0.0.1:{pw_port}"],
-            cwd=d, stdout=pw_log, stderr=subprocess.STDOUT,
-        )
+        pw_node = start_node(tipoff, [
+            "--config", os.path.abspath(args.config), "--pad", "pwpad",
+            "--zenoh-config", os.path.join(REPO, "config/zenoh/usrpwd.json5"),
+            "--listen", f"tcp/127.0.0.1:{pw_port}",
+        ], pw_log, cwd=d)
 
         def usrpwd(password):
             conf = zenoh.Config.from_file(os.path.join(REPO, "config/zenoh/usrpwd-client.json5"))
@@ -269,11 +218,10 @@ def main():
         for s in sessions:
             s.close()
         sessions.clear()
-        stop_node(node)
-        assert node.returncode == 0, f"exit code {node.returncode}"
+        code = stop_node(node)
+        assert code == 0, f"exit code {code}"
     except BaseException:
-        log.seek(0)
-        sys.stderr.write("---- tipoff log ----\n" + log.read() + "--------------------\n")
+        show_log(log)
         raise
     finally:
         for s in sessions:
