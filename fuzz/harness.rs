@@ -6,8 +6,10 @@
 //!   (CDR: to the same message).
 //! - [`Setup::from_bytes`] and [`ops_from_bytes`]: a byte stream becomes a rocket variant, a
 //!   motor, the advisor's settings and a sequence of operations (wind, motor selection, heartbeat,
-//!   `get`, undecodable input, clock steps); [`run_advisor`] feeds them to the advisor and checks
-//!   every advice it publishes or answers against [`tipoff_node::safety::WindOracle`].
+//!   `get`, undecodable input, clock steps, landing ellipses as a preview would bring them); a
+//!   recovery field on about a third of the setups ([`field_from`]); [`run_advisor`] feeds them
+//!   to the advisor and checks every advice it publishes or answers against
+//!   [`tipoff_node::safety::WindOracle`], which knows the field too.
 //!
 //! Only `tipoff-*` crates and `std` are used here: the fuzz crate adds libfuzzer, the test suite
 //! proptest.
@@ -18,13 +20,14 @@ use std::sync::OnceLock;
 
 use tipoff_estimator::advice::Limits;
 use tipoff_estimator::atmosphere::Site;
+use tipoff_estimator::field::Field;
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{
     Encoding, Error, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
     TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample,
 };
-use tipoff_node::advisor::{Advisor, AdvisorSettings, GustMode, Update};
+use tipoff_node::advisor::{Advisor, AdvisorSettings, GustMode, LandingSettings, Update};
 use tipoff_node::safety::WindOracle;
 
 /// The rocket files of `config/rockets/`.
@@ -259,6 +262,31 @@ pub fn limits_from(b: &mut Bytes<'_>) -> Limits {
     }
 }
 
+/// A recovery field on about three setups in eight: a circle about the pad (20 m to 3 km), or
+/// a quadrilateral about a point near it (its corners 10 m to 2 km out along four directions),
+/// so that some landings fall inside, some outside and some on the way.
+pub fn field_from(b: &mut Bytes<'_>) -> Option<Field> {
+    match b.u8() % 8 {
+        0 | 1 => Some(Field::circle(b.range(20.0, 3000.0))),
+        2 => {
+            let (east, north) = (b.range(-300.0, 300.0), b.range(-300.0, 300.0));
+            let turn = b.range(0.0, 90.0);
+            let points = (0..4)
+                .map(|k| {
+                    let bearing = (turn + 90.0 * f64::from(k)).to_radians();
+                    let r = b.range(10.0, 2000.0);
+                    [east + r * bearing.sin(), north + r * bearing.cos()]
+                })
+                .collect();
+            Some(Field {
+                radius_m: None,
+                polygon_m: Some(points),
+            })
+        }
+        _ => None,
+    }
+}
+
 impl Setup {
     /// A setup from bytes, or `None` when the estimator refuses the variant (a named error,
     /// which is all that is asked of it).
@@ -296,12 +324,19 @@ impl Setup {
                 vec![RANGE_SAFETY.to_string()]
             },
             allowed_card_sources: Vec::new(),
-            landing: Default::default(),
+            landing: LandingSettings::default(),
             gust: if b.u8().is_multiple_of(2) {
                 GustMode::Wmo3s
             } else {
                 GustMode::Peak
             },
+        };
+        let settings = AdvisorSettings {
+            landing: LandingSettings {
+                field: field_from(b),
+                ..settings.landing
+            },
+            ..settings
         };
         Some(Setup {
             rocket,
@@ -328,6 +363,92 @@ pub enum Op {
     Get { dt_s: f64 },
     /// An undecodable payload on wind or motor.
     Undecodable { dt_s: f64, wind: bool },
+    /// A preview with a landing ellipse, as the previewer would send back for the current
+    /// advice: its `seq` moved by `seq_shift` (0: the current one), its nominal landing the
+    /// advice's moved by `nominal_shift_m`, its ellipse about that.
+    Preview {
+        dt_s: f64,
+        seq_shift: i8,
+        nominal_shift_m: (f64, f64),
+        ellipse: EllipseBytes,
+    },
+}
+
+/// The landing ellipse of an [`Op::Preview`] (centre offset from the nominal landing, m).
+#[derive(Clone, Debug)]
+pub struct EllipseBytes {
+    /// Centre east and north of the nominal landing (m).
+    pub offset_m: (f64, f64),
+    /// Semi-axes (m): anything, a NaN or a negative one included (the advisor refuses those).
+    pub semi_major_m: f64,
+    pub semi_minor_m: f64,
+    /// Bearing of the major axis (deg).
+    pub bearing_deg: f64,
+    /// Flights of the Monte Carlo, and those that landed whole.
+    pub flights: u32,
+    pub landed: u32,
+    /// The nominal flight's outcome is `landed` (else `apogee`: unusable).
+    pub landed_outcome: bool,
+}
+
+impl EllipseBytes {
+    fn from_bytes(b: &mut Bytes<'_>) -> Self {
+        let semi_major_m = b.speed(400.0);
+        let flights = [50, 30, 3, 2, 0][usize::from(b.u8()) % 5];
+        EllipseBytes {
+            offset_m: (b.range(-100.0, 100.0), b.range(-100.0, 100.0)),
+            semi_major_m,
+            // Mostly no longer than the major axis, sometimes anything (even a refusal).
+            semi_minor_m: if b.u8() < 224 {
+                semi_major_m * b.range(0.0, 1.0)
+            } else {
+                b.speed(400.0)
+            },
+            bearing_deg: b.range(0.0, 180.0),
+            flights,
+            landed: if b.u8() < 224 { flights } else { flights / 2 },
+            landed_outcome: b.u8() < 240,
+        }
+    }
+}
+
+/// The preview `op` describes for `advice` (see [`Op::Preview`]).
+fn preview_for(advice: &LaunchAdvice, op: &Op, now: Time) -> Option<TrajectoryPreview> {
+    let Op::Preview {
+        seq_shift,
+        nominal_shift_m,
+        ellipse: e,
+        ..
+    } = op
+    else {
+        return None;
+    };
+    let nominal = (
+        advice.landing_east_m + nominal_shift_m.0,
+        advice.landing_north_m + nominal_shift_m.1,
+    );
+    Some(TrajectoryPreview {
+        stamp: now,
+        site: "field".into(),
+        pad: "pad1".into(),
+        advice_seq: advice.seq.saturating_add_signed(i64::from(*seq_shift)),
+        tilt_deg: advice.tilt_deg,
+        tilt_azimuth_deg: advice.tilt_azimuth_deg,
+        summary: TrajectorySummary {
+            outcome: if e.landed_outcome { "landed" } else { "apogee" }.into(),
+            landing_east_m: nominal.0,
+            landing_north_m: nominal.1,
+            ellipse_flights: e.flights,
+            ellipse_landed: e.landed,
+            ellipse_east_m: nominal.0 + e.offset_m.0,
+            ellipse_north_m: nominal.1 + e.offset_m.1,
+            ellipse_semi_major_m: e.semi_major_m,
+            ellipse_semi_minor_m: e.semi_minor_m,
+            ellipse_major_bearing_deg: e.bearing_deg,
+            ..TrajectorySummary::default()
+        },
+        samples: Vec::new(),
+    })
 }
 
 fn dt_from(b: &mut Bytes<'_>) -> f64 {
@@ -360,7 +481,7 @@ fn name_from(b: &mut Bytes<'_>) -> String {
 pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
     let mut ops = Vec::new();
     while !b.is_empty() && ops.len() < max {
-        let op = match b.u8() % 8 {
+        let op = match b.u8() % 9 {
             0..=3 => Op::Wind {
                 dt_s: dt_from(b),
                 sample: WindSample {
@@ -387,6 +508,16 @@ pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
             },
             5 => Op::Tick { dt_s: dt_from(b) },
             6 => Op::Get { dt_s: dt_from(b) },
+            7 => Op::Preview {
+                dt_s: dt_from(b),
+                seq_shift: [0, 0, 0, 0, 0, 0, -1, 1][usize::from(b.u8()) % 8],
+                nominal_shift_m: if b.u8() < 192 {
+                    (0.0, 0.0)
+                } else {
+                    (b.range(-50.0, 50.0), b.range(-50.0, 50.0))
+                },
+                ellipse: EllipseBytes::from_bytes(b),
+            },
             _ => Op::Undecodable {
                 dt_s: dt_from(b),
                 wind: b.u8().is_multiple_of(2),
@@ -407,6 +538,9 @@ pub struct RunStats {
     pub advice: usize,
     /// Of which GO.
     pub go: usize,
+    /// Whether a recovery field was configured (every GO then went through the oracle's field
+    /// check).
+    pub field: bool,
 }
 
 fn check_update(
@@ -462,8 +596,9 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
     // The oracle knows the rocket and launcher, and every motor the advice may be for (the
     // configured one, each one a selection names, looked up as the advisor would): each GO is
     // judged by its own physics too.
-    let mut oracle =
-        WindOracle::new(s.limits, s.span_s, s.staleness_s).with_pad(&setup.rocket, s.launcher_m);
+    let mut oracle = WindOracle::new(s.limits, s.span_s, s.staleness_s)
+        .with_pad(&setup.rocket, s.launcher_m)
+        .with_field(s.landing.field.clone());
     if s.gust == GustMode::Wmo3s {
         oracle = oracle.with_wmo_gust();
     }
@@ -479,9 +614,11 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
             | Op::Motor { dt_s, .. }
             | Op::Tick { dt_s }
             | Op::Get { dt_s }
-            | Op::Undecodable { dt_s, .. } => *dt_s,
+            | Op::Undecodable { dt_s, .. }
+            | Op::Preview { dt_s, .. } => *dt_s,
         };
         oracle.clock(step(now, dt_s));
+
         match op {
             Op::Wind { dt_s, sample } => {
                 now = step(now, *dt_s);
@@ -536,8 +673,18 @@ pub fn run_advisor(setup: &Setup, ops: &[Op]) -> Result<RunStats, String> {
                 }
                 check_update(&what, now, &u, &oracle, &mut stats)?;
             }
+            Op::Preview { dt_s, .. } => {
+                now = step(now, *dt_s);
+                let Some(preview) = advisor.advice(now).and_then(|a| preview_for(&a, op, now))
+                else {
+                    continue;
+                };
+                let u = advisor.on_preview(now, &preview);
+                check_update(&what, now, &u, &oracle, &mut stats)?;
+            }
         }
     }
+    stats.field = s.landing.field.is_some();
     Ok(stats)
 }
 
@@ -564,6 +711,8 @@ pub struct GoCounter {
     runs: std::sync::atomic::AtomicU64,
     runs_with_go: std::sync::atomic::AtomicU64,
     go_advice: std::sync::atomic::AtomicU64,
+    runs_with_field: std::sync::atomic::AtomicU64,
+    runs_with_field_go: std::sync::atomic::AtomicU64,
 }
 
 impl GoCounter {
@@ -574,6 +723,8 @@ impl GoCounter {
             runs: AtomicU64::new(0),
             runs_with_go: AtomicU64::new(0),
             go_advice: AtomicU64::new(0),
+            runs_with_field: AtomicU64::new(0),
+            runs_with_field_go: AtomicU64::new(0),
         }
     }
 
@@ -586,7 +737,22 @@ impl GoCounter {
             .fetch_add(u64::from(stats.go > 0), Relaxed)
             + u64::from(stats.go > 0);
         let go = self.go_advice.fetch_add(stats.go as u64, Relaxed) + stats.go as u64;
+        self.runs_with_field
+            .fetch_add(u64::from(stats.field), Relaxed);
+        self.runs_with_field_go
+            .fetch_add(u64::from(stats.field && stats.go > 0), Relaxed);
         (runs, with_go, go)
+    }
+
+    /// (runs, runs with a recovery field, of those the runs with a GO) so far: each GO of those
+    /// passed the oracle's field check.
+    pub fn field(&self) -> (u64, u64, u64) {
+        use std::sync::atomic::Ordering::Relaxed;
+        (
+            self.runs.load(Relaxed),
+            self.runs_with_field.load(Relaxed),
+            self.runs_with_field_go.load(Relaxed),
+        )
     }
 
     /// (runs, runs with a GO, GO advice) so far.
@@ -598,6 +764,19 @@ impl GoCounter {
             self.go_advice.load(Relaxed),
         )
     }
+}
+
+/// Panics when fewer than `floor_per_mille` ‰ of `runs` had a GO with a recovery field (the
+/// oracle's field check would be vacuous).
+pub fn assert_field_go_floor(
+    what: &str,
+    (runs, with_field, field_go): (u64, u64, u64),
+    floor_per_mille: u64,
+) {
+    assert!(
+        field_go * 1000 >= floor_per_mille * runs,
+        "{what}: only {field_go} of {runs} runs ({with_field} with a recovery field) produced a GO with a field, below the floor of {floor_per_mille} per mille: the oracle's field check would be vacuous"
+    );
 }
 
 /// Panics when fewer than `floor_per_mille` ‰ of `runs` had a GO (a vacuous run).

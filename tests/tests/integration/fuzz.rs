@@ -72,9 +72,15 @@ proptest! {
     }
 }
 
+/// Runs with a GO under a recovery field, per mille, below which the advisor streams fail.
+const FIELD_GO_FLOOR_PER_MILLE: u64 = 20;
+
 /// Random byte streams through the advisor, every advice checked by the oracle; the runs that
-/// produced a GO are counted and must be at least 10 % of them (about half are: 214 of 400), or
-/// the check would be vacuous.
+/// produced a GO are counted and must be at least 10 % of them (about 4 in 10 are: 155 of 400),
+/// or the check would be vacuous; so are the runs with a recovery field (about 3 in 8 of the
+/// setups) that produced a GO, each of which passed the oracle's field check, and they must be
+/// at least 2 % of the runs (29 of 400, of 162 with a field: a GO there needs a landing ellipse
+/// from a preview that fits the field).
 #[test]
 fn advisor_random_operation_streams_keep_invariants() {
     let mut runner = proptest::test_runner::TestRunner::new(config(400));
@@ -87,11 +93,13 @@ fn advisor_random_operation_streams_keep_invariants() {
         panic!("{e}");
     }
     let counts = counter.get();
+    let field = counter.field();
     eprintln!(
-        "advisor streams: {} of {} runs produced a GO ({} GO advice)",
-        counts.1, counts.0, counts.2
+        "advisor streams: {} of {} runs produced a GO ({} GO advice); {} of the {} runs with a recovery field did",
+        counts.1, counts.0, counts.2, field.2, field.1
     );
     harness::assert_go_floor("advisor streams", counts, 100);
+    harness::assert_field_go_floor("advisor streams", field, FIELD_GO_FLOOR_PER_MILLE);
 }
 
 proptest! {
