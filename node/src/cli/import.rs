@@ -178,6 +178,20 @@ pub fn run(args: &ImportArgs) -> anyhow::Result<()> {
         ),
         (None, _) => println!("  motor       none; CP {:.1} mm", st.cp_m * 1e3),
     }
+    if let Some(file) = import.motor.as_ref().and_then(|mc| {
+        mc.catalog_file.as_deref().map(|f| {
+            (
+                f,
+                if mc.digest_matched {
+                    "the file's own curve, by its OpenRocket digest"
+                } else {
+                    "by name"
+                },
+            )
+        })
+    }) {
+        println!("              thrust curve {} ({})", file.0, file.1);
+    }
     println!("  drag (sea level, Sref {:.2} cm²):", sref * 1e4);
     println!("      Mach        Re      CD   friction  pressure    base  override");
     for d in &report.drag {
