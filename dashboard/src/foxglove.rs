@@ -15,7 +15,7 @@ use foxglove::{Context, RawChannel, Schema, WebSocketServerHandle};
 use serde_json::{Value, json};
 use tipoff_msgs::{
     Field, LaunchAdvice, Message, NodeStatus, Topic, TrajectoryPreview, TrajectorySample,
-    TrajectorySummary, WindSample, ros2,
+    TrajectorySummary, WindSample, WindSourceStatus, ros2,
 };
 use tracing::warn;
 
@@ -41,6 +41,11 @@ fn field_schema(ty: &str) -> Value {
     if let Some(inner) = ty.strip_suffix("[]") {
         return json!({ "type": "array", "items": field_schema(inner) });
     }
+    if let Some((inner, bound)) = ty.strip_suffix(']').and_then(|t| t.split_once("[<="))
+        && let Ok(max) = bound.parse::<u64>()
+    {
+        return json!({ "type": "array", "items": field_schema(inner), "maxItems": max });
+    }
     match ty {
         "float32" | "float64" => json!({ "type": "number" }),
         "bool" => json!({ "type": "boolean" }),
@@ -51,6 +56,7 @@ fn field_schema(ty: &str) -> Value {
         "builtin_interfaces/Time" => object_schema(&[("sec", "int32"), ("nanosec", "uint32")]),
         "TrajectorySummary" => object_schema(TrajectorySummary::FIELDS),
         "TrajectorySample" => object_schema(TrajectorySample::FIELDS),
+        "WindSourceStatus" => object_schema(WindSourceStatus::FIELDS),
         other => {
             // Every field type of tipoff_msgs is listed above; a test checks it.
             warn!(ty = other, "no JSON schema for a field type");
@@ -213,7 +219,11 @@ mod tests {
             ),
             (
                 json_schema::<NodeStatus>(),
-                serde_json::to_value(NodeStatus::default()).expect("json"),
+                serde_json::to_value(NodeStatus {
+                    wind_sources: vec![WindSourceStatus::default()],
+                    ..NodeStatus::default()
+                })
+                .expect("json"),
             ),
             (
                 json_schema::<TrajectoryPreview>(),

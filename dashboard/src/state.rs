@@ -212,6 +212,10 @@ pub struct PadView {
     pub motor_age_s: Option<f64>,
     /// Samples in the advice's wind window.
     pub wind_samples: Option<u32>,
+    /// The source of the advice's newest wind sample, as the node escaped it (text).
+    pub wind_source: String,
+    /// Where it came from: `pad` or `site` (empty before the node says).
+    pub wind_origin: String,
     /// The node's state (`ok`, `stale`, …), from its status.
     pub node_state: Option<&'static str>,
     /// The node's last error (text).
@@ -292,6 +296,8 @@ pub struct StatusView {
     pub advice_published: u64,
     /// The node's RSS (bytes).
     pub rss_bytes: u64,
+    /// Each wind source the node hears (names as the node escaped them: text).
+    pub wind_sources: Vec<tipoff_msgs::WindSourceStatus>,
     /// Seconds since the dashboard received it.
     pub received_age_s: f64,
 }
@@ -492,6 +498,8 @@ impl PadState {
             wind_age_s: a.map(|a| a.wind_age_s),
             motor_age_s: a.map(|a| a.motor_age_s),
             wind_samples: a.map(|a| a.wind_samples),
+            wind_source: a.map(|a| a.wind_source.clone()).unwrap_or_default(),
+            wind_origin: a.map(|a| a.wind_origin.clone()).unwrap_or_default(),
             node_state: status.map(|s| s.state.as_str()),
             last_error: status.map(|s| s.last_error.clone()).unwrap_or_default(),
             wind: self.wind.as_ref().map(|(w, t)| WindView {
@@ -562,6 +570,7 @@ impl PadState {
             bad_inputs: s.bad_inputs,
             advice_published: s.advice_published,
             rss_bytes: s.rss_bytes,
+            wind_sources: s.wind_sources.clone(),
             received_age_s: secs(now.saturating_duration_since(*t)),
         });
         // The advice's landing fields are 0 when it predicted none; a landing at the pad itself

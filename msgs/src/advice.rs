@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_finite};
+use crate::error::{Error, Result, check_finite, check_len};
 use crate::{Time, keys};
 
 /// Launch advice for one pad. Field order as in `LaunchAdvice.msg`; the estimate fields carry the
@@ -43,6 +43,13 @@ pub struct LaunchAdvice {
     pub wind_span_s: f64,
     /// Age of the newest wind sample at `stamp` (s).
     pub wind_age_s: f64,
+    /// `source` of the newest wind sample (escaped, at most 64 characters; empty when unnamed or
+    /// in messages from before it).
+    #[serde(default)]
+    pub wind_source: String,
+    /// Where that sample came from: `pad` or `site` (empty in messages from before it).
+    #[serde(default)]
+    pub wind_origin: String,
     /// Age of the motor selection at `stamp` (s); −1 for the configured default.
     pub motor_age_s: f64,
     /// Tip-off velocity (m/s).
@@ -177,6 +184,12 @@ impl LaunchAdvice {
         for (field, v) in numbers {
             check_finite(field, v)?;
         }
+        check_len(
+            "wind_source",
+            &self.wind_source,
+            4 * crate::status::MAX_SHOWN_SOURCE_CHARS,
+        )?;
+        crate::status::check_origin("wind_origin", &self.wind_origin, true)?;
         if !self.go && self.reasons.is_empty() {
             return Err(Error::invalid(
                 "reasons",

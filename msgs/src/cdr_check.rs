@@ -8,7 +8,7 @@
 //! encapsulation header), and refuses any string or sequence whose length runs past the payload,
 //! or a bounded sequence (`T[<=N]`) longer than `N`. It allocates nothing.
 
-use crate::{Field, Message, TrajectorySample, TrajectorySummary};
+use crate::{Field, Message, TrajectorySample, TrajectorySummary, WindSourceStatus};
 
 /// `builtin_interfaces/Time`.
 const TIME_FIELDS: &[Field] = &[("sec", "int32"), ("nanosec", "uint32")];
@@ -18,6 +18,7 @@ fn nested(type_name: &str) -> Option<&'static [Field]> {
         "builtin_interfaces/Time" => Some(TIME_FIELDS),
         "TrajectorySummary" | "tipoff_msgs/TrajectorySummary" => Some(TrajectorySummary::FIELDS),
         "TrajectorySample" | "tipoff_msgs/TrajectorySample" => Some(TrajectorySample::FIELDS),
+        "WindSourceStatus" | "tipoff_msgs/WindSourceStatus" => Some(WindSourceStatus::FIELDS),
         _ => None,
     }
 }

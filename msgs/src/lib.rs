@@ -8,7 +8,7 @@
 //! # Layout
 //! - [`WindSample`], [`MotorSelection`], [`FlightCard`]: inputs of a node.
 //! - [`LaunchAdvice`], [`TrajectoryPreview`] (with [`TrajectorySummary`], [`TrajectorySample`]),
-//!   [`NodeStatus`]: outputs.
+//!   [`NodeStatus`] (with [`WindSourceStatus`]): outputs.
 //! - [`Time`]: stamps, as ROS 2 `builtin_interfaces/Time`.
 //! - [`keys`]: key expressions `tipoff/<site>/<pad>/{wind,motor,rocket,advice,preview,status}`.
 //! - [`ros2`]: ROS 2 package, type and topic names, QoS.
@@ -45,7 +45,7 @@ pub use flight_card::FlightCard;
 pub use keys::Topic;
 pub use motor::MotorSelection;
 pub use preview::{TrajectoryPreview, TrajectorySample, TrajectorySummary};
-pub use status::{NodeState, NodeStatus};
+pub use status::{NodeState, NodeStatus, WindSourceStatus};
 pub use time::Time;
 pub use wind::WindSample;
 
@@ -146,6 +146,8 @@ message!(
         ("wind_samples", "uint32"),
         ("wind_span_s", "float64"),
         ("wind_age_s", "float64"),
+        ("wind_source", "string"),
+        ("wind_origin", "string"),
         ("motor_age_s", "float64"),
         ("v_tip_mps", "float64"),
         ("v_burnout_mps", "float64"),
@@ -294,6 +296,24 @@ message!(
         ("preview_published", "uint64"),
         ("heap_live_bytes", "uint64"),
         ("rss_bytes", "uint64"),
+        ("wind_sources", "WindSourceStatus[<=16]"),
+    ],
+    |s| s.validate()
+);
+
+message!(
+    WindSourceStatus,
+    "WindSourceStatus.msg",
+    [
+        ("source", "string"),
+        ("origin", "string"),
+        ("in_use", "bool"),
+        ("samples", "uint64"),
+        ("rate_hz", "float64"),
+        ("last_sample_age_s", "float64"),
+        ("bad_checksum", "uint64"),
+        ("invalid", "uint64"),
+        ("ignored", "uint64"),
     ],
     |s| s.validate()
 );

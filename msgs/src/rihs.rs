@@ -31,7 +31,7 @@ use sha2::{Digest, Sha256};
 use crate::error::{Error, Result};
 use crate::{
     FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, TrajectoryPreview,
-    TrajectorySample, TrajectorySummary, WindSample,
+    TrajectorySample, TrajectorySummary, WindSample, WindSourceStatus,
 };
 
 /// The `type_id` constants of `type_description_interfaces/msg/FieldType`.
@@ -364,7 +364,7 @@ fn write_json_str(out: &mut String, s: &str) {
 }
 
 /// Every `tipoff_msgs` message: short name and `.msg` text.
-pub const TIPOFF_DEFINITIONS: [(&str, &str); 8] = [
+pub const TIPOFF_DEFINITIONS: [(&str, &str); 9] = [
     (WindSample::NAME, WindSample::DEFINITION),
     (MotorSelection::NAME, MotorSelection::DEFINITION),
     (FlightCard::NAME, FlightCard::DEFINITION),
@@ -373,6 +373,7 @@ pub const TIPOFF_DEFINITIONS: [(&str, &str); 8] = [
     (TrajectorySummary::NAME, TrajectorySummary::DEFINITION),
     (TrajectoryPreview::NAME, TrajectoryPreview::DEFINITION),
     (NodeStatus::NAME, NodeStatus::DEFINITION),
+    (WindSourceStatus::NAME, WindSourceStatus::DEFINITION),
 ];
 
 /// A type hash, shown as `RIHS01_<64 hex digits>`.
@@ -802,6 +803,7 @@ mod tests {
         check::<TrajectorySummary>(&r);
         check::<TrajectoryPreview>(&r);
         check::<NodeStatus>(&r);
+        check::<WindSourceStatus>(&r);
         assert_eq!(
             r.type_names()
                 .filter(|n| n.starts_with("tipoff_msgs/"))

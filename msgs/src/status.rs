@@ -1,9 +1,9 @@
-//! `NodeStatus`: the health of a node.
+//! `NodeStatus`: the health of a node, with the wind sources it hears ([`WindSourceStatus`]).
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, check_len};
 use crate::{Time, keys};
 
 /// What a node is doing. Carried as a string (`"ok"`, …) in JSON and CDR alike.
@@ -104,6 +104,79 @@ pub struct NodeStatus {
     pub heap_live_bytes: u64,
     /// The process's resident set size (bytes); 0 where the platform does not tell.
     pub rss_bytes: u64,
+    /// Each wind source heard, at most [`MAX_WIND_SOURCES`] (empty in messages from before it).
+    #[serde(default)]
+    pub wind_sources: Vec<WindSourceStatus>,
+}
+
+/// Most wind sources a status lists (`WindSourceStatus[<=16]`); a node hearing more drops the
+/// one silent longest.
+pub const MAX_WIND_SOURCES: usize = 16;
+/// Longest `source` a status or an advice shows (characters, after escaping).
+pub const MAX_SHOWN_SOURCE_CHARS: usize = 64;
+
+/// Where a wind sample came from: `"pad"` or `"site"` (the `origin` of [`WindSourceStatus`] and
+/// the `wind_origin` of an advice).
+pub const WIND_ORIGINS: [&str; 2] = ["pad", "site"];
+
+/// One wind source as a [`NodeStatus`] lists it. Field order as in `WindSourceStatus.msg`.
+#[derive(Serialize, Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WindSourceStatus {
+    /// The samples' `source`, escaped, at most [`MAX_SHOWN_SOURCE_CHARS`] characters.
+    pub source: String,
+    /// `"pad"` (the pad's own key) or `"site"` (the site's key).
+    pub origin: String,
+    /// Whether the advice's newest wind sample is from this source.
+    pub in_use: bool,
+    /// Samples received (used or not).
+    pub samples: u64,
+    /// Samples per second over the recent window.
+    pub rate_hz: f64,
+    /// Age of the last sample (s); −1 when none yet.
+    pub last_sample_age_s: f64,
+    /// Bad or missing checksums (counted by the node's own driver of the sensor).
+    pub bad_checksum: u64,
+    /// Unusable data: samples failing validation, and what the node's own driver found unusable.
+    pub invalid: u64,
+    /// Not wind: other sentences and packets, duplicates, banners (the node's own driver).
+    pub ignored: u64,
+}
+
+impl WindSourceStatus {
+    /// Checks the origin, the length of the name and the numbers.
+    pub fn validate(&self) -> Result<()> {
+        check_len("source", &self.source, 4 * MAX_SHOWN_SOURCE_CHARS)?;
+        check_origin("origin", &self.origin, false)?;
+        if !self.rate_hz.is_finite() || self.rate_hz < 0.0 {
+            return Err(Error::invalid(
+                "rate_hz",
+                "must be finite and >= 0",
+                self.rate_hz,
+            ));
+        }
+        if !self.last_sample_age_s.is_finite() {
+            return Err(Error::invalid(
+                "last_sample_age_s",
+                "must be finite",
+                self.last_sample_age_s,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Checks that `origin` is `pad` or `site` (or empty, where `empty_ok`).
+pub(crate) fn check_origin(field: &'static str, origin: &str, empty_ok: bool) -> Result<()> {
+    if WIND_ORIGINS.contains(&origin) || (empty_ok && origin.is_empty()) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            "must be \"pad\" or \"site\"",
+            format!("{origin:?}"),
+        ))
+    }
 }
 
 impl NodeStatus {
@@ -121,6 +194,22 @@ impl NodeStatus {
             if !v.is_finite() {
                 return Err(Error::invalid(field, "must be finite", v));
             }
+        }
+        if self.wind_sources.len() > MAX_WIND_SOURCES {
+            return Err(Error::invalid(
+                "wind_sources",
+                format!("must hold at most {MAX_WIND_SOURCES} sources"),
+                self.wind_sources.len(),
+            ));
+        }
+        for (i, w) in self.wind_sources.iter().enumerate() {
+            w.validate().map_err(|e| {
+                Error::invalid(
+                    "wind_sources",
+                    format!("source {i}: {e}"),
+                    format!("{:?}", w.source),
+                )
+            })?;
         }
         Ok(())
     }

@@ -195,6 +195,83 @@ fn msg_files_fields_and_serde_order_agree() {
         state: NodeState::Stale,
         ..Default::default()
     });
+    check(&NodeStatus {
+        site: "field".into(),
+        pad: "pad1".into(),
+        wind_sources: vec![
+            WindSourceStatus {
+                source: "mast".into(),
+                origin: "site".into(),
+                in_use: true,
+                samples: 40,
+                rate_hz: 4.0,
+                last_sample_age_s: 0.25,
+                bad_checksum: 2,
+                invalid: 1,
+                ignored: 3,
+            },
+            WindSourceStatus {
+                origin: "pad".into(),
+                last_sample_age_s: -1.0,
+                ..Default::default()
+            },
+        ],
+        ..Default::default()
+    });
+    check(&WindSourceStatus {
+        source: "pad-vane".into(),
+        origin: "pad".into(),
+        rate_hz: 10.0,
+        ..Default::default()
+    });
+    check(&LaunchAdvice {
+        wind_source: "mast".into(),
+        wind_origin: "site".into(),
+        ..advice()
+    });
+}
+
+#[test]
+fn wind_sources_bounded_and_origins_checked() {
+    let src = |origin: &str| WindSourceStatus {
+        origin: origin.into(),
+        ..Default::default()
+    };
+    let status = |n: usize, origin: &str| NodeStatus {
+        site: "f".into(),
+        pad: "p".into(),
+        wind_sources: vec![src(origin); n],
+        ..Default::default()
+    };
+    assert!(status(status::MAX_WIND_SOURCES, "site").validate().is_ok());
+    let e = status(status::MAX_WIND_SOURCES + 1, "site")
+        .validate()
+        .expect_err("17 sources");
+    assert!(
+        e.to_string()
+            .starts_with("wind_sources must hold at most 16"),
+        "{e}"
+    );
+    let e = status(1, "mast").validate().expect_err("a bad origin");
+    assert!(
+        e.to_string().contains("origin must be \"pad\" or \"site\""),
+        "{e}"
+    );
+    // CDR: a sequence longer than its bound is refused before decoding.
+    let mut long = status(status::MAX_WIND_SOURCES, "pad");
+    long.wind_sources.push(src("pad"));
+    let bytes = Encoding::Cdr.encode(&long).expect("encodes");
+    assert!(Encoding::Cdr.decode::<NodeStatus>(&bytes).is_err());
+    let a = LaunchAdvice {
+        wind_origin: "elsewhere".into(),
+        ..advice()
+    };
+    assert!(
+        a.validate()
+            .expect_err("origin")
+            .to_string()
+            .starts_with("wind_origin")
+    );
 }
 
 #[test]
@@ -214,7 +291,7 @@ fn cmakelists_lists_every_msg_file() {
         );
         n += 1;
     }
-    assert_eq!(n, 8);
+    assert_eq!(n, rihs::TIPOFF_DEFINITIONS.len());
 }
 
 #[test]

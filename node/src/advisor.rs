@@ -41,6 +41,8 @@ use tipoff_msgs::{
     TrajectoryPreview, WindSample,
 };
 
+use crate::wind_source::{DriverCounts, WindOrigin, WindSources};
+
 /// Reason the estimator's verdict gives for old wind, as the issue asks.
 pub const STALE_REASON: &str = "wind data stale";
 
@@ -239,6 +241,8 @@ pub struct Advisor {
     recovery: Option<RecoveryChoice>,
     /// Advice up to this seq belong to an earlier motor (their previews' ellipses are not used).
     motor_seq: u64,
+    /// Every wind source heard, for the status; the newest used, for the advice.
+    wind_sources: WindSources,
 }
 
 impl Advisor {
@@ -268,6 +272,7 @@ impl Advisor {
             ellipse: None,
             recovery: None,
             motor_seq: 0,
+            wind_sources: WindSources::default(),
         };
         if let Some(m) = motor {
             let delay = advisor.settings.landing.default_delay_s;
@@ -350,12 +355,22 @@ impl Advisor {
         self.last_error.as_ref().map(|(_, e)| e.as_str())
     }
 
-    /// A wind sample arrived (already decoded; validated here).
+    /// A wind sample arrived on the pad's own key (already decoded; validated here).
     pub fn on_wind(&mut self, now: Time, sample: WindSample) -> Update {
+        self.on_wind_from(now, sample, WindOrigin::Pad)
+    }
+
+    /// A wind sample arrived from `origin` (already decoded and chosen by the transport's
+    /// [`WindSelector`](crate::wind_source::WindSelector); validated here).
+    pub fn on_wind_from(&mut self, now: Time, sample: WindSample, origin: WindOrigin) -> Update {
         self.counters.wind_received += 1;
-        if let Err(e) = sample.validate() {
+        let valid = sample.validate();
+        self.wind_sources
+            .heard(origin, &sample.source, now, valid.is_ok());
+        if let Err(e) = valid {
             return self.bad_input(now, Topic::Wind, &e.to_string());
         }
+        self.wind_sources.used(origin, &sample.source);
         self.push_wind(now, &sample);
         self.prune(now);
         self.input_bad = false;
@@ -365,14 +380,28 @@ impl Advisor {
     /// Several wind samples that arrived together (a burst drained at once): each is validated
     /// and enters the window as [`Advisor::on_wind`] would, then the advice is recomputed once.
     pub fn on_wind_batch(&mut self, now: Time, samples: Vec<WindSample>) -> Update {
+        self.on_wind_batch_from(now, samples, WindOrigin::Pad)
+    }
+
+    /// [`Advisor::on_wind_batch`] for samples from `origin`.
+    pub fn on_wind_batch_from(
+        &mut self,
+        now: Time,
+        samples: Vec<WindSample>,
+        origin: WindOrigin,
+    ) -> Update {
         let mut status = None;
         let mut good = false;
         for sample in samples {
             self.counters.wind_received += 1;
-            if let Err(e) = sample.validate() {
+            let valid = sample.validate();
+            self.wind_sources
+                .heard(origin, &sample.source, now, valid.is_ok());
+            if let Err(e) = valid {
                 status = self.bad_input(now, Topic::Wind, &e.to_string()).status;
                 continue;
             }
+            self.wind_sources.used(origin, &sample.source);
             self.push_wind(now, &sample);
             self.input_bad = false;
             good = true;
@@ -389,6 +418,19 @@ impl Advisor {
             update.status = status;
         }
         update
+    }
+
+    /// A site sample the transport's selector set aside (the pad's own wind is fresh): listed
+    /// in the status's wind sources, nothing else.
+    pub fn on_wind_unused(&mut self, now: Time, sample: &WindSample, origin: WindOrigin) {
+        let valid = sample.validate().is_ok();
+        self.wind_sources.heard(origin, &sample.source, now, valid);
+    }
+
+    /// The counts of this node's own driver of the sensor `source` publishing on `origin`'s key
+    /// (bad checksums, unusable and ignored input), for the status.
+    pub fn driver_counts(&mut self, origin: WindOrigin, source: &str, counts: DriverCounts) {
+        self.wind_sources.driver(origin, source, counts);
     }
 
     /// Adds a valid sample to the window ([`WindWindow::push`]).
@@ -693,6 +735,7 @@ impl Advisor {
             // enter the advice.
             heap_live_bytes: crate::memory::heap_live_bytes(),
             rss_bytes: crate::memory::rss_bytes(),
+            wind_sources: self.wind_sources.status(now),
         }
     }
 
@@ -923,6 +966,16 @@ impl Advisor {
             wind_samples: self.wind_count(),
             wind_span_s: self.settings.span_s,
             wind_age_s: self.wind_age_s(now).unwrap_or(0.0),
+            wind_source: self
+                .wind_sources
+                .in_use()
+                .map(|(s, _)| s.to_string())
+                .unwrap_or_default(),
+            wind_origin: self
+                .wind_sources
+                .in_use()
+                .map(|(_, o)| o.as_str().to_string())
+                .unwrap_or_default(),
             motor_age_s: active
                 .selected_at
                 .map_or(-1.0, |t| now.seconds_since(t).max(0.0)),
@@ -1101,6 +1154,62 @@ mod tests {
             .advice
             .expect("advice");
         assert_eq!((adv.wind_samples, adv.gust_mps), (2, 4.0));
+    }
+
+    #[test]
+    fn advice_names_the_newest_sources_and_status_lists_every_source() {
+        let mut a = advisor();
+        let named = |speed: f64, source: &str| WindSample {
+            source: source.into(),
+            ..wind(speed, 270.0, None)
+        };
+        let adv = a
+            .on_wind_from(t(0.0), named(2.0, "mast"), WindOrigin::Site)
+            .advice
+            .expect("advice");
+        assert_eq!(
+            (adv.wind_source.as_str(), adv.wind_origin.as_str()),
+            ("mast", "site")
+        );
+        let adv = a
+            .on_wind_from(t(0.5), named(3.0, "vane"), WindOrigin::Pad)
+            .advice
+            .expect("advice");
+        assert_eq!(
+            (adv.wind_source.as_str(), adv.wind_origin.as_str()),
+            ("vane", "pad")
+        );
+        // A site sample set aside by the selector: listed, not used.
+        a.on_wind_unused(t(0.75), &named(9.0, "mast"), WindOrigin::Site);
+        // An invalid one: counted for its source, the advice unchanged.
+        let u = a.on_wind_from(t(0.8), named(f64::NAN, "vane"), WindOrigin::Pad);
+        assert!(u.advice.is_none());
+        assert_eq!(a.advice(t(0.8)).expect("kept").wind_source, "vane");
+        a.driver_counts(
+            WindOrigin::Site,
+            "mast",
+            DriverCounts {
+                bad_checksum: 4,
+                ..DriverCounts::default()
+            },
+        );
+        let st = a.status(t(1.0));
+        let by = |name: &str| {
+            st.wind_sources
+                .iter()
+                .find(|s| s.source == name)
+                .unwrap_or_else(|| panic!("{name} in {st:?}"))
+                .clone()
+        };
+        let (mast, vane) = (by("mast"), by("vane"));
+        assert_eq!(
+            (mast.origin.as_str(), mast.samples, mast.bad_checksum),
+            ("site", 2, 4)
+        );
+        assert!(!mast.in_use && vane.in_use);
+        assert_eq!((vane.samples, vane.invalid), (2, 1));
+        assert!((mast.last_sample_age_s - 0.25).abs() < 1e-6, "{mast:?}");
+        st.validate().expect("a valid status");
     }
 
     #[test]

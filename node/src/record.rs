@@ -46,7 +46,7 @@ use tipoff_estimator::motor::Catalog;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{
     Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
-    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, ros2,
+    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, WindSourceStatus, ros2,
 };
 use tracing::{info, warn};
 
@@ -111,6 +111,9 @@ pub fn ros2msg_schema<T: Message>() -> String {
                 }
                 "TrajectorySample" => {
                     add("tipoff_msgs/TrajectorySample", TrajectorySample::DEFINITION);
+                }
+                "WindSourceStatus" => {
+                    add("tipoff_msgs/WindSourceStatus", WindSourceStatus::DEFINITION);
                 }
                 _ => {}
             }

@@ -258,12 +258,18 @@
     const w = d.wind;
     row("Wind sample", w ? T.fmt(w.speed_mps, 1, " m/s") + " from " + T.bearing(w.from_deg) + ", gust " + T.fmt(w.gust_mps, 1, " m/s") + ", " + (w.source || "no source") + ", received " + T.fmt(w.received_age_s, 1, " s") + " ago" : "none received");
     row("Advice", d.seq === null ? "none received" : "#" + d.seq + ", " + (j.age === null ? "" : j.age.toFixed(1) + " s old") + ", node says " + (d.advice_go ? "GO" : "NO-GO"));
-    row("Advice's wind", T.fmt(d.wind_speed_mps, 1, " m/s") + " from " + T.bearing(d.wind_from_deg) + ", gust " + T.fmt(d.gust_mps, 1, " m/s") + ", " + (d.wind_samples ?? "—") + " samples, newest " + T.fmt(d.wind_age_s, 1, " s") + " old at compute");
+    row("Advice's wind", T.fmt(d.wind_speed_mps, 1, " m/s") + " from " + T.bearing(d.wind_from_deg) + ", gust " + T.fmt(d.gust_mps, 1, " m/s") + ", " + (d.wind_samples ?? "—") + " samples, newest " + T.fmt(d.wind_age_s, 1, " s") + " old at compute" + (d.wind_source || d.wind_origin ? ", from " + (d.wind_source || "an unnamed source") + " (" + (d.wind_origin || "?") + ")" : ""));
     row("Rocket", (d.rocket || "—") + ", launcher " + T.fmt(d.launcher_m, 2, " m") + ", margin " + T.fmt(d.static_margin_cal, 2, " cal") + ", apogee tilted " + T.fmt(d.ymax_tilted_m, 0, " m"));
     row("Motor", (d.motor ? (d.motor_manufacturer ? d.motor_manufacturer + " " : "") + d.motor : "—") + (T.num(d.motor_age_s) ? (d.motor_age_s < 0 ? " (configured default)" : ", selected " + d.motor_age_s.toFixed(0) + " s before the advice") : ""));
     const s = d.status;
     row("Node", s ? s.state + ", up " + T.fmt(s.uptime_s, 0, " s") + ", " + s.wind_received + " wind samples, " + s.bad_inputs + " bad, status " + T.fmt(s.received_age_s, 1, " s") + " ago" : "no status received");
     row("Last error", (s && s.last_error) || "none");
+    // Each source the node hears: text only (the node escaped the names; textContent shows them).
+    for (const w of (s && s.wind_sources) || []) {
+      row("Wind source " + (w.source || "(unnamed)") + " (" + w.origin + ")",
+        (w.in_use ? "in use, " : "") + T.fmt(w.rate_hz, 1, " Hz") + ", last " + (w.last_sample_age_s < 0 ? "never" : T.fmt(w.last_sample_age_s, 1, " s") + " ago") +
+        ", " + w.samples + " samples, " + w.bad_checksum + " bad checksums, " + w.invalid + " invalid, " + w.ignored + " ignored");
+    }
     row("Limits", "staleness " + T.fmt(d.staleness_s, 1, " s") + ", node lost after " + T.fmt(d.lost_after_s, 1, " s") + ", site wind limit " + T.fmt(d.site_limit_mps, 2, " m/s"));
   }
 

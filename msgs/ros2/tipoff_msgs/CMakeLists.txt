@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TrajectorySummary.msg"
   "msg/TrajectoryPreview.msg"
   "msg/NodeStatus.msg"
+  "msg/WindSourceStatus.msg"
   DEPENDENCIES builtin_interfaces
 )
 

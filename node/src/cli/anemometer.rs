@@ -1,6 +1,7 @@
 //! `tipoff anemometer`: reads a field anemometer and publishes its `WindSample`s, on the site
-//! key `tipoff/<site>/wind` (every pad of the site) or, with `--pad`, on that pad's key. For the
-//! machine the sensor is plugged into; the device I/O is [`crate::anemometer`], the decoders
+//! key `tipoff/<site>/wind` (every pad of the site) or, with `--pad`, on that pad's key; with
+//! `--transport ros2` on the ROS 2 topic `/tipoff/wind` (or `/tipoff/<pad>/wind`) instead. For
+//! the machine the sensor is plugged into; the device I/O is [`crate::anemometer`], the decoders
 //! `tipoff-sensors`.
 
 use std::process::ExitCode;
@@ -16,6 +17,7 @@ use super::common::ZenohArgs;
 use crate::anemometer::{
     DEFAULT_GILL_BAUD, DEFAULT_NMEA_BAUD, DEFAULT_TEMPEST_ADDR, Driver, Input, SensorSpec,
 };
+use crate::transport::ros2::{self, ros2_client, settings::Ros2Settings};
 use crate::transport::zenoh::{self as zt, Role};
 
 /// How often the counters are logged (s).
@@ -71,12 +73,91 @@ pub struct AnemometerArgs {
     /// Payload encoding: json or cdr.
     #[arg(long, default_value = "json", value_parser = parse_encoding)]
     pub encoding: Encoding,
+    /// Where to publish: zenoh, or ros2 (DDS, topic /tipoff/wind or /tipoff/<pad>/wind).
+    #[arg(long, default_value = "zenoh", value_parser = parse_transport)]
+    pub transport: Transport,
+    /// ROS 2: the DDS domain [default: ROS_DOMAIN_ID, else 0].
+    #[arg(long, value_name = "ID")]
+    pub ros_domain_id: Option<u16>,
+    /// ROS 2: an interface address DDS may use (repeatable) [default: 127.0.0.1].
+    #[arg(long = "ros-interface", value_name = "IPV4")]
+    pub ros_interfaces: Vec<std::net::Ipv4Addr>,
     /// Stop after this many seconds (default: until SIGINT or SIGTERM).
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
     /// Zenoh flags (`--pad` publishes on that pad's key instead of the site's).
     #[command(flatten)]
     pub zenoh: ZenohArgs,
+}
+
+/// Where `tipoff anemometer` publishes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transport {
+    /// Zenoh (the key `tipoff/<site>/wind`).
+    Zenoh,
+    /// ROS 2 over DDS (the topic `/tipoff/wind`).
+    Ros2,
+}
+
+fn parse_transport(s: &str) -> Result<Transport, String> {
+    match s {
+        "zenoh" => Ok(Transport::Zenoh),
+        "ros2" => Ok(Transport::Ros2),
+        _ => Err(format!("transport must be zenoh or ros2, got {s:?}")),
+    }
+}
+
+/// The publisher of one transport.
+enum WindOut {
+    Zenoh(zenoh::Session, zenoh::pubsub::Publisher<'static>),
+    Ros2(Box<Ros2Out>),
+}
+
+/// The ROS 2 side of `tipoff anemometer`: the node is dropped before its context.
+struct Ros2Out {
+    publisher: ros2_client::Publisher<WindSample>,
+    node: Option<ros2_client::Node>,
+    spinner: tokio::task::JoinHandle<()>,
+    _context: ros2_client::Context,
+}
+
+impl WindOut {
+    async fn put(&self, encoding: Encoding, s: &WindSample) -> bool {
+        match self {
+            WindOut::Zenoh(_, p) => zt::put(p, encoding, s).await,
+            WindOut::Ros2(r) => match r.publisher.async_publish(s.clone()).await {
+                Ok(()) => true,
+                Err(e) => {
+                    warn!(error = ?e, "ROS 2 publish failed");
+                    false
+                }
+            },
+        }
+    }
+
+    async fn close(self) -> anyhow::Result<()> {
+        match self {
+            WindOut::Zenoh(session, p) => {
+                drop(p);
+                session
+                    .close()
+                    .await
+                    .map_err(|e| anyhow::anyhow!("closing the session: {e}"))
+            }
+            WindOut::Ros2(r) => {
+                let Ros2Out {
+                    publisher,
+                    mut node,
+                    spinner,
+                    _context,
+                } = *r;
+                drop(publisher);
+                drop(node.take());
+                let _ = tokio::time::timeout(ros2::SPINNER_STOP_TIMEOUT, spinner).await;
+                Ok(())
+            }
+        }
+    }
 }
 
 fn parse_encoding(s: &str) -> Result<Encoding, String> {
@@ -124,9 +205,16 @@ impl AnemometerArgs {
 pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
     let spec = args.spec()?;
     let site = args.zenoh.site()?;
-    let key = match &args.zenoh.pad {
-        Some(_) => keys::key(&site, &args.zenoh.pad()?, tipoff_msgs::Topic::Wind),
-        None => keys::site_wind(&site),
+    let pad = args
+        .zenoh
+        .pad
+        .as_ref()
+        .map(|_| args.zenoh.pad())
+        .transpose()?;
+    let key = match (args.transport, &pad) {
+        (Transport::Ros2, p) => ros2::wind_topic(p.as_deref()),
+        (Transport::Zenoh, Some(p)) => keys::key(&site, p, tipoff_msgs::Topic::Wind),
+        (Transport::Zenoh, None) => keys::site_wind(&site),
     };
     let duration = match args.duration_s {
         Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
@@ -134,9 +222,34 @@ pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
         None => None,
     };
     super::runtime()?.block_on(async move {
-        let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
-        let publisher =
-            zt::declare_publisher::<WindSample>(&session, key.clone(), args.encoding).await?;
+        let out = match args.transport {
+            Transport::Zenoh => {
+                let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
+                let publisher =
+                    zt::declare_publisher::<WindSample>(&session, key.clone(), args.encoding)
+                        .await?;
+                WindOut::Zenoh(session, publisher)
+            }
+            Transport::Ros2 => {
+                let mut settings = Ros2Settings {
+                    domain_id: args.ros_domain_id,
+                    ..Ros2Settings::default()
+                };
+                if !args.ros_interfaces.is_empty() {
+                    settings.interfaces = args.ros_interfaces.clone();
+                }
+                let context = ros2::context(&settings)?;
+                let mut node = ros2::new_node(&context, "/", "tipoff_anemometer")?;
+                let publisher = ros2::wind_publisher(&mut node, &settings, pad.as_deref())?;
+                let spinner = ros2::spawn_spinner(&mut node)?;
+                WindOut::Ros2(Box::new(Ros2Out {
+                    publisher,
+                    node: Some(node),
+                    spinner,
+                    _context: context,
+                }))
+            }
+        };
         let (tx, mut rx) = mpsc::channel::<WindSample>(64);
         let driver = Driver::start(spec, tx).await?;
         info!(key = %key, source = %driver.source, "publishing wind");
@@ -149,7 +262,7 @@ pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
                 _ = &mut shutdown => break,
                 s = rx.recv() => match s {
                     Some(s) => {
-                        if !zt::put(&publisher, args.encoding, &s).await {
+                        if !out.put(args.encoding, &s).await {
                             warn!(key = %key, "wind sample not published");
                         }
                     }
@@ -176,11 +289,7 @@ pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
             "anemometer {}: {} samples, {} bad checksums, {} invalid, {} ignored",
             key, s.samples, s.bad_checksum, s.invalid, s.ignored
         );
-        drop(publisher);
-        session
-            .close()
-            .await
-            .map_err(|e| anyhow::anyhow!("closing the session: {e}"))?;
+        out.close().await?;
         Ok::<_, anyhow::Error>(())
     })?;
     Ok(ExitCode::SUCCESS)

@@ -2,7 +2,9 @@
 //! session so that one advisor serves Zenoh and ROS 2 alike.
 //!
 //! # Topics and types
-//! `/tipoff/<pad>/{wind,motor,rocket}` in, `/tipoff/<pad>/{advice,preview,status}` out (each renamable
+//! `/tipoff/<pad>/{wind,motor,rocket}` and the site's wind `/tipoff/wind` (the field's
+//! anemometer, for every pad; a fresh pad wind wins over it) in,
+//! `/tipoff/<pad>/{advice,preview,status}` out (each renamable
 //! with `[ros2] remap` or `--ros-args -r from:=to`), of types `tipoff_msgs/msg/<Name>` (DDS
 //! `tipoff_msgs::msg::dds_::<Name>_` on `rt/tipoff/<pad>/<topic>`), CDR as rosidl lays it out.
 //! Optionally a plain anemometer driver's `geometry_msgs/msg/Vector3Stamped` or
@@ -173,6 +175,34 @@ pub fn tipoff_publisher<T: Message>(
         .map_err(|e| ros_err(&format!("creating the {t} publisher"), e))
 }
 
+/// The topic of `pad`'s wind: `/tipoff/<pad>/wind`, or the site's `/tipoff/wind` for none.
+pub fn wind_topic(pad: Option<&str>) -> String {
+    pad.map_or_else(
+        || names::SITE_WIND_TOPIC.to_string(),
+        |p| names::topic(p, Topic::Wind),
+    )
+}
+
+/// A publisher of wind on [`wind_topic`] (sensor QoS: best effort, keep-last 10), as
+/// `tipoff anemometer --transport ros2` publishes.
+pub fn wind_publisher(
+    node: &mut Node,
+    settings: &Ros2Settings,
+    pad: Option<&str>,
+) -> Result<Publisher<WindSample>> {
+    let qos = writer_qos(Topic::Wind);
+    let dds = topic(
+        node,
+        settings,
+        &wind_topic(pad),
+        names::PACKAGE,
+        WindSample::NAME,
+        &qos,
+    )?;
+    node.create_publisher::<WindSample>(&dds, Some(qos))
+        .map_err(|e| ros_err("creating the wind publisher", e))
+}
+
 /// A subscription to a tipoff message on `/tipoff/<pad>/<topic>` with QoS `qos`.
 pub fn tipoff_subscription<T: Message>(
     node: &mut Node,
@@ -279,6 +309,19 @@ pub async fn start(
 
     let wind_sub =
         tipoff_subscription::<WindSample>(&mut node, s, pad, Topic::Wind, reader_qos(Topic::Wind))?;
+    let site_wind_sub = {
+        let qos = reader_qos(Topic::Wind);
+        let dds = topic(
+            &mut node,
+            s,
+            names::SITE_WIND_TOPIC,
+            names::PACKAGE,
+            WindSample::NAME,
+            &qos,
+        )?;
+        node.create_subscription::<WindSample>(&dds, Some(qos))
+            .map_err(|e| ros_err("creating the site wind subscription", e))?
+    };
     let motor_sub = tipoff_subscription::<MotorSelection>(
         &mut node,
         s,
@@ -305,6 +348,8 @@ pub async fn start(
     let wind_zpub = Arc::new(wind_zpub);
     let motor_zpub =
         zt::declare_publisher::<MotorSelection>(session, motor_key, Encoding::Cdr).await?;
+    let site_wind_zpub =
+        zt::declare_publisher::<WindSample>(session, keys::site_wind(site), Encoding::Cdr).await?;
     let card_zpub = zt::declare_publisher::<FlightCard>(
         session,
         keys::key(site, pad, Topic::Rocket),
@@ -316,6 +361,16 @@ pub async fn start(
         spawn_input(
             wind_sub,
             Arc::clone(&wind_zpub),
+            stop_rx.clone(),
+            Arc::clone(&advisor),
+            Topic::Wind,
+            |w| w,
+        ),
+        // The site's wind onto the site key: the node's selector takes it while its pad's own
+        // wind is not fresh.
+        spawn_input(
+            site_wind_sub,
+            Arc::new(site_wind_zpub),
             stop_rx.clone(),
             Arc::clone(&advisor),
             Topic::Wind,

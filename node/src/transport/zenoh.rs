@@ -31,14 +31,14 @@ use tipoff_msgs::{
 };
 
 use crate::advisor::{Advisor, PreviewRequest, Update};
-use crate::anemometer::Driver;
+use crate::anemometer::{Driver, SharedStats};
 use crate::config::{
     DEFAULT_NODE_LISTEN, DEFAULT_NODE_LISTEN_TLS, NodeConfig, ZenohMode, ZenohSettings,
 };
 use crate::error::{Error, Result};
 use crate::preview::{Previewer, preview_message};
 use crate::record::{Entry, RecordFile, Recorder};
-use crate::wind_source::{WindOrigin, WindSelector};
+use crate::wind_source::{DriverCounts, WindOrigin, WindSelector};
 
 /// Which defaults fill what neither the settings nor a json5 file say.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -462,6 +462,8 @@ pub async fn start_node(
     let (computed_tx, mut computed_rx) = watch::channel::<Option<TrajectoryPreview>>(None);
     let heartbeat = Duration::from_secs_f64(config.publish.heartbeat_s);
     let mut tasks = Vec::new();
+    // The node's own drivers' counters, read into the status with each heartbeat.
+    let own_drivers: OwnDrivers = Arc::default();
 
     // Inputs and heartbeat: one task, so the advisor sees events in order.
     {
@@ -472,6 +474,7 @@ pub async fn start_node(
         // Held here so that `changed` waits (never errs) when no previewer runs.
         let computed_keep = computed_tx.clone();
         let mut selector = WindSelector::new(lock(&advisor).settings().staleness_s);
+        let own_drivers = Arc::clone(&own_drivers);
         tasks.push(tokio::spawn(async move {
             let _computed_keep = computed_keep;
             let mut tick = tokio::time::interval(heartbeat);
@@ -480,17 +483,11 @@ pub async fn start_node(
                 let update = tokio::select! {
                     _ = stop.changed() => break,
                     s = wind.recv_async() => match s {
-                        Ok(s) => {
-                            selector.accept(WindOrigin::Pad, now());
-                            on_wind_burst(&advisor, s, &wind, enc.wind, rec.as_ref())
-                        }
+                        Ok(s) => on_wind_burst(&advisor, s, &wind, enc.wind, rec.as_ref(), WindOrigin::Pad, &mut selector),
                         Err(_) => break,
                     },
                     s = site_wind.recv_async() => match s {
-                        Ok(s) if selector.accept(WindOrigin::Site, now()) => {
-                            on_wind_burst(&advisor, s, &site_wind, enc.wind, rec.as_ref())
-                        }
-                        Ok(_) => Update::default(),
+                        Ok(s) => on_wind_burst(&advisor, s, &site_wind, enc.wind, rec.as_ref(), WindOrigin::Site, &mut selector),
                         Err(_) => break,
                     },
                     s = motor.recv_async() => match s {
@@ -501,7 +498,13 @@ pub async fn start_node(
                         Ok(s) => on_sample::<FlightCard>(&advisor, &s, enc.rocket, Topic::Rocket, rec.as_ref()),
                         Err(_) => break,
                     },
-                    _ = tick.tick() => lock(&advisor).tick(now()),
+                    _ = tick.tick() => {
+                        let mut a = lock(&advisor);
+                        for (origin, source, stats) in own_drivers.lock().unwrap_or_else(|p| p.into_inner()).iter() {
+                            a.driver_counts(*origin, source, driver_counts(&stats.snapshot()));
+                        }
+                        a.tick(now())
+                    }
                     r = computed_rx.changed() => match r {
                         Ok(()) => match computed_rx.borrow_and_update().clone() {
                             Some(p) => lock(&advisor).on_preview(now(), &p),
@@ -657,6 +660,21 @@ pub async fn start_node(
     }
 
     let anemometers = match start_anemometers(&session, config, &mut tasks).await {
+        Ok(d) => {
+            let mut own = own_drivers.lock().unwrap_or_else(|p| p.into_inner());
+            for (driver, a) in d.iter().zip(&config.anemometers) {
+                let origin = if a.pad_only {
+                    WindOrigin::Pad
+                } else {
+                    WindOrigin::Site
+                };
+                own.push((origin, driver.source.clone(), driver.stats.clone()));
+            }
+            Ok(d)
+        }
+        Err(e) => Err(e),
+    };
+    let anemometers = match anemometers {
         Ok(d) => d,
         Err(e) => {
             let _ = stop_tx.send(true);
@@ -684,6 +702,18 @@ pub async fn start_node(
         record,
         anemometers,
     })
+}
+
+/// The node's own drivers: the key they publish on, their source name and counters.
+type OwnDrivers = Arc<Mutex<Vec<(WindOrigin, String, SharedStats)>>>;
+
+/// A driver's reject counts as the status lists them.
+pub fn driver_counts(s: &tipoff_sensors::StatsSnapshot) -> DriverCounts {
+    DriverCounts {
+        bad_checksum: s.bad_checksum,
+        invalid: s.invalid,
+        ignored: s.ignored,
+    }
 }
 
 /// Starts the node's own anemometers (`[[anemometer]]`): each driver's samples are published on
@@ -801,15 +831,19 @@ pub const UNDECODABLE_HEAD_BYTES: usize = 4096;
 /// Most wind samples taken from the subscriber's queue at once.
 pub const MAX_WIND_BURST: usize = 256;
 
-/// A wind sample and whatever else is already queued behind it (up to [`MAX_WIND_BURST`]):
-/// each is recorded and enters the window, the advice is recomputed once. Under a flood the
-/// advice so stays current (latest value) while the queue stays bounded.
+/// A wind sample from `origin` and whatever else is already queued behind it (up to
+/// [`MAX_WIND_BURST`]). When the selector takes them (always from the pad's key; from the site's
+/// only while the pad's own wind is not fresh) each is recorded and enters the window, and the
+/// advice is recomputed once: under a flood the advice so stays current (latest value) while
+/// the queue stays bounded. Set-aside site samples are only listed in the status's sources.
 fn on_wind_burst(
     advisor: &Mutex<Advisor>,
     first: Sample,
     queue: &zenoh::pubsub::Subscriber<zenoh::handlers::FifoChannelHandler<Sample>>,
     fallback: Encoding,
     rec: Option<&Recorder>,
+    origin: WindOrigin,
+    selector: &mut WindSelector,
 ) -> Update {
     let mut burst = vec![first];
     while burst.len() < MAX_WIND_BURST {
@@ -818,10 +852,16 @@ fn on_wind_burst(
             _ => break,
         }
     }
-    if burst.len() == 1 {
-        return on_sample::<WindSample>(advisor, &burst[0], fallback, Topic::Wind, rec);
-    }
     let now = now();
+    if !selector.accept(origin, now) {
+        let mut a = lock(advisor);
+        for sample in &burst {
+            if let Ok(w) = decode_sample::<WindSample>(sample, fallback) {
+                a.on_wind_unused(now, &w, origin);
+            }
+        }
+        return Update::default();
+    }
     let mut good = Vec::with_capacity(burst.len());
     let mut status = None;
     for sample in &burst {
@@ -846,8 +886,15 @@ fn on_wind_burst(
             }
         }
     }
-    debug!(samples = burst.len(), "wind burst");
-    let mut update = lock(advisor).on_wind_batch(now, good);
+    if burst.len() > 1 {
+        debug!(samples = burst.len(), "wind burst");
+    }
+    let mut a = lock(advisor);
+    let errors = a.counters().bad_inputs;
+    let mut update = a.on_wind_batch_from(now, good, origin);
+    if a.counters().bad_inputs > errors {
+        warn!(topic = %Topic::Wind, %origin, error = a.last_error().unwrap_or(""), "bad input");
+    }
     if update.status.is_none() {
         update.status = status;
     }
@@ -861,15 +908,6 @@ trait Input {
     fn apply(self, advisor: &mut Advisor, now: Time) -> Update;
     /// The input as a record entry.
     fn entry(&self) -> Entry;
-}
-
-impl Input for WindSample {
-    fn apply(self, advisor: &mut Advisor, now: Time) -> Update {
-        advisor.on_wind(now, self)
-    }
-    fn entry(&self) -> Entry {
-        Entry::Wind(self.clone())
-    }
 }
 
 impl Input for MotorSelection {

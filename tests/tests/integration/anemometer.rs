@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use nix::fcntl::OFlag;
 use nix::pty::{PtyMaster, grantpt, posix_openpt, ptsname_r, unlockpt};
-use tipoff_msgs::{Encoding, LaunchAdvice, Topic, WindSample, keys};
+use tipoff_msgs::{Encoding, LaunchAdvice, NodeStatus, Topic, WindSample, keys};
 use tipoff_node::advisor::STALE_REASON;
 use tipoff_node::config::{NodeConfig, ZenohMode, ZenohSettings};
 use tipoff_node::daemon;
@@ -713,6 +713,29 @@ async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
             "bad input never in the advice: {a:?}"
         );
     }
+    // The advice names the wind it used; the status lists the source with its driver's counts.
+    let a = next_advice(&sub_hub, Duration::from_secs(5), |_| true).await;
+    assert_eq!(
+        (a.wind_source.as_str(), a.wind_origin.as_str()),
+        ("mast", "site"),
+        "{a:?}"
+    );
+    let status = next_status(&dash, "hub", |s| {
+        s.wind_sources
+            .iter()
+            .any(|w| w.source == "mast" && w.bad_checksum >= 1 && w.invalid >= 1)
+    })
+    .await;
+    let mast = &status.wind_sources[0];
+    assert_eq!(
+        (mast.origin.as_str(), status.wind_sources.len()),
+        ("site", 1),
+        "{status:?}"
+    );
+    assert!(
+        mast.in_use && mast.samples >= 1 && mast.last_sample_age_s < 1.0,
+        "{mast:?}"
+    );
     stop.store(true, Ordering::Relaxed);
     sender.join().expect("sender");
     let s = hub.anemometers()[0].stats.snapshot();
@@ -727,4 +750,174 @@ async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
         .await
         .expect("clean stop");
     bounded("node stops", hub.stop()).await.expect("clean stop");
+}
+
+/// The next status of `pad` that satisfies `pred`, within 10 s.
+async fn next_status(
+    session: &Session,
+    pad: &str,
+    pred: impl Fn(&NodeStatus) -> bool,
+) -> NodeStatus {
+    let sub: Sub = session
+        .declare_subscriber(keys::key(SITE, pad, Topic::Status))
+        .await
+        .expect("status subscriber");
+    let within = Duration::from_secs(10);
+    let mut last = None;
+    let found = tokio::time::timeout(within, async {
+        loop {
+            let s = sub.recv_async().await.expect("subscriber open");
+            if let Ok(st) = zt::decode_valid_sample::<NodeStatus>(&s, Encoding::Json) {
+                if pred(&st) {
+                    return st;
+                }
+                last = Some(st);
+            }
+        }
+    })
+    .await;
+    found.unwrap_or_else(|_| panic!("no matching status within {within:?}; last {last:?}"))
+}
+
+/// Two sources: a pad wind on the pad's key (10 Hz), then the node's own site anemometer (NMEA
+/// over UDP, 10 Hz, with bad checksums among its datagrams). The status lists both with their
+/// rates and the bad checksums on the sensor's entry only; the advice names the pad wind while
+/// it is fresh, and the site's once the pad's has gone stale.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn two_sources_listed_with_rates_advice_names_the_pad_then_the_site() {
+    let port = free_port(true);
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = "duo".into();
+    c.zenoh = zt::loopback_peer(&[]);
+    c.publish.heartbeat_s = 0.2;
+    c.wind.staleness_s = 1.5;
+    c.anemometers.push(
+        tipoff_node::config::RawAnemometer {
+            nmea: Some(format!("udp:127.0.0.1:{port}")),
+            source: Some("mast".into()),
+            ..Default::default()
+        }
+        .validate(0)
+        .expect("valid section"),
+    );
+    let node = bounded("the node", daemon::start(&c, NodeOptions::default()))
+        .await
+        .expect("node starts");
+    let dash = peer(&[], node.locators()).await;
+    let advice: Sub = dash
+        .declare_subscriber(keys::key(SITE, "duo", Topic::Advice))
+        .await
+        .expect("subscriber");
+
+    // The pad's own vane: 3 m/s from 180 at 10 Hz.
+    let pad_on = Arc::new(AtomicBool::new(true));
+    let vane = {
+        let pad_on = Arc::clone(&pad_on);
+        let publisher = zt::declare_publisher::<WindSample>(
+            &dash,
+            keys::key(SITE, "duo", Topic::Wind),
+            Encoding::Json,
+        )
+        .await
+        .expect("publisher");
+        tokio::spawn(async move {
+            let w = WindSample {
+                source: "vane".into(),
+                ..WindSample::new(3.0, 180.0)
+            };
+            while pad_on.load(Ordering::Relaxed) {
+                zt::put(&publisher, Encoding::Json, &w).await;
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+        })
+    };
+
+    let a = next_advice(&advice, Duration::from_secs(10), |a| {
+        a.wind_source == "vane"
+    })
+    .await;
+    assert_eq!(a.wind_origin, "pad", "{a:?}");
+    // Then the site's sensor (the vane is fresh from now on): 1.5 m/s from 260 at 10 Hz, each good datagram followed by a bad one.
+    let stop = Arc::new(AtomicBool::new(false));
+    let sensor = {
+        let stop = Arc::clone(&stop);
+        let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
+        let to = format!("127.0.0.1:{port}");
+        let good = nmea("WIMWV,260.0,R,1.5,M,A");
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let _ = tx.send_to(good.as_bytes(), &to);
+                let _ = tx.send_to(b"$WIMWV,090.0,R,60.0,M,A*00\r\n", &to);
+                std::thread::sleep(Duration::from_millis(100));
+            }
+        })
+    };
+    // Both listed, after a couple of seconds of both: rates near 10 Hz (the senders sleep
+    // 100 ms between samples, so a loaded machine only lowers the rate: 10 Hz +10 %/-40 %).
+    tokio::time::sleep(Duration::from_secs(2)).await;
+    let st = next_status(&dash, "duo", |s| s.wind_sources.len() == 2).await;
+    let by = |name: &str| {
+        st.wind_sources
+            .iter()
+            .find(|w| w.source == name)
+            .unwrap_or_else(|| panic!("{name} listed: {st:?}"))
+            .clone()
+    };
+    let (mast, vane_st) = (by("mast"), by("vane"));
+    assert_eq!(
+        (mast.origin.as_str(), vane_st.origin.as_str()),
+        ("site", "pad")
+    );
+    for w in [&mast, &vane_st] {
+        assert!((6.0..=11.0).contains(&w.rate_hz), "{w:?}");
+        assert!(w.last_sample_age_s < 1.0, "{w:?}");
+    }
+    assert!(
+        mast.bad_checksum >= 5 && vane_st.bad_checksum == 0,
+        "{st:?}"
+    );
+    assert!(vane_st.in_use && !mast.in_use, "{st:?}");
+    // While the vane is fresh, the site's samples never enter the advice.
+    let a = next_advice(&advice, Duration::from_secs(5), |_| true).await;
+    assert!(
+        close_to(a.wind_speed_mps, 3.0, 1e-9) && a.wind_source == "vane",
+        "{a:?}"
+    );
+
+    // The vane stops: past staleness_s the site's wind takes over, and the advice says so.
+    pad_on.store(false, Ordering::Relaxed);
+    vane.await.expect("vane task");
+    let silent = Instant::now();
+    let a = next_advice(&advice, Duration::from_secs(10), |a| {
+        a.wind_source == "mast" && a.go
+    })
+    .await;
+    assert_eq!(a.wind_origin, "site", "{a:?}");
+    assert!(
+        silent.elapsed().as_secs_f64() >= c.wind.staleness_s * 0.9,
+        "{a:?}"
+    );
+    let st = next_status(&dash, "duo", |s| {
+        s.wind_sources
+            .iter()
+            .any(|w| w.source == "mast" && w.in_use)
+    })
+    .await;
+    let vane_st = st
+        .wind_sources
+        .iter()
+        .find(|w| w.source == "vane")
+        .expect("still listed");
+    assert!(
+        vane_st.last_sample_age_s >= c.wind.staleness_s,
+        "{vane_st:?}"
+    );
+
+    stop.store(true, Ordering::Relaxed);
+    sensor.join().expect("sensor");
+    drop(advice);
+    bounded("close", dash.close()).await.expect("close");
+    bounded("node stops", node.stop())
+        .await
+        .expect("clean stop");
 }

@@ -1,6 +1,6 @@
 //! The node over ROS 2 (DDS via RustDDS), with publisher and subscriber nodes in this process:
-//! wind → advice, motor change, bad input, stale wind, late joiner (transient-local), an
-//! anemometer topic, `--ros-args` remaps, `transport = "both"`; and the rmw_zenoh key layout and
+//! wind → advice, the site's wind from `tipoff anemometer --transport ros2`, motor change, bad
+//! input, stale wind, late joiner (transient-local), an anemometer topic, `--ros-args` remaps, `transport = "both"`; and the rmw_zenoh key layout and
 //! the RIHS01 hashes checked against rosbags.
 //!
 //! DDS discovery multicasts, so every test that opens DDS runs only inside a private network
@@ -20,7 +20,7 @@ use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::rihs::type_hash;
 use tipoff_msgs::{
     Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeState, NodeStatus, Topic,
-    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, keys,
+    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, WindSourceStatus, keys,
 };
 use tipoff_node::config::{NodeConfig, TransportKind, ZenohMode, ZenohSettings};
 use tipoff_node::transport::rmw_zenoh;
@@ -310,6 +310,95 @@ async fn ros2_wind_sample_advice_tilted_toward_wind_heading() {
     assert!((a.tilt_deg - expected_tilt_deg(&c, &a)).abs() < 1e-9);
     assert_eq!((a.site.as_str(), a.pad.as_str()), ("field", PAD));
     a.validate().expect("valid advice");
+    peer.close().await;
+    stop(node).await;
+}
+
+/// The site's wind on ROS 2: the `tipoff anemometer` binary with `--transport ros2` (NMEA over
+/// UDP in) publishes on `/tipoff/wind`; the node takes it, the advice naming the source and
+/// `site`, until its pad's own wind on `/tipoff/pad1/wind` arrives and wins.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn ros2_site_wind_from_tipoff_anemometer_then_pad_wind_wins() {
+    // Built before the namespace re-run, so that the run inside it finds the binary fresh.
+    let bin = crate::common::tipoff_bin();
+    if !dds_allowed("ros2_site_wind_from_tipoff_anemometer_then_pad_wind_wins") {
+        return;
+    }
+    let c = config(20);
+    let node = start(&c).await;
+    let mut peer = Peer::new(20, "range");
+    let advice = peer.subscription::<LaunchAdvice>(Topic::Advice);
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .expect("a udp port")
+        .port();
+    let log = std::env::temp_dir().join(format!("tipoff-ros2-anemo-{}.log", std::process::id()));
+    let mut child = Command::new(&bin)
+        .args(["anemometer", "--nmea", &format!("udp:127.0.0.1:{port}")])
+        .args([
+            "--transport",
+            "ros2",
+            "--ros-domain-id",
+            "20",
+            "--source",
+            "mast-ros",
+        ])
+        .args(["--site", "field"])
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::fs::File::create(&log).expect("log file"))
+        .spawn()
+        .expect("tipoff anemometer starts");
+    let halt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let sensor = {
+        let halt = std::sync::Arc::clone(&halt);
+        std::thread::spawn(move || {
+            let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
+            let body = "WIMWV,270.0,R,1.5,M,A";
+            let line = format!(
+                "${body}*{:02X}\r\n",
+                tipoff_sensors::nmea::checksum(body.as_bytes())
+            );
+            while !halt.load(std::sync::atomic::Ordering::Relaxed) {
+                let _ = tx.send_to(line.as_bytes(), ("127.0.0.1", port));
+                std::thread::sleep(Duration::from_millis(100));
+            }
+        })
+    };
+    let a = next(&advice, "advice from the site wind on /tipoff/wind", |a| {
+        a.wind_source == "mast-ros"
+    })
+    .await;
+    assert_eq!(a.wind_origin, "site", "{a:?}");
+    assert!((a.wind_speed_mps - 1.5).abs() < 1e-9 && (a.wind_from_deg - 270.0).abs() < 1e-6);
+    let wind = peer.publisher::<WindSample>(Topic::Wind);
+    peer.matched(&wind).await;
+    let w = WindSample {
+        source: "vane".into(),
+        ..WindSample::new(3.0, 180.0)
+    };
+    let a = publish_until(&wind, &w, &advice, "the pad's own wind wins", |a| {
+        a.wind_source == "vane"
+    })
+    .await;
+    assert_eq!(a.wind_origin, "pad", "{a:?}");
+    halt.store(true, std::sync::atomic::Ordering::Relaxed);
+    sensor.join().expect("sensor");
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let exited = bounded("tipoff anemometer to exit", async {
+        loop {
+            if let Some(st) = child.try_wait().expect("try_wait") {
+                return st;
+            }
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+    })
+    .await;
+    let text = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(exited.success(), "{exited}: {text}");
+    assert!(text.contains("anemometer /tipoff/wind: "), "{text}");
     peer.close().await;
     stop(node).await;
 }
@@ -721,6 +810,7 @@ fn ros2_type_hashes_match_rosbags() {
             type_hash::<TrajectoryPreview>(),
         ),
         (NodeStatus::TYPE_NAME, type_hash::<NodeStatus>()),
+        (WindSourceStatus::TYPE_NAME, type_hash::<WindSourceStatus>()),
     ];
     for (name, hash) in ours {
         eprintln!("{name} {hash}");

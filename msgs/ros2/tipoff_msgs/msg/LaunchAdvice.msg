@@ -20,6 +20,8 @@ float64 gust_mps                # max gust over the window (m/s)
 uint32 wind_samples             # samples in the window
 float64 wind_span_s             # window span (s)
 float64 wind_age_s              # age of the newest wind sample (s)
+string wind_source              # `source` of the newest wind sample (escaped, at most 64 characters); empty when unnamed
+string wind_origin              # where that sample came from: "pad" (the pad's own key) or "site" (the field's anemometer)
 float64 motor_age_s             # age of the motor selection (s); -1 for the configured default
 
 # The estimate

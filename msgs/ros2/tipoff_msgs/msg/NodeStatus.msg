@@ -1,4 +1,4 @@
-# Health of a tipoff node: state, the last bad input or failure, counters.
+# Health of a tipoff node: state, the last bad input or failure, counters, the wind sources it hears.
 
 builtin_interfaces/Time stamp
 string site
@@ -18,3 +18,4 @@ uint64 advice_published
 uint64 preview_published
 uint64 heap_live_bytes          # heap bytes held (allocated, not freed); 0 when not counted
 uint64 rss_bytes                # resident set size; 0 when unknown
+WindSourceStatus[<=16] wind_sources  # each wind source heard (pad and site), the longest silent dropped beyond 16
