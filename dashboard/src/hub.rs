@@ -235,10 +235,18 @@ impl Hub {
 
     /// The range view's JSON at `now`.
     pub fn range_json(&self, now: Instant) -> String {
+        self.range_json_of(&self.lock(), now)
+    }
+
+    fn range_json_of(&self, inner: &Inner, now: Instant) -> String {
         let msg = RangeMessage {
             r#type: "pads",
             site: &self.site,
-            pads: self.views(now),
+            pads: inner
+                .pads
+                .values()
+                .map(|p| p.view(now, &self.limits))
+                .collect(),
         };
         serde_json::to_string(&msg).expect("views serialize (no maps with non-string keys)")
     }
@@ -255,39 +263,36 @@ impl Hub {
     /// Pushes the range view, and every watched pad page, as of `now` (the periodic tick: ages
     /// grow and losses show even when nothing arrives).
     pub fn publish(&self, now: Instant) {
-        self.range
-            .send_replace(Utf8Bytes::from(self.range_json(now)));
-        let watched: Vec<String> = {
-            let mut inner = self.lock();
-            inner.details.retain(|_, tx| tx.receiver_count() > 0);
-            inner.details.keys().cloned().collect()
-        };
-        for pad in watched {
-            self.publish_detail(&pad, now);
+        let mut inner = self.lock();
+        self.send_range(&inner, now);
+        inner.details.retain(|_, tx| tx.receiver_count() > 0);
+        for pad in inner.details.keys() {
+            self.send_detail(&inner, pad, now);
         }
     }
 
     /// Pushes the range view and `pad`'s page (if watched) as of `now`.
     fn publish_pad(&self, pad: &str, now: Instant) {
-        self.range
-            .send_replace(Utf8Bytes::from(self.range_json(now)));
-        self.publish_detail(pad, now);
+        let inner = self.lock();
+        self.send_range(&inner, now);
+        self.send_detail(&inner, pad, now);
     }
 
-    fn publish_detail(&self, pad: &str, now: Instant) {
-        let (tx, detail) = {
-            let inner = self.lock();
-            let Some(tx) = inner.details.get(pad).filter(|tx| tx.receiver_count() > 0) else {
-                return;
-            };
-            let detail = inner
-                .pads
-                .get(pad)
-                .map(|p| p.detail(now, &self.limits, self.field.as_ref()));
-            (tx.clone(), detail)
+    // The views are built and sent under the lock: callbacks on several Zenoh threads and the
+    // tick publish at once, and a view built before another's but sent after it would replace
+    // the newer one in the latest-value channel.
+    fn send_range(&self, inner: &Inner, now: Instant) {
+        self.range
+            .send_replace(Utf8Bytes::from(self.range_json_of(inner, now)));
+    }
+
+    fn send_detail(&self, inner: &Inner, pad: &str, now: Instant) {
+        let Some(tx) = inner.details.get(pad).filter(|tx| tx.receiver_count() > 0) else {
+            return;
         };
-        if let Some(d) = detail {
-            tx.send_replace(Utf8Bytes::from(self.pad_json(d)));
+        if let Some(p) = inner.pads.get(pad) {
+            let detail = p.detail(now, &self.limits, self.field.as_ref());
+            tx.send_replace(Utf8Bytes::from(self.pad_json(detail)));
         }
     }
 
@@ -300,21 +305,19 @@ impl Hub {
     /// pads are watched.
     pub fn subscribe_pad(&self, pad: &str, now: Instant) -> Option<watch::Receiver<Utf8Bytes>> {
         keys::validate_name("pad", pad).ok()?;
-        let rx = {
-            let mut inner = self.lock();
-            if !inner.details.contains_key(pad) && inner.details.len() >= MAX_PADS {
-                inner.details.retain(|_, tx| tx.receiver_count() > 0);
-                if inner.details.len() >= MAX_PADS {
-                    return None;
-                }
+        let mut inner = self.lock();
+        if !inner.details.contains_key(pad) && inner.details.len() >= MAX_PADS {
+            inner.details.retain(|_, tx| tx.receiver_count() > 0);
+            if inner.details.len() >= MAX_PADS {
+                return None;
             }
-            inner
-                .details
-                .entry(pad.to_string())
-                .or_insert_with(|| watch::channel(Utf8Bytes::from_static("")).0)
-                .subscribe()
-        };
-        self.publish_detail(pad, now);
+        }
+        let rx = inner
+            .details
+            .entry(pad.to_string())
+            .or_insert_with(|| watch::channel(Utf8Bytes::from_static("")).0)
+            .subscribe();
+        self.send_detail(&inner, pad, now);
         Some(rx)
     }
 }

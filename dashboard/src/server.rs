@@ -30,6 +30,15 @@ use crate::hub::Hub;
 pub const MAX_CLIENTS: usize = 256;
 /// A client that takes longer than this to accept one push is dropped.
 pub const SEND_TIMEOUT: Duration = Duration::from_secs(10);
+/// Largest message (and frame) a browser may send us (bytes). The pages send nothing; a close
+/// or a ping is a few bytes. A larger one ends the connection instead of being buffered
+/// (tungstenite's default would buffer 64 MiB).
+pub const MAX_CLIENT_MESSAGE_BYTES: usize = 4 * 1024;
+/// The read buffer of each WebSocket (bytes). tungstenite allocates it eagerly and zeroes up to
+/// its size every time the socket is polled for reading: with its default of 128 KiB that
+/// memset was 46 % of the dashboard's CPU in the load bench (the push loop polls the read side
+/// after every push), and 6 MiB of RSS for 50 clients.
+pub const READ_BUFFER_BYTES: usize = 4 * 1024;
 
 /// The Content-Security-Policy of every response: our own scripts and styles only, no inline
 /// script, connections back to this server only.
@@ -177,13 +186,20 @@ fn busy() -> Response {
     r
 }
 
+/// Every push socket's limits: a small read side (the browser sends nothing but close and ping).
+fn configured(ws: WebSocketUpgrade) -> WebSocketUpgrade {
+    ws.read_buffer_size(READ_BUFFER_BYTES)
+        .max_message_size(MAX_CLIENT_MESSAGE_BYTES)
+        .max_frame_size(MAX_CLIENT_MESSAGE_BYTES)
+}
+
 async fn ws_range(State(s): State<AppState>, ws: WebSocketUpgrade) -> Response {
     let Some(slot) = ClientSlot::take(&s.clients) else {
         return busy();
     };
     let rx = s.hub.subscribe_range();
     let stop = s.stop.clone();
-    ws.on_upgrade(move |socket| push(socket, rx, stop, slot))
+    configured(ws).on_upgrade(move |socket| push(socket, rx, stop, slot))
 }
 
 async fn ws_pad(
@@ -198,7 +214,7 @@ async fn ws_pad(
         return not_found("pad names are ASCII letters, digits and '_'");
     };
     let stop = s.stop.clone();
-    ws.on_upgrade(move |socket| push(socket, rx, stop, slot))
+    configured(ws).on_upgrade(move |socket| push(socket, rx, stop, slot))
 }
 
 /// Sends the latest value of `rx` whenever it changes: never a backlog, one message in flight

@@ -56,41 +56,50 @@ fn on_sample(hub: &Hub, sinks: &[Arc<dyn Sink>], sample: &Sample) {
 
 /// Declares the subscribers on `session` and spawns the task that feeds `hub` (and `sinks`)
 /// until `stop` turns true.
+///
+/// Advice, status and wind (at most [`crate::hub::MAX_PAYLOAD_BYTES`] each) are applied in the
+/// subscriber's callback, on the Zenoh thread that received them: the range view is rebuilt
+/// before the next sample is read, and a sample never waits in our runtime's queue behind the
+/// browsers' push tasks (the load bench: wind put to push received). A preview may be 4 MiB of
+/// JSON, too long to decode on Zenoh's receiving thread: it goes through a channel to a task.
 pub async fn spawn(
     session: &Session,
     hub: Arc<Hub>,
     sinks: Vec<Arc<dyn Sink>>,
     mut stop: watch::Receiver<bool>,
 ) -> Result<JoinHandle<()>> {
-    let mut subs = Vec::new();
-    for topic in TOPICS {
+    let sinks: Arc<[Arc<dyn Sink>]> = sinks.into();
+    let declare_error = |key: &str, e: zenoh::Error| Error::Zenoh {
+        what: format!("declaring the subscriber on {key}"),
+        message: e.to_string(),
+    };
+    let mut inline = Vec::new();
+    for topic in [Topic::Advice, Topic::Status, Topic::Wind] {
         let key = keys::all_pads(hub.site(), topic);
+        let (hub, sinks) = (Arc::clone(&hub), Arc::clone(&sinks));
         let sub = session
             .declare_subscriber(key.clone())
+            .callback(move |sample| on_sample(&hub, &sinks, &sample))
             .await
-            .map_err(|e| Error::Zenoh {
-                what: format!("declaring the subscriber on {key}"),
-                message: e.to_string(),
-            })?;
-        subs.push(sub);
+            .map_err(|e| declare_error(&key, e))?;
+        inline.push(sub);
     }
-    let [advice, status, preview, wind]: [_; 4] = subs
-        .try_into()
-        .map_err(|_| Error::Key("four subscribers".into()))?;
+    let key = keys::all_pads(hub.site(), Topic::Preview);
+    let preview = session
+        .declare_subscriber(key.clone())
+        .await
+        .map_err(|e| declare_error(&key, e))?;
     Ok(tokio::spawn(async move {
         loop {
-            let sample = tokio::select! {
+            tokio::select! {
                 _ = stop.changed() => break,
-                s = advice.recv_async() => s,
-                s = status.recv_async() => s,
-                s = preview.recv_async() => s,
-                s = wind.recv_async() => s,
-            };
-            match sample {
-                Ok(s) => on_sample(&hub, &sinks, &s),
-                Err(_) => break,
+                s = preview.recv_async() => match s {
+                    Ok(s) => on_sample(&hub, &sinks, &s),
+                    Err(_) => break,
+                },
             }
         }
-        drop((advice, status, preview, wind));
+        // Dropping a subscriber undeclares it: no callback runs after this.
+        drop((inline, preview));
     }))
 }
