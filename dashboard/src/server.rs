@@ -280,3 +280,68 @@ pub async fn serve(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hub::Event;
+    use crate::state::Limits;
+    use futures_util::{SinkExt, StreamExt};
+    use tipoff_msgs::WindSample;
+    use tokio_tungstenite::tungstenite::Message as WsMessage;
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn push_socket_refuses_a_client_message_over_the_limit_and_keeps_a_small_one() {
+        let limits = Limits {
+            staleness_s: 10.0,
+            lost_after_s: 1.5,
+            site_limit_mps: None,
+        };
+        let hub = Hub::new("field", limits, None).expect("hub");
+        let (_stop_tx, stop_rx) = watch::channel(false);
+        let listener = TcpListener::bind("127.0.0.1:0").await.expect("bind");
+        let addr = listener.local_addr().expect("addr");
+        let app = router(Arc::clone(&hub), stop_rx);
+        tokio::spawn(serve(listener, app, None, std::future::pending()));
+        let url = format!("ws://{addr}/ws");
+        let wait = Duration::from_secs(5);
+
+        // A small message (a browser's ping-sized chatter) is read and ignored: pushes go on.
+        let (mut ws, _) = tokio_tungstenite::connect_async(&url)
+            .await
+            .expect("connect");
+        let first = tokio::time::timeout(wait, ws.next()).await.expect("a push");
+        assert!(matches!(first, Some(Ok(WsMessage::Text(_)))), "{first:?}");
+        ws.send(WsMessage::Text("hello".into()))
+            .await
+            .expect("send");
+        hub.apply(
+            "pad1",
+            Event::Wind(WindSample::new(4.5, 90.0)),
+            Instant::now(),
+        );
+        let next = tokio::time::timeout(wait, ws.next()).await.expect("a push");
+        let Some(Ok(WsMessage::Text(t))) = next else {
+            panic!("a push after a small message, got {next:?}");
+        };
+        assert!(t.as_str().contains("\"speed_mps\":4.5"), "{t}");
+
+        // One byte over the limit ends the connection instead of being buffered.
+        let big = "x".repeat(MAX_CLIENT_MESSAGE_BYTES + 1);
+        ws.send(WsMessage::Text(big.into())).await.expect("send");
+        let ended = tokio::time::timeout(wait, async {
+            loop {
+                match ws.next().await {
+                    None | Some(Err(_)) | Some(Ok(WsMessage::Close(_))) => break,
+                    Some(Ok(_)) => {}
+                }
+            }
+        })
+        .await;
+        assert!(
+            ended.is_ok(),
+            "a {} byte message should end the connection within {wait:?}",
+            MAX_CLIENT_MESSAGE_BYTES + 1
+        );
+    }
+}
