@@ -99,7 +99,7 @@ pub enum Transport {
     Ros2,
 }
 
-fn parse_transport(s: &str) -> Result<Transport, String> {
+pub(super) fn parse_transport(s: &str) -> Result<Transport, String> {
     match s {
         "zenoh" => Ok(Transport::Zenoh),
         "ros2" => Ok(Transport::Ros2),

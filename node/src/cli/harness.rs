@@ -1,6 +1,7 @@
 //! Harness commands: `tipoff pub wind|motor|rocket`, `tipoff echo advice|status|preview`,
 //! `tipoff get advice|preview`. Each opens its own Zenoh session (peer, connecting to
-//! `tcp/127.0.0.1:7447` unless told, multicast scouting off) and closes it when done.
+//! `tcp/127.0.0.1:7447` unless told, multicast scouting off) and closes it when done;
+//! `tipoff pub rocket --transport ros2` publishes on the pad's ROS 2 topic instead.
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -13,8 +14,14 @@ use tipoff_msgs::{
 use zenoh::Session;
 use zenoh::sample::Sample;
 
+use super::anemometer::{Transport, parse_transport};
 use super::common::ZenohArgs;
+use crate::transport::ros2::{self, settings::Ros2Settings};
 use crate::transport::zenoh::{self as zt, Role};
+
+/// How long `tipoff pub rocket --transport ros2` keeps its DDS writer after the publish, so that
+/// a lost fragment is still resent (ros2-client has no wait for acknowledgements).
+const ROS2_LINGER: Duration = Duration::from_secs(1);
 
 fn parse_encoding(s: &str) -> Result<Encoding, String> {
     match s {
@@ -61,9 +68,66 @@ pub struct PubRocketArgs {
     /// How long to wait for the node's subscriber (s).
     #[arg(long, default_value_t = 5.0)]
     pub wait_s: f64,
+    /// Where to publish: zenoh (key `tipoff/<site>/<pad>/rocket`), or ros2 (DDS, topic
+    /// `/tipoff/<pad>/rocket`; `--encoding` and the Zenoh flags but `--pad` then do not apply).
+    #[arg(long, default_value = "zenoh", value_parser = parse_transport)]
+    pub transport: Transport,
+    /// ROS 2: the DDS domain [default: ROS_DOMAIN_ID, else 0].
+    #[arg(long, value_name = "ID")]
+    pub ros_domain_id: Option<u16>,
+    /// ROS 2: an interface address DDS may use (repeatable) [default: 127.0.0.1].
+    #[arg(long = "ros-interface", value_name = "IPV4")]
+    pub ros_interfaces: Vec<std::net::Ipv4Addr>,
     /// Zenoh flags.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
+}
+
+/// Publishes `card` on the pad's ROS 2 rocket topic, after waiting for the node's reader.
+async fn publish_ros2_card(a: &PubRocketArgs, card: FlightCard) -> anyhow::Result<()> {
+    let pad = a.zenoh.pad()?;
+    let wait = seconds("--wait-s", a.wait_s)?;
+    let mut settings = Ros2Settings {
+        domain_id: a.ros_domain_id,
+        ..Ros2Settings::default()
+    };
+    if !a.ros_interfaces.is_empty() {
+        settings.interfaces = a.ros_interfaces.clone();
+    }
+    let topic = tipoff_msgs::ros2::topic(&pad, Topic::Rocket);
+    let context = ros2::context(&settings)?;
+    let mut node = ros2::new_node(&context, "/", "tipoff_pub_rocket")?;
+    let publisher =
+        ros2::tipoff_publisher::<FlightCard>(&mut node, &settings, &pad, Topic::Rocket)?;
+    let spinner = ros2::spawn_spinner(&mut node)?;
+    let matched = tokio::time::timeout(wait, publisher.wait_for_subscription(&node))
+        .await
+        .is_ok();
+    let result = if matched {
+        match publisher.async_publish(card).await {
+            Ok(()) => {
+                tokio::time::sleep(ROS2_LINGER).await;
+                eprintln!(
+                    "published 1 {} on ROS 2 topic {topic} (domain {})",
+                    FlightCard::NAME,
+                    settings.domain_id()?
+                );
+                Ok(())
+            }
+            Err(e) => Err(anyhow::anyhow!("publishing on ROS 2 topic {topic}: {e:?}")),
+        }
+    } else {
+        Err(anyhow::anyhow!(
+            "no subscriber on ROS 2 topic {topic} within {} s: is a node running on this DDS \
+             domain, and reachable on --ros-interface?",
+            a.wait_s
+        ))
+    };
+    drop(publisher);
+    drop(node);
+    let _ = tokio::time::timeout(ros2::SPINNER_STOP_TIMEOUT, spinner).await;
+    drop(context);
+    result
 }
 
 /// The flight card of `tipoff pub rocket`, checked as the node would check its fields and its
@@ -308,6 +372,9 @@ pub fn run_pub(cmd: PubCommand) -> anyhow::Result<ExitCode> {
             }
             PubCommand::Rocket(a) => {
                 let card = flight_card(&a)?;
+                if a.transport == Transport::Ros2 {
+                    return publish_ros2_card(&a, card).await;
+                }
                 publish(
                     &a.zenoh,
                     Topic::Rocket,

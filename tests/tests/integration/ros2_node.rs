@@ -1,7 +1,8 @@
 //! The node over ROS 2 (DDS via RustDDS), with publisher and subscriber nodes in this process:
 //! wind → advice, the site's wind from `tipoff anemometer --transport ros2`, motor change, bad
-//! input, stale wind, late joiner (transient-local), an anemometer topic, `--ros-args` remaps, `transport = "both"`; and the rmw_zenoh key layout and
-//! the RIHS01 hashes checked against rosbags.
+//! input, stale wind, late joiner (transient-local), an anemometer topic, `--ros-args` remaps,
+//! `transport = "both"`, flight cards (`tipoff pub rocket --transport ros2`, a foreign source
+//! refused); and the rmw_zenoh key layout and the RIHS01 hashes checked against rosbags.
 //!
 //! DDS discovery multicasts, so every test that opens DDS runs only inside a private network
 //! namespace with nothing but loopback: run plainly, each re-runs itself in one of its own
@@ -972,4 +973,116 @@ fn ros2_example_config_parses() {
     let c = NodeConfig::from_file(&repo().join("config/ros2.toml")).expect("config/ros2.toml");
     assert_eq!(c.transport, TransportKind::Ros2);
     assert_eq!(c.ros2, Ros2Settings::default());
+}
+
+/// Flight cards over ROS 2 (issue 15): `tipoff pub rocket --transport ros2` sends our Alpha III
+/// TOML on a C6-5 from an allowed source on `/tipoff/pad1/rocket`, and the node's advice on
+/// `/tipoff/pad1/advice` then names that rocket and motor; a card from a source not allowed,
+/// sent by a DDS writer in this process, is refused: an error status naming the source, the
+/// advice unchanged.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn ros2_flight_card_changes_rocket_foreign_source_refused() {
+    // Built before the namespace re-run, so that the run inside it finds the binary fresh.
+    let bin = crate::common::tipoff_bin();
+    if !dds_allowed("ros2_flight_card_changes_rocket_foreign_source_refused") {
+        return;
+    }
+    const ALLOWED: &str = "range-safety";
+    let mut c = config(21);
+    c.flight_card.allowed_sources = vec![ALLOWED.into()];
+    let node = start(&c).await;
+    let mut peer = Peer::new(21, "range_safety");
+    let wind = peer.publisher::<WindSample>(Topic::Wind);
+    let card = peer.publisher::<FlightCard>(Topic::Rocket);
+    let advice = peer.subscription::<LaunchAdvice>(Topic::Advice);
+    let status = peer.subscription::<NodeStatus>(Topic::Status);
+    peer.matched(&wind).await;
+    peer.matched(&card).await;
+    let first = publish_until(
+        &wind,
+        &WindSample::new(3.0, 270.0),
+        &advice,
+        "the configured rocket's advice",
+        |a| a.wind_samples >= 1,
+    )
+    .await;
+    assert_eq!(
+        first.rocket, "Report validation rocket (Table 1)",
+        "{first:?}"
+    );
+    assert!(!first.motor.starts_with("C6"), "{first:?}");
+
+    // The allowed card, from the CLI as its own process over DDS.
+    let alpha = repo().join("config/rockets/estes-alpha-iii.toml");
+    let out = Command::new(&bin)
+        .args(["pub", "rocket"])
+        .arg(&alpha)
+        .args([
+            "--motor",
+            "C6-5",
+            "--flyer",
+            "Grace Hopper",
+            "--source",
+            ALLOWED,
+        ])
+        .args(["--transport", "ros2", "--ros-domain-id", "21", "--pad", PAD])
+        .args(["--wait-s", "15"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("tipoff pub rocket runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "tipoff pub rocket: {stderr}");
+    assert!(
+        stderr.contains("on ROS 2 topic /tipoff/pad1/rocket (domain 21)"),
+        "{stderr}"
+    );
+    let alpha_advice = next(&advice, "the card's advice", |a| {
+        a.rocket == "Estes Alpha III"
+    })
+    .await;
+    assert!(alpha_advice.motor.starts_with("C6"), "{alpha_advice:?}");
+    assert!(alpha_advice.seq > first.seq, "{alpha_advice:?}");
+    assert!(
+        (alpha_advice.apogee_m - first.apogee_m).abs() > 1e-3 * first.apogee_m,
+        "another rocket and motor, other figures: {} vs {}",
+        alpha_advice.apogee_m,
+        first.apogee_m
+    );
+    alpha_advice.validate().expect("valid advice");
+    next(&status, "status after the card", |s| {
+        s.motor.starts_with("C6")
+    })
+    .await;
+
+    // A card from a source the node does not allow (another rocket, so that a wrongly accepted
+    // card would show in the advice): refused, the advice unchanged.
+    let text = std::fs::read(repo().join("config/rockets/report-validation.toml")).expect("toml");
+    let foreign = FlightCard::new("Mallory", "report-validation.toml", text)
+        .with_motor("A8-3")
+        .from_source("intruder");
+    card.async_publish(foreign).await.expect("publish the card");
+    let needle = "rocket: source \"intruder\" may not send a flight card (allowed: range-safety)";
+    let s = next(&status, "the refusal", |s| s.last_error.contains(needle)).await;
+    assert_eq!(s.state, NodeState::Error, "{s:?}");
+    assert!(s.bad_inputs >= 1, "{s:?}");
+    // Drain what was queued before the refusal, then take a fresh advice.
+    while matches!(advice.take(), Ok(Some(_))) {}
+    let after = next(&advice, "the advice after the refusal", |_| true).await;
+    assert_eq!(
+        (
+            after.rocket.as_str(),
+            after.motor.as_str(),
+            after.apogee_m,
+            after.tilt_deg
+        ),
+        (
+            alpha_advice.rocket.as_str(),
+            alpha_advice.motor.as_str(),
+            alpha_advice.apogee_m,
+            alpha_advice.tilt_deg
+        ),
+        "advice unchanged"
+    );
+    peer.close().await;
+    stop(node).await;
 }
