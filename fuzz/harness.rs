@@ -264,11 +264,12 @@ pub fn limits_from(b: &mut Bytes<'_>) -> Limits {
 
 /// A recovery field on about three setups in eight: a circle about the pad (20 m to 3 km), or
 /// a quadrilateral about a point near it (its corners 10 m to 2 km out along four directions),
-/// so that some landings fall inside, some outside and some on the way.
+/// so that some landings fall inside, some outside and some on the way. A zero byte (and the
+/// end of a short stream) gives none.
 pub fn field_from(b: &mut Bytes<'_>) -> Option<Field> {
     match b.u8() % 8 {
-        0 | 1 => Some(Field::circle(b.range(20.0, 3000.0))),
-        2 => {
+        5 | 6 => Some(Field::circle(b.range(20.0, 3000.0))),
+        7 => {
             let (east, north) = (b.range(-300.0, 300.0), b.range(-300.0, 300.0));
             let turn = b.range(0.0, 90.0);
             let points = (0..4)
@@ -766,16 +767,16 @@ impl GoCounter {
     }
 }
 
-/// Panics when fewer than `floor_per_mille` ‰ of `runs` had a GO with a recovery field (the
-/// oracle's field check would be vacuous).
+/// Panics when fewer than `floor_ppm` parts per million of `runs` had a GO with a recovery
+/// field (the oracle's field check would be vacuous).
 pub fn assert_field_go_floor(
     what: &str,
     (runs, with_field, field_go): (u64, u64, u64),
-    floor_per_mille: u64,
+    floor_ppm: u64,
 ) {
     assert!(
-        field_go * 1000 >= floor_per_mille * runs,
-        "{what}: only {field_go} of {runs} runs ({with_field} with a recovery field) produced a GO with a field, below the floor of {floor_per_mille} per mille: the oracle's field check would be vacuous"
+        field_go * 1_000_000 >= floor_ppm * runs,
+        "{what}: only {field_go} of {runs} runs ({with_field} with a recovery field) produced a GO with a field, below the floor of {floor_ppm} per million: the oracle's field check would be vacuous"
     );
 }
 

@@ -72,8 +72,9 @@ proptest! {
     }
 }
 
-/// Runs with a GO under a recovery field, per mille, below which the advisor streams fail.
-const FIELD_GO_FLOOR_PER_MILLE: u64 = 20;
+/// Runs with a GO under a recovery field, per million (2 %), below which the advisor streams
+/// fail.
+const FIELD_GO_FLOOR_PPM: u64 = 20_000;
 
 /// Random byte streams through the advisor, every advice checked by the oracle; the runs that
 /// produced a GO are counted and must be at least 10 % of them (about 4 in 10 are: 155 of 400),
@@ -99,7 +100,7 @@ fn advisor_random_operation_streams_keep_invariants() {
         counts.1, counts.0, counts.2, field.2, field.1
     );
     harness::assert_go_floor("advisor streams", counts, 100);
-    harness::assert_field_go_floor("advisor streams", field, FIELD_GO_FLOOR_PER_MILLE);
+    harness::assert_field_go_floor("advisor streams", field, FIELD_GO_FLOOR_PPM);
 }
 
 proptest! {
