@@ -86,7 +86,8 @@ pub struct LaunchAdvice {
     pub critical_wind_mps: f64,
     /// Static margin (calibers).
     pub static_margin_cal: f64,
-    /// Predicted landing point east of the pad (m); 0 when none was predicted.
+    /// Predicted landing point east of the pad (m); 0 when none was predicted. Flown for this
+    /// advice when a field is configured; without one, the latest preview's landing.
     #[serde(default)]
     pub landing_east_m: f64,
     /// Predicted landing point north of the pad (m).

@@ -243,6 +243,9 @@ pub struct Advisor {
     motor_seq: u64,
     /// Every wind source heard, for the status; the newest used, for the advice.
     wind_sources: WindSources,
+    /// The latest preview's landing point for the motor in force: the advice's landing when no
+    /// field is configured (the in-line flight is then not flown).
+    preview_landing: Option<tipoff_estimator::field::LandingPoint>,
 }
 
 impl Advisor {
@@ -273,6 +276,7 @@ impl Advisor {
             recovery: None,
             motor_seq: 0,
             wind_sources: WindSources::default(),
+            preview_landing: None,
         };
         if let Some(m) = motor {
             let delay = advisor.settings.landing.default_delay_s;
@@ -489,6 +493,7 @@ impl Advisor {
             Ok(active) => {
                 self.motor = Some(active);
                 self.ellipse = None;
+                self.preview_landing = None;
                 self.recovery = None;
                 self.motor_seq = self.seq;
                 self.input_bad = false;
@@ -508,6 +513,7 @@ impl Advisor {
                 self.motor = Some(active);
                 // As for a new motor: the ellipse of the old flight no longer applies.
                 self.ellipse = None;
+                self.preview_landing = None;
                 self.motor_seq = self.seq;
                 self.card = Some(CardInForce {
                     flyer: card.flyer,
@@ -616,6 +622,25 @@ impl Advisor {
         ]
         .iter()
         .all(|v| v.is_finite());
+        let ours = preview.advice_seq > self.motor_seq && preview.advice_seq <= self.seq;
+        if ours
+            && s.outcome == "landed"
+            && [
+                s.landing_distance_m,
+                s.landing_bearing_deg,
+                s.landing_east_m,
+                s.landing_north_m,
+            ]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            self.preview_landing = Some(tipoff_estimator::field::LandingPoint {
+                east_m: s.landing_east_m,
+                north_m: s.landing_north_m,
+                distance_m: s.landing_distance_m,
+                bearing_deg: s.landing_bearing_deg,
+            });
+        }
         let usable = finite
             && ellipse.landed >= MIN_LANDED
             && ellipse.semi_major_m >= 0.0
@@ -914,6 +939,18 @@ impl Advisor {
     /// the field check when a field is configured (the verdict reads it). A failed flight (or a
     /// panic) predicts no landing, which the field check counts as outside.
     fn predict_landing(&self, est: &mut Estimate, active: &ActiveMotor, cond: &Conditions) {
+        // Without a field the landing cannot change the verdict (there is no field check), so
+        // the flight to the ground (≈ 0.8 ms in release, nearly all of a recompute; 24 pads on
+        // 2 cores serialise it) is not flown in line: the advice carries the latest preview's
+        // landing (the previewer flies the same flight at its bounded rate, for an earlier
+        // advice's wind), none before the first preview. With a field it is flown at every
+        // recompute, for the current wind and tilt.
+        if self.settings.landing.field.is_none() {
+            est.landing = self.preview_landing;
+            est.landing_ellipse = None;
+            est.field = None;
+            return;
+        }
         let options = LandingOptions {
             wind_profile: self.settings.landing.wind_profile,
             ejection_delay_s: active.delay_s,
@@ -1362,10 +1399,20 @@ mod tests {
     #[test]
     fn landing_in_the_advice_and_a_small_field_is_no_go() {
         let mut a = advisor();
+        let u = a.on_wind(t(1.0), wind(4.0, 270.0, None));
+        // No field: no flight in line, the landing comes with the preview.
+        assert_eq!(u.advice.expect("advice").landing_distance_m, 0.0);
+        let request = u.preview.expect("preview");
+        let (summary, samples) = crate::preview::SimPreviewer
+            .preview(&request)
+            .expect("preview");
+        let msg = crate::preview::preview_message(&request, t(1.2), summary.clone(), samples);
+        a.on_preview(t(1.2), &msg);
         let adv = a
-            .on_wind(t(1.0), wind(4.0, 270.0, None))
+            .on_wind(t(1.5), wind(4.0, 270.0, Some(4.5)))
             .advice
             .expect("advice");
+        assert_eq!(adv.landing_distance_m, summary.landing_distance_m);
         // The validation rocket's streamer drifts east; no field: nothing checked.
         assert!(adv.landing_distance_m > 20.0, "{adv:?}");
         assert!(
