@@ -412,8 +412,11 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     // the ground's trajectory: up to ≈ 7 MB seen under the whole suite) that are gone by a later
     // report, so a median of the reports rises and falls with how busy the machine is. An
     // unbounded queue would hold ≥ 100 bytes more for every sample received, ≥ 7 MB over the
-    // 7 s after the 3 s mark, and raise the floor of every later 2 s span. Allowed: 1 MB more
-    // for the floor of each 2 s span after 3 s and at the end, 64 MB at the peak.
+    // 7 s after the 3 s mark, and raise the floor of every later 2 s span. Allowed: 4 MB more
+    // for the floor of each 2 s span after 3 s (a span late in the flood holds few reports, and
+    // under the whole suite its floor was seen 1.25 MB up while the end came back to the 3 s
+    // figure; an unbounded queue adds >= 6 MB by the 9 s span), 1 MB at the end, 64 MB at the
+    // peak.
     assert!(
         end_heap_kb > 0 && heap.len() > 20,
         "the binary counts its heap: {heap:?}"
@@ -435,7 +438,7 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
         .unwrap_or(end_heap_kb);
     assert!(
         floors.len() >= 3
-            && highest_floor_kb.saturating_sub(heap_3s_kb) < 1024
+            && highest_floor_kb.saturating_sub(heap_3s_kb) < 4 * 1024
             && end_heap_kb.saturating_sub(heap_3s_kb) < 1024
             && heap_max_kb < 64 * 1024,
         "the node's heap grew from {heap_3s_kb} kB (3 s) to floors {floors:?} (2 s spans), a \
