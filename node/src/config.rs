@@ -24,6 +24,8 @@ pub use crate::transport::ros2::settings::{Ros2Settings, TransportKind};
 pub const DEFAULT_SITE: &str = "field";
 /// Default pad name.
 pub const DEFAULT_PAD: &str = "pad1";
+/// Most pads one node serves (`pads`): each is a set of subscriptions, publishers and tasks.
+pub const MAX_PADS: usize = 64;
 /// Default launcher (rail or rod) length (m).
 pub const DEFAULT_LAUNCHER_M: f64 = 1.0;
 /// Default wind window span (s): tilt uses the mean, gust the max, over this span.
@@ -467,9 +469,6 @@ impl RawAnemometer {
 fn default_site() -> String {
     DEFAULT_SITE.into()
 }
-fn default_pad() -> String {
-    DEFAULT_PAD.into()
-}
 
 /// `config/node.toml` as written.
 #[derive(Deserialize, Clone, Debug)]
@@ -478,9 +477,14 @@ pub struct RawConfig {
     /// Site name.
     #[serde(default = "default_site")]
     pub site: String,
-    /// Pad name.
-    #[serde(default = "default_pad")]
-    pub pad: String,
+    /// Pad name (default "pad1"); give `pad` or `pads`, not both.
+    #[serde(default)]
+    pub pad: Option<String>,
+    /// Every pad this one node serves (a range on one machine): each has its own keys, advisor,
+    /// flight card and record, all with this file's rocket and settings until a flight card
+    /// says otherwise; empty: the one `pad`.
+    #[serde(default)]
+    pub pads: Vec<String>,
     /// Rocket file, relative to the config file's folder.
     pub rocket: PathBuf,
     /// Default motor (catalog name) until a selection arrives; none: the rocket's own.
@@ -555,8 +559,11 @@ pub struct RawConfig {
 pub struct NodeConfig {
     /// Site name (a valid key chunk).
     pub site: String,
-    /// Pad name (a valid key chunk).
+    /// Pad name (a valid key chunk); with several [`pads`](Self::pads), the first of them.
     pub pad: String,
+    /// Every pad this node serves when it serves several (`pad` is the first); empty: `pad`
+    /// alone. See [`NodeConfig::served_pads`].
+    pub pads: Vec<String>,
     /// Rocket file.
     pub rocket: PathBuf,
     /// Default motor name.
@@ -638,7 +645,19 @@ impl NodeConfig {
         if let Err(e) = keys::validate_name("site", &raw.site) {
             errors.push(e.to_string());
         }
-        if let Err(e) = keys::validate_name("pad", &raw.pad) {
+        let pad = match (&raw.pad, raw.pads.first()) {
+            (Some(_), Some(_)) => {
+                errors.push(
+                    "give `pad` (the one pad this node serves) or `pads` (several), not both"
+                        .into(),
+                );
+                DEFAULT_PAD.to_string()
+            }
+            (Some(p), None) => p.clone(),
+            (None, Some(p)) => p.clone(),
+            (None, None) => DEFAULT_PAD.to_string(),
+        };
+        if let Err(e) = keys::validate_name("pad", &pad) {
             errors.push(e.to_string());
         }
         check_positive(&mut errors, "launch.launcher_m", raw.launch.launcher_m, "m");
@@ -747,9 +766,10 @@ impl NodeConfig {
         zenoh.tls_ca = zenoh.tls_ca.map(resolve);
         zenoh.tls_cert = zenoh.tls_cert.map(resolve);
         zenoh.tls_key = zenoh.tls_key.map(resolve);
-        Ok(NodeConfig {
+        let config = NodeConfig {
             site: raw.site,
-            pad: raw.pad,
+            pad,
+            pads: raw.pads,
             rocket: resolve(raw.rocket),
             motor: raw.motor,
             motor_manufacturer: raw.motor_manufacturer,
@@ -774,7 +794,65 @@ impl NodeConfig {
                 dir: raw.record.dir.map(resolve),
             },
             anemometers,
-        })
+        };
+        config.check_pads().map_err(|e| vec![e])?;
+        Ok(config)
+    }
+
+    /// Every pad this node serves, the first being [`pad`](Self::pad).
+    pub fn served_pads(&self) -> Vec<String> {
+        if self.pads.is_empty() {
+            vec![self.pad.clone()]
+        } else {
+            self.pads.clone()
+        }
+    }
+
+    /// Checks `pads` (from the file or `--pads`): at most [`MAX_PADS`], each a valid key chunk,
+    /// none twice, `pad` the first; several pads only on Zenoh, and no `pad_only` anemometer
+    /// (whose pad would it be?).
+    pub fn check_pads(&self) -> std::result::Result<(), String> {
+        if self.pads.is_empty() {
+            return Ok(());
+        }
+        if self.pads.len() > MAX_PADS {
+            return Err(format!(
+                "pads: at most {MAX_PADS} pads per node, got {}",
+                self.pads.len()
+            ));
+        }
+        for p in &self.pads {
+            keys::validate_name("pads", p).map_err(|e| e.to_string())?;
+        }
+        let mut sorted: Vec<&str> = self.pads.iter().map(String::as_str).collect();
+        sorted.sort_unstable();
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!("pads: {:?} is given twice", w[0]));
+        }
+        if self.pads[0] != self.pad {
+            return Err(format!(
+                "pads: the first pad is {:?} but pad is {:?}",
+                self.pads[0], self.pad
+            ));
+        }
+        if self.pads.len() > 1 {
+            if self.transport != TransportKind::Zenoh || self.ros2.rmw_zenoh {
+                return Err(format!(
+                    "pads: a node serving {} pads runs on Zenoh only (transport = \"zenoh\", \
+                     ros2.rmw_zenoh = false); run one node per pad for ROS 2",
+                    self.pads.len()
+                ));
+            }
+            if let Some(a) = self.anemometers.iter().find(|a| a.pad_only) {
+                return Err(format!(
+                    "pads: anemometer {:?} has pad_only = true, but this node serves {} pads; \
+                     publish it on the site's key (pad_only = false)",
+                    a.spec.source,
+                    self.pads.len()
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// A config with every default, for `rocket` (tests and embedding).
@@ -782,6 +860,7 @@ impl NodeConfig {
         NodeConfig {
             site: DEFAULT_SITE.into(),
             pad: DEFAULT_PAD.into(),
+            pads: Vec::new(),
             rocket: rocket.into(),
             motor: None,
             motor_manufacturer: None,
@@ -980,6 +1059,52 @@ mod tests {
         ] {
             assert!(e.contains(part), "{part} missing in {e}");
         }
+    }
+
+    #[test]
+    fn pads_one_node_serves_several() {
+        let parse = |extra: &str| {
+            NodeConfig::from_toml_str(
+                &format!("rocket = \"r.toml\"\n{extra}"),
+                "t.toml",
+                Path::new("."),
+            )
+        };
+        let c = parse("pads = [\"pad01\", \"pad02\", \"pad03\"]\n").expect("three pads");
+        assert_eq!(c.pad, "pad01", "the first pad is `pad`");
+        assert_eq!(c.served_pads(), ["pad01", "pad02", "pad03"]);
+        let one = parse("pad = \"east\"\n").expect("one pad");
+        assert_eq!(one.served_pads(), ["east"]);
+        assert_eq!(parse("").expect("default").served_pads(), [DEFAULT_PAD]);
+        for (extra, part) in [
+            (
+                "pad = \"a\"\npads = [\"a\", \"b\"]\n",
+                "give `pad` (the one pad this node serves) or `pads`",
+            ),
+            (
+                "pads = [\"a\", \"b\", \"a\"]\n",
+                "pads: \"a\" is given twice",
+            ),
+            ("pads = [\"a\", \"no way\"]\n", "\"no way\""),
+            (
+                "pads = [\"a\", \"b\"]\ntransport = \"both\"\n",
+                "a node serving 2 pads runs on Zenoh only",
+            ),
+            (
+                "pads = [\"a\", \"b\"]\n[[anemometer]]\nnmea = \"udp:127.0.0.1:10110\"\nsource = \"mast\"\npad_only = true\n",
+                "anemometer \"mast\" has pad_only = true, but this node serves 2 pads",
+            ),
+        ] {
+            let e = parse(extra).expect_err(extra).to_string();
+            assert!(e.contains(part), "{part} missing in {e}");
+        }
+        let many: Vec<String> = (0..=MAX_PADS).map(|i| format!("\"p{i}\"")).collect();
+        let e = parse(&format!("pads = [{}]\n", many.join(", ")))
+            .expect_err("too many")
+            .to_string();
+        assert!(e.contains(&format!("at most {MAX_PADS} pads")), "{e}");
+        // One pad in `pads` may be pad_only's pad, and any transport.
+        parse("pads = [\"a\"]\ntransport = \"both\"\n").expect("one pad in pads");
     }
 
     #[test]

@@ -111,6 +111,24 @@ pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
     Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
 }
 
+/// One advisor per pad the config serves ([`NodeConfig::served_pads`]), each loaded as
+/// [`load_advisor`] loads the one pad's, with its own pad name.
+pub fn load_advisors(config: &NodeConfig, now: Time) -> Result<Vec<Advisor>> {
+    config.check_pads().map_err(|message| Error::Config {
+        file: "pads".into(),
+        message,
+    })?;
+    config
+        .served_pads()
+        .into_iter()
+        .map(|pad| {
+            let mut c = config.clone();
+            c.pad = pad;
+            load_advisor(&c, now)
+        })
+        .collect()
+}
+
 /// The options of the `tipoff` binary: its previewer when previews are enabled.
 pub fn default_options(config: &NodeConfig) -> NodeOptions {
     NodeOptions {
@@ -122,20 +140,25 @@ pub fn default_options(config: &NodeConfig) -> NodeOptions {
     }
 }
 
-/// Starts a node for `config` (for tests and the demo, which need its locators).
+/// Starts a node for `config`, serving every pad it names (for tests and the demo, which need
+/// its locators).
 pub async fn start(config: &NodeConfig, options: NodeOptions) -> Result<NodeHandle> {
-    let advisor = load_advisor(config, zt::now())?;
-    zt::start_node(config, advisor, options).await
+    let advisors = load_advisors(config, zt::now())?;
+    zt::start_node_pads(config, advisors, options).await
 }
 
 /// Runs the node for `config` until `shutdown` resolves; then every task is awaited and the
 /// session closed.
 pub async fn run(config: NodeConfig, shutdown: impl Future<Output = ()>) -> Result<()> {
     let options = default_options(&config);
+    config.check_pads().map_err(|message| Error::Config {
+        file: "pads".into(),
+        message,
+    })?;
     if config.transport != crate::config::TransportKind::Zenoh || config.ros2.rmw_zenoh {
         // ROS 2 and/or rmw_zenoh around the same node (issue 7).
         return crate::transport::stack::run(&config, options, shutdown).await;
     }
-    let advisor = load_advisor(&config, zt::now())?;
-    zt::run_until(&config, advisor, options, shutdown).await
+    let advisors = load_advisors(&config, zt::now())?;
+    zt::run_until(&config, advisors, options, shutdown).await
 }

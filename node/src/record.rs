@@ -5,7 +5,9 @@
 //!   folder (`tipoff run --record-dir DIR`, or `[record] dir`), profile `ros2`.
 //! - Channels are the pad's ROS 2 topics
 //!   (`/tipoff/<pad>/{wind,motor,rocket,advice,preview,status}`; `rocket` holds each flight card
-//!   received, the rocket file's bytes in it),
+//!   received, the rocket file's bytes in it), and the site's wind `/tipoff/wind` (the samples
+//!   the node took from the site's key while the pad's own wind was not fresh; a replay feeds
+//!   them to the advisor as site wind),
 //!   message encoding `cdr`, with `ros2msg` schemas: the `.msg` text of
 //!   `msgs/ros2/tipoff_msgs/msg/` followed by each type it uses (`MSG: builtin_interfaces/Time`,
 //!   …), as rosbag2 writes them, so Foxglove and `ros2 bag` read the file. Payloads are the CDR
@@ -46,7 +48,8 @@ use tipoff_estimator::motor::Catalog;
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::{
     Encoding, FlightCard, LaunchAdvice, Message, MotorSelection, NodeStatus, Time, Topic,
-    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, WindSourceStatus, ros2,
+    TrajectoryPreview, TrajectorySample, TrajectorySummary, WindSample, WindSourceStatus, keys,
+    ros2,
 };
 use tracing::{info, warn};
 
@@ -54,6 +57,7 @@ use crate::advisor::{Advisor, AdvisorSettings, Update};
 use crate::config::NodeConfig;
 use crate::error::{Error, Result};
 use crate::safety::WindOracle;
+use crate::wind_source::WindOrigin;
 
 /// Longest time between two flushes of the file (a chunk ends and the OS gets the bytes).
 pub const FLUSH_PERIOD: Duration = Duration::from_secs(1);
@@ -217,8 +221,11 @@ impl RecordedSetup {
 /// One message for the record.
 #[derive(Clone, Debug)]
 pub enum Entry {
-    /// A wind sample received.
+    /// A wind sample received on the pad's own key (`/tipoff/<pad>/wind` in the record).
     Wind(WindSample),
+    /// A wind sample received on the site's key (`/tipoff/wind` in the record), taken while the
+    /// pad's own wind was not fresh.
+    SiteWind(WindSample),
     /// A motor selection received.
     Motor(MotorSelection),
     /// A flight card received.
@@ -290,8 +297,17 @@ pub struct RecordFile {
     thread: Option<JoinHandle<RecordSummary>>,
 }
 
+/// A channel of the record: a topic's messages, a topic's undecodable payloads, or the site's
+/// wind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Channel {
+    Message(Topic),
+    Undecodable(Topic),
+    SiteWind,
+}
+
 struct Channels {
-    ids: HashMap<(Topic, bool), (u16, String)>,
+    ids: HashMap<Channel, (u16, String)>,
 }
 
 fn add_channel<T: Message>(
@@ -299,12 +315,18 @@ fn add_channel<T: Message>(
     pad: &str,
     topic: Topic,
 ) -> mcap::McapResult<(u16, String)> {
+    add_named_channel::<T>(w, ros2::topic(pad, topic))
+}
+
+fn add_named_channel<T: Message>(
+    w: &mut mcap::Writer<BufWriter<File>>,
+    name: String,
+) -> mcap::McapResult<(u16, String)> {
     let schema = w.add_schema(
         T::TYPE_NAME,
         SCHEMA_ENCODING,
         ros2msg_schema::<T>().as_bytes(),
     )?;
-    let name = ros2::topic(pad, topic);
     let id = w.add_channel(schema, &name, MESSAGE_ENCODING, &BTreeMap::new())?;
     Ok((id, name))
 }
@@ -313,54 +335,60 @@ impl Channels {
     fn declare(w: &mut mcap::Writer<BufWriter<File>>, pad: &str) -> mcap::McapResult<Self> {
         let mut ids = HashMap::new();
         ids.insert(
-            (Topic::Wind, false),
+            Channel::Message(Topic::Wind),
             add_channel::<WindSample>(w, pad, Topic::Wind)?,
         );
         ids.insert(
-            (Topic::Motor, false),
+            Channel::Message(Topic::Motor),
             add_channel::<MotorSelection>(w, pad, Topic::Motor)?,
         );
         ids.insert(
-            (Topic::Rocket, false),
+            Channel::Message(Topic::Rocket),
             add_channel::<FlightCard>(w, pad, Topic::Rocket)?,
         );
         ids.insert(
-            (Topic::Advice, false),
+            Channel::Message(Topic::Advice),
             add_channel::<LaunchAdvice>(w, pad, Topic::Advice)?,
         );
         ids.insert(
-            (Topic::Preview, false),
+            Channel::Message(Topic::Preview),
             add_channel::<TrajectoryPreview>(w, pad, Topic::Preview)?,
         );
         ids.insert(
-            (Topic::Status, false),
+            Channel::Message(Topic::Status),
             add_channel::<NodeStatus>(w, pad, Topic::Status)?,
         );
         for topic in [Topic::Wind, Topic::Motor, Topic::Rocket] {
             let name = format!("{}/undecodable", ros2::topic(pad, topic));
             let id = w.add_channel(0, &name, RAW_ENCODING, &BTreeMap::new())?;
-            ids.insert((topic, true), (id, name));
+            ids.insert(Channel::Undecodable(topic), (id, name));
         }
+        ids.insert(
+            Channel::SiteWind,
+            add_named_channel::<WindSample>(w, ros2::SITE_WIND_TOPIC.to_string())?,
+        );
         Ok(Self { ids })
     }
 
-    fn get(&self, topic: Topic, raw: bool) -> &(u16, String) {
+    fn get(&self, channel: Channel) -> &(u16, String) {
         self.ids
-            .get(&(topic, raw))
+            .get(&channel)
             .expect("every topic has a channel, and every input a raw one")
     }
 }
 
-fn encode_entry(entry: &Entry) -> tipoff_msgs::Result<(Topic, bool, Time, Vec<u8>)> {
+fn encode_entry(entry: &Entry) -> tipoff_msgs::Result<(Channel, Time, Vec<u8>)> {
     let cdr = Encoding::Cdr;
+    let msg = Channel::Message;
     Ok(match entry {
-        Entry::Wind(m) => (Topic::Wind, false, m.stamp, cdr.encode(m)?),
-        Entry::Motor(m) => (Topic::Motor, false, m.stamp, cdr.encode(m)?),
-        Entry::FlightCard(m) => (Topic::Rocket, false, m.stamp, cdr.encode(m)?),
-        Entry::Undecodable(t, bytes) => (*t, true, Time::ZERO, bytes.clone()),
-        Entry::Advice(m) => (Topic::Advice, false, m.stamp, cdr.encode(m)?),
-        Entry::Status(m) => (Topic::Status, false, m.stamp, cdr.encode(m)?),
-        Entry::Preview(m) => (Topic::Preview, false, m.stamp, cdr.encode(m)?),
+        Entry::Wind(m) => (msg(Topic::Wind), m.stamp, cdr.encode(m)?),
+        Entry::SiteWind(m) => (Channel::SiteWind, m.stamp, cdr.encode(m)?),
+        Entry::Motor(m) => (msg(Topic::Motor), m.stamp, cdr.encode(m)?),
+        Entry::FlightCard(m) => (msg(Topic::Rocket), m.stamp, cdr.encode(m)?),
+        Entry::Undecodable(t, bytes) => (Channel::Undecodable(*t), Time::ZERO, bytes.clone()),
+        Entry::Advice(m) => (msg(Topic::Advice), m.stamp, cdr.encode(m)?),
+        Entry::Status(m) => (msg(Topic::Status), m.stamp, cdr.encode(m)?),
+        Entry::Preview(m) => (msg(Topic::Preview), m.stamp, cdr.encode(m)?),
     })
 }
 
@@ -379,7 +407,7 @@ impl WriterState {
             self.summary.lost += 1;
             return;
         }
-        let (topic, raw, stamp, data) = match encode_entry(entry) {
+        let (channel, stamp, data) = match encode_entry(entry) {
             Ok(x) => x,
             Err(e) => {
                 warn!(error = %e, "record: a message does not encode; left out");
@@ -387,7 +415,7 @@ impl WriterState {
                 return;
             }
         };
-        let (channel_id, name) = self.channels.get(topic, raw);
+        let (channel_id, name) = self.channels.get(channel);
         self.sequence = self.sequence.wrapping_add(1);
         let header = mcap::records::MessageHeader {
             channel_id: *channel_id,
@@ -645,6 +673,7 @@ fn decode_entry(topic: &str, data: &[u8]) -> std::result::Result<Option<Entry>, 
     let cdr = Encoding::Cdr;
     let e = |e: tipoff_msgs::Error| e.to_string();
     Ok(match parts.as_slice() {
+        ["tipoff", keys::SITE_WIND] => Some(Entry::SiteWind(cdr.decode(data).map_err(e)?)),
         ["tipoff", _, t] => match Topic::parse(t) {
             Some(Topic::Wind) => Some(Entry::Wind(cdr.decode(data).map_err(e)?)),
             Some(Topic::Motor) => Some(Entry::Motor(cdr.decode(data).map_err(e)?)),
@@ -1005,7 +1034,12 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
             Entry::Wind(w) => {
                 report.inputs += 1;
                 oracle.wind(now, w);
-                advisor.on_wind(now, w.clone());
+                advisor.on_wind_from(now, w.clone(), WindOrigin::Pad);
+            }
+            Entry::SiteWind(w) => {
+                report.inputs += 1;
+                oracle.wind(now, w);
+                advisor.on_wind_from(now, w.clone(), WindOrigin::Site);
             }
             Entry::Motor(m) => {
                 report.inputs += 1;

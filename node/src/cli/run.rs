@@ -33,6 +33,16 @@ pub struct RunArgs {
     /// Where `--demo` serves the dashboard (a free port if this one is taken).
     #[arg(long, value_name = "ADDR:PORT", default_value = tipoff_dashboard::DEFAULT_HTTP_ADDR)]
     pub dashboard_http: std::net::SocketAddr,
+    /// Serve several pads from this one node, comma-separated (`--pads pad01,pad02,pad03`):
+    /// each with its own keys, advisor, flight card and record, all on one Zenoh session;
+    /// overrides the config's `pad`/`pads` (Zenoh only).
+    #[arg(
+        long,
+        value_name = "PAD,...",
+        value_delimiter = ',',
+        conflicts_with = "pad"
+    )]
+    pub pads: Vec<String>,
     /// Stop after this many seconds (default: run until SIGINT or SIGTERM).
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
@@ -58,6 +68,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     if args.zenoh.pad.is_some() {
         config.pad = args.zenoh.pad()?;
+        config.pads.clear();
+    }
+    if let Some(first) = args.pads.first() {
+        config.pad = first.clone();
+        config.pads = args.pads.clone();
     }
     config.zenoh.apply(&args.zenoh.settings());
     if let Some(dir) = &args.record_dir {
@@ -66,6 +81,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(ros_args) = &args.ros_args {
         config.ros2.apply_ros_args(ros_args, &config.pad)?;
     }
+    config
+        .check_pads()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.config.display()))?;
     if args.demo && args.zenoh.listen.is_empty() && config.zenoh.config_file.is_none() {
         // The demo must not collide with a node already on the default port.
         let proto = if config.zenoh.tls_on() { "tls" } else { "tcp" };

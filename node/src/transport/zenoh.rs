@@ -1,6 +1,8 @@
 //! The node over Zenoh, and the client side the harness commands, the demo and the tests use.
 //!
-//! One session per node. Inputs: subscribers on `wind` (the pad's, and the site's
+//! One session per node, serving one pad or several ([`start_node_pads`]: `pads` in the config,
+//! `tipoff run --pads`); each pad has its own declarations, tasks, advisor and record on that
+//! session, as if it ran alone. Per pad, inputs: subscribers on `wind` (the pad's, and the site's
 //! `tipoff/<site>/wind` unless the pad's own is fresh: [`crate::wind_source`]), `motor` and
 //! `rocket` (flight cards), decoded by the encoding each sample carries (the configured one when
 //! it carries none); a card payload past [`tipoff_msgs::flight_card::MAX_PAYLOAD_BYTES`] is
@@ -330,16 +332,22 @@ pub struct NodeOptions {
     pub previewer: Option<Arc<dyn Previewer>>,
 }
 
-/// A running node: its session, tasks and advisor.
+/// A running node: its session, tasks, pads and drivers.
 #[derive(Debug)]
 pub struct NodeHandle {
     session: Session,
     stop: watch::Sender<bool>,
     tasks: Vec<JoinHandle<()>>,
     locators: Vec<String>,
+    pads: Vec<PadHandle>,
+    anemometers: Vec<Driver>,
+}
+
+/// One pad of a running node: its advisor and its record.
+#[derive(Debug)]
+struct PadHandle {
     advisor: Arc<Mutex<Advisor>>,
     record: Option<RecordFile>,
-    anemometers: Vec<Driver>,
 }
 
 impl NodeHandle {
@@ -354,14 +362,38 @@ impl NodeHandle {
         &self.session
     }
 
-    /// The advisor (for inspection).
+    /// The advisor of the node's first pad, [`NodeConfig::pad`] (for inspection).
     pub fn advisor(&self) -> Arc<Mutex<Advisor>> {
-        Arc::clone(&self.advisor)
+        Arc::clone(&self.pads[0].advisor)
     }
 
-    /// The flight-line record being written, if any.
+    /// The pads this node serves, in the config's order.
+    pub fn pads(&self) -> Vec<String> {
+        self.pads
+            .iter()
+            .map(|p| lock(&p.advisor).settings().pad.clone())
+            .collect()
+    }
+
+    /// The advisor of `pad`, if this node serves it.
+    pub fn advisor_of(&self, pad: &str) -> Option<Arc<Mutex<Advisor>>> {
+        self.pads
+            .iter()
+            .find(|p| lock(&p.advisor).settings().pad == pad)
+            .map(|p| Arc::clone(&p.advisor))
+    }
+
+    /// The flight-line record of the first pad being written, if any.
     pub fn record_path(&self) -> Option<&std::path::Path> {
-        self.record.as_ref().map(RecordFile::path)
+        self.pads[0].record.as_ref().map(RecordFile::path)
+    }
+
+    /// Every pad's record being written (one file per pad).
+    pub fn record_paths(&self) -> Vec<&std::path::Path> {
+        self.pads
+            .iter()
+            .filter_map(|p| p.record.as_ref().map(RecordFile::path))
+            .collect()
     }
 
     /// The node's own anemometers (`[[anemometer]]`), with their counters.
@@ -369,7 +401,7 @@ impl NodeHandle {
         &self.anemometers
     }
 
-    /// Stops every task, awaits them, closes the record, and closes the session.
+    /// Stops every task, awaits them, closes the records, and closes the session.
     pub async fn stop(self) -> Result<()> {
         let _ = self.stop.send(true);
         // The drivers first: their publishing tasks end when the drivers' channels close.
@@ -381,7 +413,7 @@ impl NodeHandle {
                 warn!(error = %e, "a node task failed");
             }
         }
-        if let Some(record) = self.record {
+        for record in self.pads.into_iter().filter_map(|p| p.record) {
             match tokio::task::spawn_blocking(move || record.finish()).await {
                 Ok(s) => info!(path = %s.path.display(), messages = ?s.messages, "record finished"),
                 Err(e) => warn!(error = %e, "finishing the record failed"),
@@ -396,12 +428,32 @@ impl NodeHandle {
     }
 }
 
-/// Starts a node with `advisor` on a new session; returns once every declaration is made.
+/// Starts a node with `advisor` (its one pad) on a new session; returns once every
+/// declaration is made.
 pub async fn start_node(
     config: &NodeConfig,
     advisor: Advisor,
     options: NodeOptions,
 ) -> Result<NodeHandle> {
+    start_node_pads(config, vec![advisor], options).await
+}
+
+/// Starts a node serving one pad per advisor (each advisor's `pad` names its keys) on one new
+/// session: a wind sample from the site reaches every pad through one session and one process
+/// (issue 13's field of pads), while each pad keeps its own subscriptions, publishers, tasks,
+/// flight card and record as if it ran alone. The node's own anemometers start once, after the
+/// pads. Returns once every declaration is made.
+pub async fn start_node_pads(
+    config: &NodeConfig,
+    advisors: Vec<Advisor>,
+    options: NodeOptions,
+) -> Result<NodeHandle> {
+    if advisors.is_empty() {
+        return Err(Error::Config {
+            file: "pads".into(),
+            message: "a node needs at least one pad".into(),
+        });
+    }
     let mut settings = config.zenoh.clone();
     if settings.listen.is_empty()
         && settings.config_file.is_none()
@@ -411,6 +463,92 @@ pub async fn start_node(
     }
     settings.listen = resolve_ephemeral_ports(&settings.listen)?;
     let session = open(&settings, Role::Node).await?;
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let mut tasks = Vec::new();
+    // The node's own drivers' counters, read into every pad's status with its heartbeat.
+    let own_drivers: OwnDrivers = Arc::default();
+    let mut pads = Vec::with_capacity(advisors.len());
+    let mut failed = None;
+    for advisor in advisors {
+        let mut pad_config = config.clone();
+        pad_config.pad = advisor.settings().pad.clone();
+        match start_pad(
+            &session,
+            &pad_config,
+            advisor,
+            &options,
+            &stop_rx,
+            &own_drivers,
+            &mut tasks,
+        )
+        .await
+        {
+            Ok(p) => pads.push(p),
+            Err(e) => {
+                failed = Some(e);
+                break;
+            }
+        }
+    }
+    let anemometers = match failed {
+        Some(e) => Err(e),
+        None => match start_anemometers(&session, config, &mut tasks).await {
+            Ok(d) => {
+                let mut own = own_drivers.lock().unwrap_or_else(|p| p.into_inner());
+                for (driver, a) in d.iter().zip(&config.anemometers) {
+                    let origin = if a.pad_only {
+                        WindOrigin::Pad
+                    } else {
+                        WindOrigin::Site
+                    };
+                    own.push((origin, driver.source.clone(), driver.stats.clone()));
+                }
+                Ok(d)
+            }
+            Err(e) => Err(e),
+        },
+    };
+    let anemometers = match anemometers {
+        Ok(d) => d,
+        Err(e) => {
+            let _ = stop_tx.send(true);
+            for t in tasks {
+                let _ = t.await;
+            }
+            let _ = session.close().await;
+            return Err(e);
+        }
+    };
+    let locators = settings.listen.clone();
+    info!(
+        site = %config.site,
+        pads = ?config.served_pads(),
+        ?locators,
+        anemometers = anemometers.len(),
+        "node running"
+    );
+    Ok(NodeHandle {
+        session,
+        stop: stop_tx,
+        tasks,
+        locators,
+        pads,
+        anemometers,
+    })
+}
+
+/// Declares one pad's subscriptions, publishers and queryables on `session` and spawns its
+/// tasks (inputs and heartbeat, the two queryables, previews) into `tasks`; they end when
+/// `stop_rx` turns true.
+async fn start_pad(
+    session: &Session,
+    config: &NodeConfig,
+    advisor: Advisor,
+    options: &NodeOptions,
+    stop_rx: &watch::Receiver<bool>,
+    own_drivers: &OwnDrivers,
+    tasks: &mut Vec<JoinHandle<()>>,
+) -> Result<PadHandle> {
     let (site, pad) = (config.site.as_str(), config.pad.as_str());
     let enc = config.encoding;
     let key = |t| keys::key(site, pad, t);
@@ -434,11 +572,11 @@ pub async fn start_node(
         .await
         .map_err(|e| declare_err("rocket", e))?;
     let advice_pub =
-        declare_publisher::<LaunchAdvice>(&session, key(Topic::Advice), enc.advice).await?;
+        declare_publisher::<LaunchAdvice>(session, key(Topic::Advice), enc.advice).await?;
     let status_pub =
-        declare_publisher::<NodeStatus>(&session, key(Topic::Status), enc.status).await?;
+        declare_publisher::<NodeStatus>(session, key(Topic::Status), enc.status).await?;
     let preview_pub =
-        declare_publisher::<TrajectoryPreview>(&session, key(Topic::Preview), enc.preview).await?;
+        declare_publisher::<TrajectoryPreview>(session, key(Topic::Preview), enc.preview).await?;
     let advice_q = session
         .declare_queryable(key(Topic::Advice))
         .await
@@ -452,18 +590,15 @@ pub async fn start_node(
         Some(dir) => Some(RecordFile::create(dir, config, advisor.settings(), now())?),
         None => None,
     };
+    let span = tracing::info_span!("pad", pad = %config.pad);
     let recorder = record.as_ref().map(RecordFile::recorder);
     let advisor = Arc::new(Mutex::new(advisor));
     let latest_preview: Arc<Mutex<Option<TrajectoryPreview>>> = Arc::new(Mutex::new(None));
-    let (stop_tx, stop_rx) = watch::channel(false);
     let (preview_tx, preview_rx) = watch::channel::<Option<PreviewRequest>>(None);
     // Previews back to the inputs task (latest wins): their landing ellipse enters the advice
     // there, in order with the other events.
     let (computed_tx, mut computed_rx) = watch::channel::<Option<TrajectoryPreview>>(None);
     let heartbeat = Duration::from_secs_f64(config.publish.heartbeat_s);
-    let mut tasks = Vec::new();
-    // The node's own drivers' counters, read into the status with each heartbeat.
-    let own_drivers: OwnDrivers = Arc::default();
 
     // Inputs and heartbeat: one task, so the advisor sees events in order.
     {
@@ -474,8 +609,8 @@ pub async fn start_node(
         // Held here so that `changed` waits (never errs) when no previewer runs.
         let computed_keep = computed_tx.clone();
         let mut selector = WindSelector::new(lock(&advisor).settings().staleness_s);
-        let own_drivers = Arc::clone(&own_drivers);
-        tasks.push(tokio::spawn(async move {
+        let own_drivers = Arc::clone(own_drivers);
+        tasks.push(tokio::spawn(tracing::Instrument::instrument(async move {
             let _computed_keep = computed_keep;
             let mut tick = tokio::time::interval(heartbeat);
             tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
@@ -534,7 +669,7 @@ pub async fn start_node(
                 }
             }
             drop((wind, site_wind, motor, rocket, advice_pub, status_pub));
-        }));
+        }, span.clone())));
     }
 
     // get on advice: the latest at once.
@@ -542,32 +677,35 @@ pub async fn start_node(
         let advisor = Arc::clone(&advisor);
         let mut stop = stop_rx.clone();
         let key = key(Topic::Advice);
-        tasks.push(tokio::spawn(async move {
-            loop {
-                let query = tokio::select! {
-                    _ = stop.changed() => break,
-                    q = advice_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
-                };
-                let advice = lock(&advisor).advice(now());
-                let result = match advice.map(|a| enc.advice.encode(&a)) {
-                    Some(Ok(bytes)) => {
-                        query
-                            .reply(key.clone(), bytes)
-                            .encoding(zenoh_encoding::<LaunchAdvice>(enc.advice))
-                            .await
+        tasks.push(tokio::spawn(tracing::Instrument::instrument(
+            async move {
+                loop {
+                    let query = tokio::select! {
+                        _ = stop.changed() => break,
+                        q = advice_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
+                    };
+                    let advice = lock(&advisor).advice(now());
+                    let result = match advice.map(|a| enc.advice.encode(&a)) {
+                        Some(Ok(bytes)) => {
+                            query
+                                .reply(key.clone(), bytes)
+                                .encoding(zenoh_encoding::<LaunchAdvice>(enc.advice))
+                                .await
+                        }
+                        Some(Err(e)) => query.reply_err(e.to_string()).await,
+                        None => {
+                            query
+                                .reply_err("no advice yet: waiting for wind (and a motor)")
+                                .await
+                        }
+                    };
+                    if let Err(e) = result {
+                        warn!(error = %e, "advice reply failed");
                     }
-                    Some(Err(e)) => query.reply_err(e.to_string()).await,
-                    None => {
-                        query
-                            .reply_err("no advice yet: waiting for wind (and a motor)")
-                            .await
-                    }
-                };
-                if let Err(e) = result {
-                    warn!(error = %e, "advice reply failed");
                 }
-            }
-        }));
+            },
+            span.clone(),
+        )));
     }
 
     // get on preview: the latest preview.
@@ -576,37 +714,40 @@ pub async fn start_node(
         let mut stop = stop_rx.clone();
         let key = key(Topic::Preview);
         let available = options.previewer.is_some();
-        tasks.push(tokio::spawn(async move {
-            loop {
-                let query = tokio::select! {
-                    _ = stop.changed() => break,
-                    q = preview_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
-                };
-                let preview = latest.lock().unwrap_or_else(|p| p.into_inner()).clone();
-                let result = match preview.map(|p| enc.preview.encode(&p)) {
-                    Some(Ok(bytes)) => {
-                        query
-                            .reply(key.clone(), bytes)
-                            .encoding(zenoh_encoding::<TrajectoryPreview>(enc.preview))
-                            .await
+        tasks.push(tokio::spawn(tracing::Instrument::instrument(
+            async move {
+                loop {
+                    let query = tokio::select! {
+                        _ = stop.changed() => break,
+                        q = preview_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
+                    };
+                    let preview = latest.lock().unwrap_or_else(|p| p.into_inner()).clone();
+                    let result = match preview.map(|p| enc.preview.encode(&p)) {
+                        Some(Ok(bytes)) => {
+                            query
+                                .reply(key.clone(), bytes)
+                                .encoding(zenoh_encoding::<TrajectoryPreview>(enc.preview))
+                                .await
+                        }
+                        Some(Err(e)) => query.reply_err(e.to_string()).await,
+                        None if !available => {
+                            query
+                                .reply_err("preview not available: this node runs without a 3DOF")
+                                .await
+                        }
+                        None => {
+                            query
+                                .reply_err("no preview yet: waiting for the first advice")
+                                .await
+                        }
+                    };
+                    if let Err(e) = result {
+                        warn!(error = %e, "preview reply failed");
                     }
-                    Some(Err(e)) => query.reply_err(e.to_string()).await,
-                    None if !available => {
-                        query
-                            .reply_err("preview not available: this node runs without a 3DOF")
-                            .await
-                    }
-                    None => {
-                        query
-                            .reply_err("no preview yet: waiting for the first advice")
-                            .await
-                    }
-                };
-                if let Err(e) = result {
-                    warn!(error = %e, "preview reply failed");
                 }
-            }
-        }));
+            },
+            span.clone(),
+        )));
     }
 
     // Previews: latest request wins, at most max_rate_hz, computed on a blocking thread.
@@ -617,91 +758,52 @@ pub async fn start_node(
         let mut requests = preview_rx;
         let period = Duration::from_secs_f64(1.0 / config.preview.max_rate_hz);
         let rec = recorder.clone();
-        tasks.push(tokio::spawn(async move {
-            loop {
-                tokio::select! {
-                    _ = stop.changed() => break,
-                    r = requests.changed() => if r.is_err() { break },
-                }
-                let Some(request) = requests.borrow_and_update().clone() else {
-                    continue;
-                };
-                let started = tokio::time::Instant::now();
-                let p = Arc::clone(&previewer);
-                let result = tokio::task::spawn_blocking(move || {
-                    let out = p.preview(&request);
-                    (request, out)
-                })
-                .await;
-                match result {
-                    Ok((request, Ok((summary, samples)))) => {
-                        let msg = preview_message(&request, now(), summary, samples);
-                        *latest.lock().unwrap_or_else(|p| p.into_inner()) = Some(msg.clone());
-                        if let Some(r) = &rec {
-                            r.record(now(), Entry::Preview(msg.clone()));
-                        }
-                        if put(&preview_pub, enc.preview, &msg).await {
-                            lock(&advisor).preview_published();
-                        }
-                        let _ = computed_tx.send(Some(msg));
+        tasks.push(tokio::spawn(tracing::Instrument::instrument(
+            async move {
+                loop {
+                    tokio::select! {
+                        _ = stop.changed() => break,
+                        r = requests.changed() => if r.is_err() { break },
                     }
-                    Ok((_, Err(e))) => {
-                        warn!(error = %e, "preview failed");
-                        lock(&advisor).preview_failed(now(), &e);
+                    let Some(request) = requests.borrow_and_update().clone() else {
+                        continue;
+                    };
+                    let started = tokio::time::Instant::now();
+                    let p = Arc::clone(&previewer);
+                    let result = tokio::task::spawn_blocking(move || {
+                        let out = p.preview(&request);
+                        (request, out)
+                    })
+                    .await;
+                    match result {
+                        Ok((request, Ok((summary, samples)))) => {
+                            let msg = preview_message(&request, now(), summary, samples);
+                            *latest.lock().unwrap_or_else(|p| p.into_inner()) = Some(msg.clone());
+                            if let Some(r) = &rec {
+                                r.record(now(), Entry::Preview(msg.clone()));
+                            }
+                            if put(&preview_pub, enc.preview, &msg).await {
+                                lock(&advisor).preview_published();
+                            }
+                            let _ = computed_tx.send(Some(msg));
+                        }
+                        Ok((_, Err(e))) => {
+                            warn!(error = %e, "preview failed");
+                            lock(&advisor).preview_failed(now(), &e);
+                        }
+                        Err(e) => warn!(error = %e, "preview task failed"),
                     }
-                    Err(e) => warn!(error = %e, "preview task failed"),
+                    tokio::select! {
+                        _ = stop.changed() => break,
+                        _ = tokio::time::sleep_until(started + period) => {}
+                    }
                 }
-                tokio::select! {
-                    _ = stop.changed() => break,
-                    _ = tokio::time::sleep_until(started + period) => {}
-                }
-            }
-        }));
+            },
+            span.clone(),
+        )));
     }
 
-    let anemometers = match start_anemometers(&session, config, &mut tasks).await {
-        Ok(d) => {
-            let mut own = own_drivers.lock().unwrap_or_else(|p| p.into_inner());
-            for (driver, a) in d.iter().zip(&config.anemometers) {
-                let origin = if a.pad_only {
-                    WindOrigin::Pad
-                } else {
-                    WindOrigin::Site
-                };
-                own.push((origin, driver.source.clone(), driver.stats.clone()));
-            }
-            Ok(d)
-        }
-        Err(e) => Err(e),
-    };
-    let anemometers = match anemometers {
-        Ok(d) => d,
-        Err(e) => {
-            let _ = stop_tx.send(true);
-            for t in tasks {
-                let _ = t.await;
-            }
-            let _ = session.close().await;
-            return Err(e);
-        }
-    };
-    let locators = settings.listen.clone();
-    info!(
-        site,
-        pad,
-        ?locators,
-        anemometers = anemometers.len(),
-        "node running"
-    );
-    Ok(NodeHandle {
-        session,
-        stop: stop_tx,
-        tasks,
-        locators,
-        advisor,
-        record,
-        anemometers,
-    })
+    Ok(PadHandle { advisor, record })
 }
 
 /// The node's own drivers: the key they publish on, their source name and counters.
@@ -868,7 +970,13 @@ fn on_wind_burst(
         match decode_sample::<WindSample>(sample, fallback) {
             Ok(w) => {
                 if let Some(r) = rec {
-                    r.record(now, Entry::Wind(w.clone()));
+                    r.record(
+                        now,
+                        match origin {
+                            WindOrigin::Pad => Entry::Wind(w.clone()),
+                            WindOrigin::Site => Entry::SiteWind(w.clone()),
+                        },
+                    );
                 }
                 good.push(w);
             }
@@ -948,14 +1056,14 @@ impl Input for FlightCard {
     }
 }
 
-/// Runs a node until `shutdown` resolves, then stops it cleanly.
+/// Runs a node serving one pad per advisor until `shutdown` resolves, then stops it cleanly.
 pub async fn run_until(
     config: &NodeConfig,
-    advisor: Advisor,
+    advisors: Vec<Advisor>,
     options: NodeOptions,
     shutdown: impl Future<Output = ()>,
 ) -> Result<()> {
-    let node = start_node(config, advisor, options).await?;
+    let node = start_node_pads(config, advisors, options).await?;
     shutdown.await;
     info!("shutting down");
     node.stop().await

@@ -2,12 +2,11 @@
 //! `--json` contracts and its errors on bad input (non-zero exit, the flag or field and the
 //! value named, never a panic).
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use serde_json::Value;
 
-use crate::common::{repo as root, tipoff_bin};
+use crate::common::{repo as root, scratch, tipoff_bin};
 
 const VALIDATION: &str = "config/rockets/report-validation.toml";
 
@@ -38,12 +37,6 @@ fn fails(args: &[&str]) -> String {
     assert_ne!(out.status.code(), Some(101), "{args:?} panicked: {stderr}");
     assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     stderr
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tipoff-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
 }
 
 #[test]
@@ -181,7 +174,7 @@ fn estimate_bad_flags_name_the_flag_and_value() {
 
 #[test]
 fn bad_rocket_files_name_the_field() {
-    let dir = scratch("rockets");
+    let dir = scratch("cli", "rockets");
     let text = std::fs::read_to_string(root().join(VALIDATION)).expect("validation rocket");
     for (name, edit, needle) in [
         (
@@ -221,7 +214,7 @@ fn bad_rocket_files_name_the_field() {
 
 #[test]
 fn malformed_motor_file_names_file_and_line() {
-    let dir = scratch("motors");
+    let dir = scratch("cli", "motors");
     std::fs::write(
         dir.join("broken.eng"),
         "; a broken file\nX9 13 45 0 0.002 0.0066 Test\n0.1 1.0\n0.2 oops\n",
@@ -259,4 +252,29 @@ fn motors_json_lists_the_catalog() {
         err.contains("AeroTech") && err.contains("Cesaroni"),
         "{err}"
     );
+}
+
+/// `tipoff run --pads`: a bad list is refused before any session opens, naming the pad.
+#[test]
+fn run_pads_bad_lists_refused_naming_the_pad() {
+    for (args, part) in [
+        (&["--pads", "pad1,no way"][..], "\"no way\""),
+        (
+            &["--pads", "pad1,pad2,pad1"][..],
+            "pads: \"pad1\" is given twice",
+        ),
+        (
+            &["--pads", "pad1,pad2", "--pad", "pad3"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let mut all = vec!["run", "--config", "config/node.toml", "--duration-s", "1"];
+        all.extend_from_slice(args);
+        let e = fails(&all);
+        assert!(e.contains(part), "{args:?}: {part} missing in {e}");
+    }
+    let many: Vec<String> = (0..65).map(|i| format!("p{i}")).collect();
+    let list = many.join(",");
+    let e = fails(&["run", "--config", "config/node.toml", "--pads", &list]);
+    assert!(e.contains("at most 64 pads"), "{e}");
 }

@@ -15,6 +15,7 @@ use tipoff_msgs::{
 use tipoff_node::config::{NodeConfig, ZenohMode, ZenohSettings};
 use tipoff_node::daemon;
 use tipoff_node::preview::{FnPreviewer, PreviewRequest};
+use tipoff_node::record::{Entry, Record, replay};
 use tipoff_node::transport::zenoh::{self as zt, NodeHandle, NodeOptions, Role};
 use zenoh::Session;
 use zenoh::bytes::Encoding as ZEncoding;
@@ -629,4 +630,160 @@ async fn three_pads_behind_one_router_dashboard_sees_all() {
         stop(n).await;
     }
     router.close().await.expect("router close");
+}
+
+/// One node serving three pads (`pads`, issue 13's range on one machine): a site wind sample
+/// reaches every pad; a pad's own wind wins for that pad alone; a motor selection on one pad
+/// changes that pad's advice only; each pad publishes on its own keys.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn one_node_serves_three_pads_each_on_its_own_keys() {
+    let pads = ["pad1", "pad2", "pad3"];
+    let mut c = config("pad1");
+    c.pads = pads.iter().map(|p| p.to_string()).collect();
+    c.wind.span_s = 0.05; // each sample alone in the window
+    let records = crate::common::scratch("zenoh", "pads").join("records");
+    c.record.dir = Some(records.clone());
+    let node = start(&c, NodeOptions::default()).await;
+    assert_eq!(node.pads(), pads);
+    assert_eq!(node.record_paths().len(), 3, "one record per pad");
+    for p in pads {
+        let a = node.advisor_of(p).expect("an advisor per pad");
+        assert_eq!(a.lock().expect("advisor").settings().pad, p);
+    }
+    assert!(node.advisor_of("pad4").is_none());
+    let mut clients = Vec::new();
+    for p in pads {
+        clients.push(PadClient::new(ZenohMode::Peer, node.locators(), p, Encoding::Json).await);
+    }
+    let site = session(ZenohMode::Peer, node.locators()).await;
+    let site_wind =
+        zt::declare_publisher::<WindSample>(&site, keys::site_wind(SITE), Encoding::Json)
+            .await
+            .expect("site wind pub");
+    assert!(zt::wait_for_subscriber(&site_wind, WAIT).await);
+    let put_site = |from: f64| {
+        let w = WindSample::new(3.0, from);
+        let bytes = Encoding::Json.encode(&w).expect("encodes");
+        let p = &site_wind;
+        async move { p.put(bytes).await.expect("put site wind") }
+    };
+
+    // Site wind: every pad advises on it.
+    put_site(200.0).await;
+    for (p, client) in pads.iter().zip(&clients) {
+        let a = client
+            .next_advice(|a| (a.wind_from_deg - 200.0).abs() < 1e-9)
+            .await;
+        assert_eq!(a.pad, *p);
+        assert_eq!(a.wind_origin, "site", "{p}");
+        let s = client.next_status(|_| true).await;
+        assert_eq!(s.pad, *p, "each pad's status on its own key");
+    }
+
+    // pad2's own wind wins for pad2; pad1 and pad3 keep taking the site's (each sample alone
+    // in the window: 100 ms apart).
+    tokio::time::sleep(Duration::from_millis(100)).await;
+    clients[1].send_wind(&WindSample::new(4.0, 90.0)).await;
+    let a2 = clients[1]
+        .next_advice(|a| (a.wind_from_deg - 90.0).abs() < 1e-9)
+        .await;
+    assert_eq!(a2.wind_origin, "pad");
+    tokio::time::sleep(Duration::from_millis(100)).await;
+    put_site(210.0).await;
+    for i in [0, 2] {
+        let a = clients[i]
+            .next_advice(|a| (a.wind_from_deg - 210.0).abs() < 1e-9)
+            .await;
+        assert_eq!(a.wind_origin, "site", "{}", pads[i]);
+    }
+    // The same site sample reached pad2 and was set aside: no recompute, its advice unchanged.
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let a2_now = node
+        .advisor_of("pad2")
+        .expect("pad2")
+        .lock()
+        .expect("advisor")
+        .advice(zt::now())
+        .expect("pad2 has advice");
+    assert!(
+        a2_now.seq == a2.seq && (a2_now.wind_from_deg - 90.0).abs() < 1e-9,
+        "pad2's own fresh wind still wins: {a2_now:?}"
+    );
+
+    // A motor selection on pad3 changes pad3's advice only.
+    let before = clients[0].next_advice(|_| true).await;
+    clients[2].send_motor(&MotorSelection::new("A8")).await;
+    let a3 = clients[2].next_advice(|a| a.motor.starts_with("A8")).await;
+    assert_eq!(a3.pad, "pad3");
+    assert_ne!(a3.motor, before.motor);
+    for p in ["pad1", "pad2"] {
+        let a = node
+            .advisor_of(p)
+            .expect("served")
+            .lock()
+            .expect("advisor")
+            .advice(zt::now())
+            .expect("advice");
+        assert_eq!(a.motor, before.motor, "{p}'s motor is its own");
+    }
+
+    drop(site_wind);
+    site.close().await.expect("close");
+    for client in clients {
+        client.close().await;
+    }
+    stop(node).await;
+
+    // Each pad's record holds its own inputs, the site's wind on the site's channel, and
+    // replays without a difference or a violation.
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(&records)
+        .expect("record dir")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 3, "{files:?}");
+    for (p, file) in pads.iter().zip(&files) {
+        let name = file.file_name().and_then(|n| n.to_str()).expect("a name");
+        assert!(name.contains(&format!("-{p}-")), "{name} is {p}'s record");
+        let record = Record::read(file).expect("the record reads");
+        let site_n = record.counts.get("/tipoff/wind").copied().unwrap_or(0);
+        let own_n = record
+            .counts
+            .get(&format!("/tipoff/{p}/wind"))
+            .copied()
+            .unwrap_or(0);
+        let motor_n = record
+            .counts
+            .get(&format!("/tipoff/{p}/motor"))
+            .copied()
+            .unwrap_or(0);
+        let (want_site, want_own, want_motor) = match *p {
+            "pad2" => (1, 1, 0), // the site's 200 deg, then its own wind wins
+            "pad3" => (2, 0, 1),
+            _ => (2, 0, 0),
+        };
+        assert_eq!(
+            (site_n, own_n, motor_n),
+            (want_site, want_own, want_motor),
+            "{p}: {:?}",
+            record.counts
+        );
+        assert_eq!(
+            record
+                .events
+                .iter()
+                .filter(|e| matches!(e.entry, Entry::SiteWind(_)))
+                .count() as u64,
+            site_n
+        );
+        let advisor = record.advisor().expect("an advisor from the record");
+        let report = replay(&record, advisor);
+        assert!(report.advice_compared > 0, "{p}");
+        assert!(report.violations.is_empty(), "{p}: {:?}", report.violations);
+        assert!(
+            report.differences.is_empty(),
+            "{p}: {:?}",
+            report.differences
+        );
+    }
 }
