@@ -26,7 +26,7 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
-use crate::common::{bounded, python_with, repo, tipoff_bin};
+use crate::common::{bounded, python_with, repo, scratch, tipoff_bin};
 
 const SITE: &str = "field";
 type Sub = Subscriber<FifoChannelHandler<Sample>>;
@@ -45,13 +45,6 @@ impl Pty {
         let slave = ptsname_r(&master).expect("ptsname_r");
         Pty { master, slave }
     }
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tipoff-anemo-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch dir");
-    d
 }
 
 /// `path` → `target`, replacing any old link (a device node that comes back under one name).
@@ -219,7 +212,7 @@ async fn nmea_pty_pynmea2_sentences_published_on_site_key() {
         .lines()
         .map(|l| serde_json::from_str(&l.expect("utf-8")).expect("json line"))
         .collect();
-    let dir = scratch("pynmea2");
+    let dir = scratch("anemo", "pynmea2");
     let ep = free_endpoint();
     let session = peer(std::slice::from_ref(&ep), &[]).await;
     let sub = session
@@ -312,7 +305,7 @@ async fn nmea_pty_pynmea2_sentences_published_on_site_key() {
 /// a new pty under the same path → the binary reopens it → fresh wind → GO again.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn nmea_pty_unplugged_stale_no_go_then_reopened_go_bad_input_ignored() {
-    let dir = scratch("unplug");
+    let dir = scratch("anemo", "unplug");
     let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
     c.pad = "upad".into();
     c.zenoh = zt::loopback_peer(&[]);
@@ -447,7 +440,7 @@ async fn through_binary(
     n: usize,
     send: impl Fn(),
 ) -> (Vec<WindSample>, (u64, u64, u64, u64)) {
-    let dir = scratch(name);
+    let dir = scratch("anemo", name);
     let ep = free_endpoint();
     let session = peer(std::slice::from_ref(&ep), &[]).await;
     let sub = session
@@ -524,7 +517,7 @@ async fn nmea_tcp_and_udp_sentences_published() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn gill_pty_frames_published_banner_and_errors_counted() {
     let pty = Pty::open();
-    let dir = scratch("gill-link");
+    let dir = scratch("anemo", "gill-link");
     let link = dir.join("ttyGILL");
     relink(&link, &pty.slave);
     let master = std::sync::Mutex::new(pty.master);
@@ -651,20 +644,7 @@ async fn ecowitt_post_published_in_si_station_answered_ok() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
     let port = free_port(true);
-    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
-    c.pad = "hub".into();
-    c.zenoh = zt::loopback_peer(&[]);
-    c.publish.heartbeat_s = 0.2;
-    c.anemometers.push(
-        tipoff_node::config::RawAnemometer {
-            nmea: Some(format!("udp:127.0.0.1:{port}")),
-            north_offset_deg: 10.0,
-            source: Some("mast".into()),
-            ..Default::default()
-        }
-        .validate(0)
-        .expect("valid section"),
-    );
+    let c = config_with_udp_mast("hub", port, 10.0);
     let hub = bounded(
         "the node with the anemometer",
         daemon::start(&c, NodeOptions::default()),
@@ -687,21 +667,15 @@ async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
         .await
         .expect("subscriber");
 
-    let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
-    let to = format!("127.0.0.1:{port}");
-    let stop = Arc::new(AtomicBool::new(false));
-    let sender = {
-        let stop = Arc::clone(&stop);
-        let good = nmea("WIMWV,260.0,R,1.5,M,A");
-        std::thread::spawn(move || {
-            while !stop.load(Ordering::Relaxed) {
-                let _ = tx.send_to(good.as_bytes(), &to);
-                let _ = tx.send_to(b"$WIMWV,090.0,R,60.0,M,A*00\r\n", &to); // bad checksum
-                let _ = tx.send_to(nmea("WIMWV,090.0,R,60.0,M,V").as_bytes(), &to); // status V
-                std::thread::sleep(Duration::from_millis(50));
-            }
-        })
-    };
+    let sensor = UdpSensor::start(
+        port,
+        vec![
+            nmea("WIMWV,260.0,R,1.5,M,A"),
+            "$WIMWV,090.0,R,60.0,M,A*00\r\n".into(), // bad checksum
+            nmea("WIMWV,090.0,R,60.0,M,V"),          // status V
+        ],
+        Duration::from_millis(50),
+    );
     for sub in [&sub_hub, &sub_other] {
         let a = next_advice(sub, Duration::from_secs(10), |a| {
             a.go && close_to(a.wind_speed_mps, 1.5, 1e-9)
@@ -736,8 +710,7 @@ async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
         mast.in_use && mast.samples >= 1 && mast.last_sample_age_s < 1.0,
         "{mast:?}"
     );
-    stop.store(true, Ordering::Relaxed);
-    sender.join().expect("sender");
+    sensor.stop();
     let s = hub.anemometers()[0].stats.snapshot();
     assert_eq!(hub.anemometers()[0].source, "mast");
     assert!(
@@ -750,6 +723,56 @@ async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
         .await
         .expect("clean stop");
     bounded("node stops", hub.stop()).await.expect("clean stop");
+}
+
+/// config/node.toml for `pad` on a loopback port of its own (heartbeat 0.2 s), reading an NMEA
+/// anemometer "mast" itself on UDP `port` of 127.0.0.1 (`[[anemometer]]`).
+fn config_with_udp_mast(pad: &str, port: u16, north_offset_deg: f64) -> NodeConfig {
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = pad.into();
+    c.zenoh = zt::loopback_peer(&[]);
+    c.publish.heartbeat_s = 0.2;
+    c.anemometers.push(
+        tipoff_node::config::RawAnemometer {
+            nmea: Some(format!("udp:127.0.0.1:{port}")),
+            north_offset_deg,
+            source: Some("mast".into()),
+            ..Default::default()
+        }
+        .validate(0)
+        .expect("valid section"),
+    );
+    c
+}
+
+/// A sensor on UDP: sends each datagram in turn to `port` of 127.0.0.1, then sleeps `period`,
+/// until stopped.
+struct UdpSensor {
+    stop: Arc<AtomicBool>,
+    thread: std::thread::JoinHandle<()>,
+}
+
+impl UdpSensor {
+    fn start(port: u16, datagrams: Vec<String>, period: Duration) -> Self {
+        let stop = Arc::new(AtomicBool::new(false));
+        let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
+        let to = format!("127.0.0.1:{port}");
+        let flag = Arc::clone(&stop);
+        let thread = std::thread::spawn(move || {
+            while !flag.load(Ordering::Relaxed) {
+                for d in &datagrams {
+                    let _ = tx.send_to(d.as_bytes(), &to);
+                }
+                std::thread::sleep(period);
+            }
+        });
+        UdpSensor { stop, thread }
+    }
+
+    fn stop(self) {
+        self.stop.store(true, Ordering::Relaxed);
+        self.thread.join().expect("sensor thread");
+    }
 }
 
 /// The next status of `pad` that satisfies `pred`, within 10 s.
@@ -786,20 +809,8 @@ async fn next_status(
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn two_sources_listed_with_rates_advice_names_the_pad_then_the_site() {
     let port = free_port(true);
-    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
-    c.pad = "duo".into();
-    c.zenoh = zt::loopback_peer(&[]);
-    c.publish.heartbeat_s = 0.2;
+    let mut c = config_with_udp_mast("duo", port, 0.0);
     c.wind.staleness_s = 1.5;
-    c.anemometers.push(
-        tipoff_node::config::RawAnemometer {
-            nmea: Some(format!("udp:127.0.0.1:{port}")),
-            source: Some("mast".into()),
-            ..Default::default()
-        }
-        .validate(0)
-        .expect("valid section"),
-    );
     let node = bounded("the node", daemon::start(&c, NodeOptions::default()))
         .await
         .expect("node starts");
@@ -838,20 +849,14 @@ async fn two_sources_listed_with_rates_advice_names_the_pad_then_the_site() {
     .await;
     assert_eq!(a.wind_origin, "pad", "{a:?}");
     // Then the site's sensor (the vane is fresh from now on): 1.5 m/s from 260 at 10 Hz, each good datagram followed by a bad one.
-    let stop = Arc::new(AtomicBool::new(false));
-    let sensor = {
-        let stop = Arc::clone(&stop);
-        let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
-        let to = format!("127.0.0.1:{port}");
-        let good = nmea("WIMWV,260.0,R,1.5,M,A");
-        std::thread::spawn(move || {
-            while !stop.load(Ordering::Relaxed) {
-                let _ = tx.send_to(good.as_bytes(), &to);
-                let _ = tx.send_to(b"$WIMWV,090.0,R,60.0,M,A*00\r\n", &to);
-                std::thread::sleep(Duration::from_millis(100));
-            }
-        })
-    };
+    let sensor = UdpSensor::start(
+        port,
+        vec![
+            nmea("WIMWV,260.0,R,1.5,M,A"),
+            "$WIMWV,090.0,R,60.0,M,A*00\r\n".into(),
+        ],
+        Duration::from_millis(100),
+    );
     // Both listed, after a couple of seconds of both: rates near 10 Hz (the senders sleep
     // 100 ms between samples, so a loaded machine only lowers the rate: 10 Hz +10 %/-40 %).
     tokio::time::sleep(Duration::from_secs(2)).await;
@@ -913,8 +918,7 @@ async fn two_sources_listed_with_rates_advice_names_the_pad_then_the_site() {
         "{vane_st:?}"
     );
 
-    stop.store(true, Ordering::Relaxed);
-    sensor.join().expect("sensor");
+    sensor.stop();
     drop(advice);
     bounded("close", dash.close()).await.expect("close");
     bounded("node stops", node.stop())

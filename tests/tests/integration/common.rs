@@ -96,3 +96,11 @@ pub fn python_with(test: &str, modules: &[&str]) -> Option<PathBuf> {
     );
     None
 }
+
+/// A fresh scratch folder for one test: `<tmp>/tipoff-<module>-<pid>-<name>`, emptied first.
+pub fn scratch(module: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tipoff-{module}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}

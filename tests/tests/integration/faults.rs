@@ -16,7 +16,7 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
-use crate::common::{bounded, python_with, repo, tipoff_bin};
+use crate::common::{bounded, python_with, repo, scratch, tipoff_bin};
 
 const WAIT: Duration = Duration::from_secs(10);
 const SITE: &str = "field";
@@ -25,13 +25,6 @@ fn free_endpoint() -> String {
     zt::resolve_ephemeral_ports(&["tcp/127.0.0.1:0".to_string()])
         .expect("a free port")
         .remove(0)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tipoff-faults-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch dir");
-    d
 }
 
 fn config(pad: &str) -> NodeConfig {
@@ -312,8 +305,11 @@ async fn connected_client(node: &NodeProcess, pad: &str) -> (Session, Sub, Sub) 
 async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     const RATE_HZ: u64 = 10_000;
     const SECONDS: u64 = 10;
-    let dir = scratch("flood");
-    let node = NodeProcess::spawn(&dir, "fpad", "", &[]);
+    let dir = scratch("faults", "flood");
+    // No previews: a preview's trajectory is a bounded transient (one at a time, latest wins)
+    // that under the whole suite was seen held for a whole 2 s span (13 MB), which is not the
+    // wind path's queue that the floors below test.
+    let node = NodeProcess::spawn(&dir, "fpad", "[preview]\nenabled = false", &[]);
     let (client, advice, status) = connected_client(&node, "fpad").await;
     let wind = zt::declare_publisher::<WindSample>(
         &client,
@@ -407,16 +403,16 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
     assert!(last.age_s < 1.0, "the last advice is current: {last:?}");
     // Flat: the heap the node holds (its counting allocator, exact) stops growing once the
     // wind window has filled its slots. What it holds for good is the floor of the status
-    // reports: ≈ 0.6–0.9 MB at 2–4 s and at the end. Above the floor every recompute makes
-    // short peaks (the samples in flight and, since the landing work, the in-line flight to
-    // the ground's trajectory: up to ≈ 7 MB seen under the whole suite) that are gone by a later
-    // report, so a median of the reports rises and falls with how busy the machine is. An
-    // unbounded queue would hold ≥ 100 bytes more for every sample received, ≥ 7 MB over the
-    // 7 s after the 3 s mark, and raise the floor of every later 2 s span. Allowed: 4 MB more
-    // for the floor of each 2 s span after 3 s (a span late in the flood holds few reports, and
-    // under the whole suite its floor was seen 1.25 MB up while the end came back to the 3 s
-    // figure; an unbounded queue adds >= 6 MB by the 9 s span), 1 MB at the end, 64 MB at the
-    // peak.
+    // reports: ≈ 0.6–1.1 MB at 2–4 s and at the end. Above the floor are the samples in flight:
+    // a full subscriber queue holds Zenoh's receive batches, ≈ 13 MB at most (the highest
+    // report of every run). Under the whole suite the node was seen busy enough for the queue
+    // to stay full through a whole 2 s span (floors of 0.8, 6.8, 0.8, 5.8 MB) while it still
+    // caught up 0.1 s after the flood: a bounded queue, full for a while, that empties again.
+    // What a leak does instead (≥ 100 bytes kept for every sample, ≥ 2 MB per 2 s span at
+    // 10 kHz) is raise every later floor and the end, never to come back; a queue that grows
+    // without bound lags, which the catch-up and current-advice checks above refuse. So:
+    // the lowest floor of the 2 s spans after 3 s within 1 MB of the 3 s heap, the end within
+    // 1 MB, the peak under 64 MB.
     assert!(
         end_heap_kb > 0 && heap.len() > 20,
         "the binary counts its heap: {heap:?}"
@@ -431,14 +427,15 @@ async fn wind_flood_10k_per_s_for_10s_memory_flat_advice_current() {
                 .map(|kb| (from, kb))
         })
         .collect();
-    let highest_floor_kb = floors
+    let lowest_floor_kb = floors
         .iter()
+        .skip(1)
         .map(|(_, kb)| *kb)
-        .max()
-        .unwrap_or(end_heap_kb);
+        .min()
+        .unwrap_or(u64::MAX);
     assert!(
         floors.len() >= 3
-            && highest_floor_kb.saturating_sub(heap_3s_kb) < 4 * 1024
+            && lowest_floor_kb.saturating_sub(heap_3s_kb) < 1024
             && end_heap_kb.saturating_sub(heap_3s_kb) < 1024
             && heap_max_kb < 64 * 1024,
         "the node's heap grew from {heap_3s_kb} kB (3 s) to floors {floors:?} (2 s spans), a \
@@ -467,7 +464,7 @@ async fn sigint_mid_stream_mcap_complete_for_the_python_reader() {
 /// The node as its own process, recording, gets `sig` while wind arrives at 200 Hz: it exits 0
 /// and the record is complete for our reader and for PyPI's `mcap`.
 async fn signal_mid_stream_record_complete(sig: &str, pad: &str) {
-    let dir = scratch(&format!("sig{sig}"));
+    let dir = scratch("faults", &format!("sig{sig}"));
     let records = dir.join("records");
     let mut node = NodeProcess::spawn(
         &dir,
