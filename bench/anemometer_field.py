@@ -1,7 +1,8 @@
 """A field of pads behind one router, fed by one anemometer (issue 13's bench; not in CI).
 
 Starts a Zenoh router (the first pad's node, `tipoff run --mode router`), the other pads' nodes
-as its clients (`tipoff run --mode client`), and `tipoff anemometer --nmea PTY` reading the
+as its clients (`tipoff run --mode client`) — or, with --one-node, a single node serving every
+pad (`tipoff run --mode router --pads pad01,...`) — and `tipoff anemometer --nmea PTY` reading the
 slave side of a pseudo-terminal pair this script writes NMEA MWV sentences to at --rate-hz.
 Every sentence carries its own speed; the nodes' wind window is 0.1 s, so each advice's mean
 wind is the newest sentence's speed and tells which sentence it answers. An eclipse-zenoh
@@ -14,7 +15,7 @@ Usage (from the repository root, with .venv from tests/python/requirements.txt):
 
     cargo build -p tipoff-node --bin tipoff            # or --release, then --tipoff target/release/tipoff
     .venv/bin/python bench/anemometer_field.py --tipoff target/debug/tipoff [--pads 24]
-        [--rate-hz 4] [--duration-s 60] [--markdown]
+        [--rate-hz 4] [--duration-s 60] [--one-node] [--markdown]
 
 Loopback only, multicast scouting off. Figures in docs/performance.md.
 """
@@ -78,6 +79,13 @@ def main():
     ap.add_argument("--pads", type=int, default=24)
     ap.add_argument("--rate-hz", type=float, default=4.0)
     ap.add_argument("--duration-s", type=float, default=60.0)
+    ap.add_argument("--one-node", action="store_true",
+                    help="one node process serving every pad (--pads) instead of one per pad")
+    ap.add_argument("--field-radius-m", type=float, default=None,
+                    help="give every pad a circular recovery field of this radius: each recompute "
+                         "then flies the landing in line, and previews (with their landing "
+                         "ellipse) run at --preview-rate-hz")
+    ap.add_argument("--preview-rate-hz", type=float, default=0.2)
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args()
     repo = Path(__file__).resolve().parent.parent
@@ -90,8 +98,10 @@ def main():
         f'site = "{SITE}"\n'
         f'rocket = "{repo / "config/rockets/report-validation.toml"}"\n'
         "[wind]\nspan_s = 0.1\nstaleness_s = 5.0\n"
-        "[preview]\nenabled = false\n"
-        "[zenoh]\nscouting = false\n"
+        + ("[preview]\nenabled = false\n" if args.field_radius_m is None else
+           f"[preview]\nenabled = true\nmax_rate_hz = {args.preview_rate_hz}\n"
+           f"[field]\nradius_m = {args.field_radius_m}\n")
+        + "[zenoh]\nscouting = false\n"
     )
     pads = [f"pad{i + 1:02d}" for i in range(args.pads)]
     procs = []
@@ -107,12 +117,17 @@ def main():
     master, slave = os.openpty()
     slave_path = os.ttyname(slave)
     try:
-        spawn(pads[0], [tipoff, "run", "--config", str(cfg), "--pad", pads[0],
-                        "--mode", "router", "--listen", ep])
-        time.sleep(1.0)
-        for pad in pads[1:]:
-            spawn(pad, [tipoff, "run", "--config", str(cfg), "--pad", pad,
-                        "--mode", "client", "--connect", ep])
+        if args.one_node:
+            spawn("node", [tipoff, "run", "--config", str(cfg), "--pads", ",".join(pads),
+                           "--mode", "router", "--listen", ep])
+            time.sleep(1.0)
+        else:
+            spawn(pads[0], [tipoff, "run", "--config", str(cfg), "--pad", pads[0],
+                            "--mode", "router", "--listen", ep])
+            time.sleep(1.0)
+            for pad in pads[1:]:
+                spawn(pad, [tipoff, "run", "--config", str(cfg), "--pad", pad,
+                            "--mode", "client", "--connect", ep])
         spawn("anemometer", [tipoff, "anemometer", "--nmea", slave_path, "--source", "mast",
                              "--site", SITE, "--mode", "client", "--connect", ep])
 
@@ -122,19 +137,24 @@ def main():
         conf.insert_json5("scouting/multicast/enabled", "false")
         session = zenoh.open(conf)
         lock = threading.Lock()
-        first = {}  # (k, pad) -> receive time
+        arrivals = []  # (receive time, payload): decoded after the run
         heard = set()
+        measuring = threading.Event()
 
         def on_advice(sample):
+            # The time first, and nothing but a copy while measuring: the callbacks run one at a
+            # time, so decoding here would queue the next pad's arrival behind this one's JSON.
             now = time.monotonic()
+            payload = bytes(sample.payload.to_bytes())
+            if measuring.is_set():
+                arrivals.append((now, payload))
+                return
             try:
-                a = json.loads(bytes(sample.payload.to_bytes()))
+                a = json.loads(payload)
             except ValueError:
                 return
-            k = round((a["wind_speed_mps"] - SPEED0) / STEP)
             with lock:
                 heard.add(a["pad"])
-                first.setdefault((k, a["pad"]), now)
 
         sub = session.declare_subscriber(f"tipoff/{SITE}/*/advice", on_advice)
 
@@ -156,8 +176,7 @@ def main():
         pids = {name: p.pid for name, p in procs}
         cpu0 = {n: proc_cpu_s(pid) for n, pid in pids.items()}
         t0 = time.monotonic()
-        with lock:
-            first.clear()
+        measuring.set()
         start_k = k
         n = int(args.duration_s * args.rate_hz)
         next_t = time.monotonic()
@@ -171,6 +190,7 @@ def main():
         elapsed = time.monotonic() - t0
         cpu1 = {n_: proc_cpu_s(pid) for n_, pid in pids.items()}
         rss = {n_: proc_rss_mib(pid) for n_, pid in pids.items()}
+        measuring.clear()
         sub.undeclare()
         session.close()
     finally:
@@ -186,6 +206,14 @@ def main():
         os.close(master)
         os.close(slave)
 
+    first = {}  # (k, pad) -> the first advice's receive time
+    for t, payload in arrivals:
+        try:
+            a = json.loads(payload)
+        except ValueError:
+            continue
+        kk = round((a["wind_speed_mps"] - SPEED0) / STEP)
+        first.setdefault((kk, a["pad"]), t)
     lat_ms = []
     for (kk, pad), t in first.items():
         w = written.get(kk % DISTINCT)
@@ -193,12 +221,15 @@ def main():
             lat_ms.append((t - w) * 1000.0)
     expected = n * len(pads)
     lost = expected - len(lat_ms)
-    node_cpu = [100 * (cpu1[p] - cpu0[p]) / elapsed for p in pads]
+    node_names = ["node"] if args.one_node else pads
+    node_cpu = [100 * (cpu1[p] - cpu0[p]) / elapsed for p in node_names]
     anem_cpu = 100 * (cpu1["anemometer"] - cpu0["anemometer"]) / elapsed
-    node_rss = [rss[p] for p in pads]
+    node_rss = [rss[p] for p in node_names]
     load = os.getloadavg()[0]
     r = {
         "pads": len(pads),
+        "node_processes": len(node_names),
+        "field_radius_m": args.field_radius_m,
         "rate_hz": args.rate_hz,
         "sentences": n,
         "received": len(lat_ms),
@@ -217,10 +248,10 @@ def main():
         "load_1min": load,
     }
     if args.markdown:
-        print("| pads | rate | pairs | lost | p50 | p90 | p99 | max | node CPU (mean / max) | "
+        print("| pads | node processes | rate | pairs | lost | p50 | p90 | p99 | max | node CPU (mean / max) | "
               "all nodes CPU | node RSS (max) | all nodes RSS | anemometer CPU / RSS | load |")
-        print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-        print(f"| {r['pads']} | {r['rate_hz']:g} Hz | {expected} | {lost} | {r['p50_ms']:.2f} ms | "
+        print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        print(f"| {r['pads']} | {r['node_processes']} | {r['rate_hz']:g} Hz | {expected} | {lost} | {r['p50_ms']:.2f} ms | "
               f"{r['p90_ms']:.2f} ms | {r['p99_ms']:.2f} ms | {r['max_ms']:.1f} ms | "
               f"{r['node_cpu_pct_mean']:.2f} % / {r['node_cpu_pct_max']:.2f} % | "
               f"{r['nodes_cpu_pct_total']:.1f} % | {r['node_rss_mib_max']:.1f} MiB | "
