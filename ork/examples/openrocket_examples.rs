@@ -9,7 +9,7 @@
 //! TIPOFF_ORK_EXAMPLES=DIR cargo run -p tipoff-ork --example openrocket_examples
 //! ```
 
-use std::path::PathBuf;
+mod common;
 
 use roxmltree::{Document, Node, ParsingOptions};
 use tipoff_estimator::Catalog;
@@ -33,23 +33,14 @@ fn child_num(n: Node, tag: &str) -> f64 {
 
 fn pct(ours: f64, theirs: f64) -> String {
     if ours.is_finite() && theirs.is_finite() && theirs != 0.0 {
-        format!("{:+.1} %", 100.0 * (ours / theirs - 1.0))
+        format!("{:+.1} %", common::pct(ours, theirs))
     } else {
         "–".into()
     }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir: PathBuf = std::env::args()
-        .nth(1)
-        .or_else(|| std::env::var("TIPOFF_ORK_EXAMPLES").ok())
-        .ok_or("give the examples directory (argument or TIPOFF_ORK_EXAMPLES)")?
-        .into();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ork"))
-        .collect();
-    files.sort();
+    let files = common::ork_files()?;
     println!(
         "| Example (simulation, motor) | CG mm OR / ours | CP mm OR / ours (α) | CD OR / ours at M, Re | CD max diff ascent | rod exit m/s OR stored / ours; OR at the rod's end | apogee m OR / ours |"
     );

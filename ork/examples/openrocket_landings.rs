@@ -23,21 +23,17 @@
 //!   2σ turbulence fully correlated over it (the worst case; pink noise keeps long correlations)
 //!   moves it by 2I.
 
-use std::path::PathBuf;
+mod common;
 
 use tipoff_estimator::Catalog;
 use tipoff_estimator::sim::{End, SimConfig, east_north_m, simulate};
 use tipoff_ork::stored::simulations;
 
-fn pct(ours: f64, theirs: f64) -> f64 {
-    100.0 * (ours / theirs - 1.0)
-}
-
 /// `ours / theirs (±x.x %)`, with `✗` past `tol_pct`.
 fn cell(ours: Option<f64>, theirs: Option<f64>, tol_pct: f64, digits: usize) -> (String, bool) {
     match (ours, theirs) {
         (Some(o), Some(t)) if t != 0.0 => {
-            let d = pct(o, t);
+            let d = common::pct(o, t);
             let miss = d.abs() > tol_pct;
             (
                 format!(
@@ -59,16 +55,7 @@ fn cell(ours: Option<f64>, theirs: Option<f64>, tol_pct: f64, digits: usize) -> 
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir: PathBuf = std::env::args()
-        .nth(1)
-        .or_else(|| std::env::var("TIPOFF_ORK_EXAMPLES").ok())
-        .ok_or("give the examples directory (argument or TIPOFF_ORK_EXAMPLES)")?
-        .into();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ork"))
-        .collect();
-    files.sort();
+    let files = common::ork_files()?;
     println!(
         "| Example (simulation, motor) | recovery | flight time s ours / OR | descent rate m/s ours / OR | ground-hit m/s ours / OR (tol) | landing distance m ours / OR (tol) | landing east, north m ours / OR | apogee east m ours / OR | drift apogee → ground m ours / OR |"
     );
