@@ -84,6 +84,7 @@ async fn put<T: tipoff_msgs::Message>(session: &Session, pad: &str, topic: Topic
             Encoding::Json.encode(msg).expect("encodes"),
         )
         .encoding(zt::zenoh_encoding::<T>(Encoding::Json))
+        .congestion_control(zenoh::qos::CongestionControl::Block)
         .await
         .expect("put");
 }

@@ -16,6 +16,7 @@ use tipoff_node::transport::zenoh::{self as zt, Role};
 use zenoh::Session;
 use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
+use zenoh::qos::CongestionControl;
 use zenoh::sample::Sample;
 
 use crate::common::{bounded, repo, tipoff_bin};
@@ -27,17 +28,7 @@ const ALLOWED: &str = "range-safety";
 type Sub = Subscriber<FifoChannelHandler<Sample>>;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tipoff-card-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch dir");
-    d
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .expect("a free port")
-        .port()
+    crate::common::scratch("card", name)
 }
 
 /// Our hand-written OpenRocket 1.10 design, zipped as OpenRocket saves it (one entry `*.ork`).
@@ -126,7 +117,7 @@ struct RunningNode {
 }
 
 fn start_node(dir: &Path) -> RunningNode {
-    let port = free_port();
+    let port = crate::common::free_port(false);
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let records = dir.join("records");
     let cfg = dir.join("node.toml");
@@ -309,6 +300,7 @@ async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() 
                     Encoding::Json.encode(&card).expect("encodes"),
                 )
                 .encoding(zt::zenoh_encoding::<FlightCard>(Encoding::Json))
+                .congestion_control(CongestionControl::Block)
                 .await
                 .expect("put card");
         }
@@ -333,8 +325,11 @@ async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() 
     .await;
     assert_unchanged(&after, &alpha_advice);
     let huge = vec![b'#'; tipoff_msgs::flight_card::MAX_PAYLOAD_BYTES + 1];
+    // Blocking, not the default drop: 8 MB goes out in some 130 fragments, and under a loaded
+    // machine a full transmit queue dropped the whole message (seen once in CI).
     session
         .put(key(Topic::Rocket), huge)
+        .congestion_control(CongestionControl::Block)
         .await
         .expect("put a huge payload");
     let (_, after) = refused(&advice, &status, "larger than the 8454144-byte limit").await;

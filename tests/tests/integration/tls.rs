@@ -28,10 +28,7 @@ const PAD: &str = "pad1";
 type Sub = Subscriber<FifoChannelHandler<Sample>>;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tipoff-tls-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch dir");
-    d
+    crate::common::scratch("tls", name)
 }
 
 fn free(proto: &str) -> String {
@@ -140,6 +137,7 @@ async fn put<T: tipoff_msgs::Message>(session: &Session, topic: Topic, msg: &T) 
             Encoding::Json.encode(msg).expect("encodes"),
         )
         .encoding(zt::zenoh_encoding::<T>(Encoding::Json))
+        .congestion_control(zenoh::qos::CongestionControl::Block)
         .await
         .expect("put");
 }

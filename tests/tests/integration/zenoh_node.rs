@@ -136,6 +136,7 @@ impl PadClient {
         self.session
             .put(key, bytes)
             .encoding(encoding)
+            .congestion_control(zenoh::qos::CongestionControl::Block)
             .await
             .expect("put raw");
     }
