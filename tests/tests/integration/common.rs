@@ -13,9 +13,15 @@ pub const BOUND: Duration = Duration::from_secs(15);
 
 /// `f`, or a panic naming `what` after [`BOUND`].
 pub async fn bounded<T>(what: &str, f: impl IntoFuture<Output = T>) -> T {
-    tokio::time::timeout(BOUND, f)
+    bounded_by(BOUND, what, f).await
+}
+
+/// `f`, or a panic naming `what` and `bound` after `bound` (for a wait that must be longer than
+/// [`BOUND`]; the caller says why).
+pub async fn bounded_by<T>(bound: Duration, what: &str, f: impl IntoFuture<Output = T>) -> T {
+    tokio::time::timeout(bound, f)
         .await
-        .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
+        .unwrap_or_else(|_| panic!("timed out after {bound:?} waiting for {what}"))
 }
 
 /// The repo root (the tests crate's parent).
@@ -103,4 +109,39 @@ pub fn scratch(module: &str, name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
+}
+
+/// The `tipoff` binary run to its end with `args`, in the repo root.
+pub fn run_tipoff(args: &[&str]) -> std::process::Output {
+    Command::new(tipoff_bin())
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("tipoff runs")
+}
+
+/// [`run_tipoff`], which must succeed (else a panic with the args and its stderr).
+pub fn tipoff_ok(args: &[&str]) -> std::process::Output {
+    let out = run_tipoff(args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// A loopback port the OS has just handed out (UDP or TCP); free again when this returns.
+pub fn free_port(udp: bool) -> u16 {
+    if udp {
+        std::net::UdpSocket::bind("127.0.0.1:0")
+            .and_then(|s| s.local_addr())
+            .expect("udp port")
+            .port()
+    } else {
+        std::net::TcpListener::bind("127.0.0.1:0")
+            .and_then(|s| s.local_addr())
+            .expect("tcp port")
+            .port()
+    }
 }

@@ -33,7 +33,7 @@ use tipoff_node::transport::zenoh::{self as zt, NodeOptions, Role};
 
 use ros2_client::{Context, Node, Publisher, QosProfile, Subscription};
 
-use crate::common::{bounded, python_with, repo, skip};
+use crate::common::{bounded, bounded_by, python_with, repo, skip};
 
 /// Longest any single wait may take.
 const WAIT: Duration = Duration::from_secs(15);
@@ -216,7 +216,17 @@ impl Peer {
 
 /// The next message on `sub` that satisfies `pred`.
 async fn next<T: Message>(sub: &Subscription<T>, what: &str, pred: impl Fn(&T) -> bool) -> T {
-    bounded(what, async {
+    next_within(crate::common::BOUND, sub, what, pred).await
+}
+
+/// [`next`] with a bound of its own.
+async fn next_within<T: Message>(
+    bound: Duration,
+    sub: &Subscription<T>,
+    what: &str,
+    pred: impl Fn(&T) -> bool,
+) -> T {
+    bounded_by(bound, what, async {
         loop {
             let (m, _) = sub.async_take().await.expect("a decodable sample");
             if pred(&m) {
@@ -366,9 +376,15 @@ async fn ros2_site_wind_from_tipoff_anemometer_then_pad_wind_wins() {
             }
         })
     };
-    let a = next(&advice, "advice from the site wind on /tipoff/wind", |a| {
-        a.wind_source == "mast-ros"
-    })
+    // A third DDS participant (the anemometer process) must start and be discovered by the node
+    // before the first site wind gets through; under the whole suite on 2 cores that was seen
+    // to take longer than the usual 15 s bound, so this one wait has 45 s.
+    let a = next_within(
+        Duration::from_secs(45),
+        &advice,
+        "advice from the site wind on /tipoff/wind",
+        |a| a.wind_source == "mast-ros",
+    )
     .await;
     assert_eq!(a.wind_origin, "site", "{a:?}");
     assert!((a.wind_speed_mps - 1.5).abs() < 1e-9 && (a.wind_from_deg - 270.0).abs() < 1e-6);
