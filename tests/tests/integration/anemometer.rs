@@ -63,20 +63,6 @@ fn free_endpoint() -> String {
         .remove(0)
 }
 
-fn free_port(udp: bool) -> u16 {
-    if udp {
-        std::net::UdpSocket::bind("127.0.0.1:0")
-            .and_then(|s| s.local_addr())
-            .expect("udp port")
-            .port()
-    } else {
-        std::net::TcpListener::bind("127.0.0.1:0")
-            .and_then(|s| s.local_addr())
-            .expect("tcp port")
-            .port()
-    }
-}
-
 async fn peer(listen: &[String], connect: &[String]) -> Session {
     let s = ZenohSettings {
         mode: Some(ZenohMode::Peer),
@@ -501,7 +487,7 @@ async fn nmea_tcp_and_udp_sentences_published() {
     assert_eq!(bad, 0);
 
     // UDP 10110-style datagrams, one of them without its CR/LF, one bad.
-    let port = free_port(true);
+    let port = crate::common::free_port(true);
     let spec = format!("udp:127.0.0.1:{port}");
     let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
     let to = format!("127.0.0.1:{port}");
@@ -558,7 +544,7 @@ async fn gill_pty_frames_published_banner_and_errors_counted() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn tempest_udp_reference_packets_published_duplicates_dropped() {
-    let port = free_port(true);
+    let port = crate::common::free_port(true);
     let spec = format!("udp:127.0.0.1:{port}");
     // A second listener on the same port, as WeeWX would be (SO_REUSEADDR on both).
     let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
@@ -606,7 +592,7 @@ async fn tempest_udp_reference_packets_published_duplicates_dropped() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn ecowitt_post_published_in_si_station_answered_ok() {
-    let port = free_port(false);
+    let port = crate::common::free_port(false);
     let spec = format!("http:127.0.0.1:{port}");
     let body = "PASSKEY=0123456789ABCDEF&stationtype=WH2650A_V1.6.8&dateutc=2021-12-24+11:31:57&tempf=42.8&humidity=82&winddir=261&windspeedmph=8.95&windgustmph=14.76&maxdailygust=21.70&model=WH2650";
     let answers = std::sync::Mutex::new(Vec::new());
@@ -643,7 +629,7 @@ async fn ecowitt_post_published_in_si_station_answered_ok() {
 /// never reach the advice.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn node_reads_its_configured_anemometer_for_every_pad_of_the_site() {
-    let port = free_port(true);
+    let port = crate::common::free_port(true);
     let c = config_with_udp_mast("hub", port, 10.0);
     let hub = bounded(
         "the node with the anemometer",
@@ -808,7 +794,7 @@ async fn next_status(
 /// it is fresh, and the site's once the pad's has gone stale.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn two_sources_listed_with_rates_advice_names_the_pad_then_the_site() {
-    let port = free_port(true);
+    let port = crate::common::free_port(true);
     let mut c = config_with_udp_mast("duo", port, 0.0);
     c.wind.staleness_s = 1.5;
     let node = bounded("the node", daemon::start(&c, NodeOptions::default()))

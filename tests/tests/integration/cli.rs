@@ -2,31 +2,14 @@
 //! `--json` contracts and its errors on bad input (non-zero exit, the flag or field and the
 //! value named, never a panic).
 
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-use crate::common::{repo as root, scratch, tipoff_bin};
+use crate::common::{repo as root, run_tipoff as tipoff, scratch, tipoff_ok};
 
 const VALIDATION: &str = "config/rockets/report-validation.toml";
 
-fn tipoff(args: &[&str]) -> Output {
-    let bin = tipoff_bin();
-    Command::new(bin)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("tipoff runs")
-}
-
 fn json(args: &[&str]) -> Value {
-    let out = tipoff(args);
-    assert!(
-        out.status.success(),
-        "{args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON value")
+    serde_json::from_slice(&tipoff_ok(args).stdout).expect("stdout is one JSON value")
 }
 
 /// Runs a command that must fail and returns its stderr.

@@ -3,37 +3,15 @@
 //! contract and writes its report. Everything goes to a temporary directory.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-use crate::common::{repo as root, tipoff_bin};
+use crate::common::{run_tipoff as tipoff, tipoff_ok as ok};
 
 const VALIDATION: &str = "config/rockets/report-validation.toml";
 
-fn tipoff(args: &[&str]) -> Output {
-    let bin = tipoff_bin();
-    Command::new(bin)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("tipoff runs")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = tipoff(args);
-    assert!(
-        out.status.success(),
-        "{args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tipoff-plots-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    crate::common::scratch("plots", name)
 }
 
 /// A well-formed SVG of the plotters backend: one root element, closed, with text and paths.

@@ -16,10 +16,7 @@ use crate::common::{repo, tipoff_bin};
 use crate::fuzz::record_harness::{McapBuilder, rewrite};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tipoff-replay-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch dir");
-    d
+    crate::common::scratch("replay", name)
 }
 
 /// A record made by the binary, once per test run: `tipoff run --demo` for 4 s (the demo
