@@ -68,65 +68,93 @@ pub fn default_motor(
 /// The advisor for `config`: its rocket, its catalog and its default motor (the config's, else
 /// the rocket file's own, else none until a selection arrives).
 pub fn load_advisor(config: &NodeConfig, now: Time) -> Result<Advisor> {
-    let rocket = crate::rocket_file::load(&config.rocket)?.rocket;
-    let catalog = load_catalog(config.motors_dir.as_deref())?;
-    let motor = default_motor(
-        &rocket,
-        &catalog,
-        config.motor.as_deref(),
-        config.motor_manufacturer.as_deref(),
-    )?;
-    info!(
-        rocket = %rocket.name,
-        motor = motor.as_ref().map_or("none (waiting for a selection)", |m| m.designation.as_str()),
-        "advisor loaded"
-    );
-    let settings = AdvisorSettings {
-        site: config.site.clone(),
-        pad: config.pad.clone(),
-        span_s: config.wind.span_s,
-        staleness_s: config.wind.staleness_s,
-        launcher_m: config.launch.launcher_m,
-        airframe_error_rad: config.launch.airframe_error_deg.map(f64::to_radians),
-        thrust_misalignment_rad: config.launch.thrust_misalignment_deg.map(f64::to_radians),
-        atmosphere: config.atmosphere,
-        limits: config.limits,
-        preview: config.preview.enabled,
-        allowed_motor_sources: config.motor_selection.allowed_sources.clone(),
-        allowed_card_sources: config
-            .flight_card
-            .effective_sources(&config.motor_selection),
-        landing: crate::advisor::LandingSettings {
-            wind_profile: config.wind_profile,
-            default_delay_s: match config.motor.as_deref() {
-                Some(name) => tipoff_estimator::motor::ejection_delay_from_name(name),
-                None => rocket.reference_delay_s(),
-            },
-            field: config.field.clone(),
-            dispersion: config.dispersion,
-            tilt_policy: config.tilt_policy,
-        },
-        gust: config.wind.gust,
-    };
-    Ok(Advisor::new(settings, rocket, catalog, motor, now)?)
+    Loaded::read(config)?.advisor(config, &config.pad, now)
 }
 
-/// One advisor per pad the config serves ([`NodeConfig::served_pads`]), each loaded as
-/// [`load_advisor`] loads the one pad's, with its own pad name.
+/// One advisor per pad the config serves ([`NodeConfig::served_pads`]), each as
+/// [`load_advisor`] makes the one pad's, with its own pad name. The rocket file, the motors and
+/// the default motor are read once and shared out.
 pub fn load_advisors(config: &NodeConfig, now: Time) -> Result<Vec<Advisor>> {
     config.check_pads().map_err(|message| Error::Config {
         file: "pads".into(),
         message,
     })?;
+    let loaded = Loaded::read(config)?;
     config
         .served_pads()
-        .into_iter()
-        .map(|pad| {
-            let mut c = config.clone();
-            c.pad = pad;
-            load_advisor(&c, now)
-        })
+        .iter()
+        .map(|pad| loaded.advisor(config, pad, now))
         .collect()
+}
+
+/// What a node's config names on disk, read once: the rocket, the catalog, the default motor.
+struct Loaded {
+    rocket: Rocket,
+    catalog: Catalog,
+    motor: Option<Motor>,
+}
+
+impl Loaded {
+    fn read(config: &NodeConfig) -> Result<Self> {
+        let rocket = crate::rocket_file::load(&config.rocket)?.rocket;
+        let catalog = load_catalog(config.motors_dir.as_deref())?;
+        let motor = default_motor(
+            &rocket,
+            &catalog,
+            config.motor.as_deref(),
+            config.motor_manufacturer.as_deref(),
+        )?;
+        Ok(Self {
+            rocket,
+            catalog,
+            motor,
+        })
+    }
+
+    /// The advisor of `pad` on this rocket, catalog and motor, with `config`'s settings.
+    fn advisor(&self, config: &NodeConfig, pad: &str, now: Time) -> Result<Advisor> {
+        let (rocket, motor) = (&self.rocket, &self.motor);
+        info!(
+            pad,
+            rocket = %rocket.name,
+            motor = motor.as_ref().map_or("none (waiting for a selection)", |m| m.designation.as_str()),
+            "advisor loaded"
+        );
+        let settings = AdvisorSettings {
+            site: config.site.clone(),
+            pad: pad.to_string(),
+            span_s: config.wind.span_s,
+            staleness_s: config.wind.staleness_s,
+            launcher_m: config.launch.launcher_m,
+            airframe_error_rad: config.launch.airframe_error_deg.map(f64::to_radians),
+            thrust_misalignment_rad: config.launch.thrust_misalignment_deg.map(f64::to_radians),
+            atmosphere: config.atmosphere,
+            limits: config.limits,
+            preview: config.preview.enabled,
+            allowed_motor_sources: config.motor_selection.allowed_sources.clone(),
+            allowed_card_sources: config
+                .flight_card
+                .effective_sources(&config.motor_selection),
+            landing: crate::advisor::LandingSettings {
+                wind_profile: config.wind_profile,
+                default_delay_s: match config.motor.as_deref() {
+                    Some(name) => tipoff_estimator::motor::ejection_delay_from_name(name),
+                    None => rocket.reference_delay_s(),
+                },
+                field: config.field.clone(),
+                dispersion: config.dispersion,
+                tilt_policy: config.tilt_policy,
+            },
+            gust: config.wind.gust,
+        };
+        Ok(Advisor::new(
+            settings,
+            rocket.clone(),
+            self.catalog.clone(),
+            motor.clone(),
+            now,
+        )?)
+    }
 }
 
 /// The options of the `tipoff` binary: its previewer when previews are enabled.

@@ -23,8 +23,10 @@ use tokio::task::JoinHandle;
 use tracing::{debug, info, warn};
 use zenoh::Session;
 use zenoh::bytes::Encoding as ZEncoding;
+use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Publisher;
 use zenoh::qos::CongestionControl;
+use zenoh::query::{Query, Queryable};
 use zenoh::sample::Sample;
 
 use tipoff_msgs::{
@@ -675,79 +677,39 @@ async fn start_pad(
     // get on advice: the latest at once.
     {
         let advisor = Arc::clone(&advisor);
-        let mut stop = stop_rx.clone();
-        let key = key(Topic::Advice);
-        tasks.push(tokio::spawn(tracing::Instrument::instrument(
-            async move {
-                loop {
-                    let query = tokio::select! {
-                        _ = stop.changed() => break,
-                        q = advice_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
-                    };
-                    let advice = lock(&advisor).advice(now());
-                    let result = match advice.map(|a| enc.advice.encode(&a)) {
-                        Some(Ok(bytes)) => {
-                            query
-                                .reply(key.clone(), bytes)
-                                .encoding(zenoh_encoding::<LaunchAdvice>(enc.advice))
-                                .await
-                        }
-                        Some(Err(e)) => query.reply_err(e.to_string()).await,
-                        None => {
-                            query
-                                .reply_err("no advice yet: waiting for wind (and a motor)")
-                                .await
-                        }
-                    };
-                    if let Err(e) = result {
-                        warn!(error = %e, "advice reply failed");
-                    }
-                }
-            },
+        tasks.push(serve_latest::<LaunchAdvice>(
+            advice_q,
+            stop_rx.clone(),
+            key(Topic::Advice),
+            enc.advice,
             span.clone(),
-        )));
+            move || {
+                lock(&advisor)
+                    .advice(now())
+                    .ok_or("no advice yet: waiting for wind (and a motor)")
+            },
+        ));
     }
 
     // get on preview: the latest preview.
     {
         let latest = Arc::clone(&latest_preview);
-        let mut stop = stop_rx.clone();
-        let key = key(Topic::Preview);
         let available = options.previewer.is_some();
-        tasks.push(tokio::spawn(tracing::Instrument::instrument(
-            async move {
-                loop {
-                    let query = tokio::select! {
-                        _ = stop.changed() => break,
-                        q = preview_q.recv_async() => match q { Ok(q) => q, Err(_) => break },
-                    };
-                    let preview = latest.lock().unwrap_or_else(|p| p.into_inner()).clone();
-                    let result = match preview.map(|p| enc.preview.encode(&p)) {
-                        Some(Ok(bytes)) => {
-                            query
-                                .reply(key.clone(), bytes)
-                                .encoding(zenoh_encoding::<TrajectoryPreview>(enc.preview))
-                                .await
-                        }
-                        Some(Err(e)) => query.reply_err(e.to_string()).await,
-                        None if !available => {
-                            query
-                                .reply_err("preview not available: this node runs without a 3DOF")
-                                .await
-                        }
-                        None => {
-                            query
-                                .reply_err("no preview yet: waiting for the first advice")
-                                .await
-                        }
-                    };
-                    if let Err(e) = result {
-                        warn!(error = %e, "preview reply failed");
-                    }
-                }
-            },
+        tasks.push(serve_latest::<TrajectoryPreview>(
+            preview_q,
+            stop_rx.clone(),
+            key(Topic::Preview),
+            enc.preview,
             span.clone(),
-        )));
+            move || {
+                let held = latest.lock().unwrap_or_else(|p| p.into_inner()).clone();
+                held.ok_or(if available {
+                    "no preview yet: waiting for the first advice"
+                } else {
+                    "preview not available: this node runs without a 3DOF"
+                })
+            },
+        ));
     }
 
     // Previews: latest request wins, at most max_rate_hz, computed on a blocking thread.
@@ -804,6 +766,43 @@ async fn start_pad(
     }
 
     Ok(PadHandle { advisor, record })
+}
+
+/// A task answering every `get` on `queryable` with what `latest` holds at that moment, encoded
+/// in `encoding` on `key`, or with the error `latest` names when it holds nothing yet; until
+/// `stop` turns true.
+fn serve_latest<T: Message>(
+    queryable: Queryable<FifoChannelHandler<Query>>,
+    mut stop: watch::Receiver<bool>,
+    key: String,
+    encoding: Encoding,
+    span: tracing::Span,
+    latest: impl Fn() -> std::result::Result<T, &'static str> + Send + 'static,
+) -> JoinHandle<()> {
+    tokio::spawn(tracing::Instrument::instrument(
+        async move {
+            loop {
+                let query = tokio::select! {
+                    _ = stop.changed() => break,
+                    q = queryable.recv_async() => match q { Ok(q) => q, Err(_) => break },
+                };
+                let result = match latest().map(|m| encoding.encode(&m)) {
+                    Ok(Ok(bytes)) => {
+                        query
+                            .reply(key.clone(), bytes)
+                            .encoding(zenoh_encoding::<T>(encoding))
+                            .await
+                    }
+                    Ok(Err(e)) => query.reply_err(e.to_string()).await,
+                    Err(nothing) => query.reply_err(nothing).await,
+                };
+                if let Err(e) = result {
+                    warn!(key = %key, error = %e, "reply failed");
+                }
+            }
+        },
+        span,
+    ))
 }
 
 /// The node's own drivers: the key they publish on, their source name and counters.
