@@ -32,7 +32,10 @@
 //! # Reading and replay
 //! [`Record::read`] reads a file back; [`replay`] re-runs today's advisor over its inputs at their
 //! receive times and lists every recorded advice that would now differ, and every recorded advice
-//! that breaks a safety invariant ([`crate::safety`]).
+//! that breaks a safety invariant ([`crate::safety`]). A file cut short (no footer: a node killed
+//! with SIGKILL, the power lost; its last chunk torn, still with the writer's placeholder
+//! lengths) is read up to its last whole record, the whole messages of the torn chunk included,
+//! and [`Record::cut_short`] says how much was dropped (`tipoff replay` warns).
 
 use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
@@ -666,6 +669,127 @@ pub struct Record {
     pub events: Vec<Event>,
     /// Messages per topic.
     pub counts: BTreeMap<String, u64>,
+    /// Set when the file was cut short (no footer: the node did not close it, e.g. killed with
+    /// SIGKILL or the power lost): what was read and what was dropped.
+    pub cut_short: Option<CutShort>,
+}
+
+/// What of a record cut short was read: every whole record up to the cut, and the whole
+/// messages of a last chunk torn by it (an unfinished chunk still carries the writer's
+/// placeholder lengths, `u64::MAX`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct CutShort {
+    /// Size of the file (bytes).
+    pub file_bytes: u64,
+    /// Bytes of whole records read (the magic included).
+    pub read_bytes: u64,
+    /// Bytes dropped at the end: a record, or a message of the torn chunk, that the cut tore.
+    pub dropped_bytes: u64,
+    /// Whole messages read from the torn last chunk (0: no chunk was torn).
+    pub torn_chunk_messages: u64,
+}
+
+impl std::fmt::Display for CutShort {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the record was cut short (no footer: the node did not close it); read {} of its {} bytes",
+            self.read_bytes, self.file_bytes
+        )?;
+        if self.torn_chunk_messages > 0 {
+            write!(
+                f,
+                ", {} whole messages of its torn last chunk among them",
+                self.torn_chunk_messages
+            )?;
+        }
+        write!(f, "; dropped the last {} bytes", self.dropped_bytes)
+    }
+}
+
+/// The MCAP magic, at both ends of a whole file.
+const MCAP_MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+/// MCAP opcodes the cut-short reader looks at.
+const OP_FOOTER: u8 = 0x02;
+const OP_MESSAGE: u8 = 0x05;
+const OP_CHUNK: u8 = 0x06;
+
+/// The length field of the record at `at` (opcode, u64 length, body), if its 9 bytes are there.
+fn record_len(bytes: &[u8], at: usize) -> Option<u64> {
+    let b = bytes.get(at.checked_add(1)?..at.checked_add(9)?)?;
+    Some(u64::from_le_bytes(b.try_into().ok()?))
+}
+
+/// The end of the record at `at` when it is whole in `bytes[..end]`.
+fn whole_record_end(bytes: &[u8], at: usize, end: usize) -> Option<usize> {
+    let len = usize::try_from(record_len(bytes, at)?).ok()?;
+    let stop = at.checked_add(9)?.checked_add(len)?;
+    (stop <= end).then_some(stop)
+}
+
+/// A record cut short, made whole: `None` when `bytes` is not an MCAP file cut short (a whole
+/// file, or one the MCAP reader must judge: another magic, a footer without the end magic).
+/// Else the magic, every whole top-level record before the cut, the whole records of a torn
+/// uncompressed last chunk (schemas, channels, messages, as records outside a chunk, which MCAP
+/// allows), and a footer with no summary; with what was kept and dropped.
+fn mend_cut_short(bytes: &[u8]) -> Option<(Vec<u8>, CutShort)> {
+    if bytes.len() < MCAP_MAGIC.len() || bytes[..MCAP_MAGIC.len()] != MCAP_MAGIC[..] {
+        return None;
+    }
+    let end = bytes.len();
+    let mut at = MCAP_MAGIC.len();
+    let mut mended = MCAP_MAGIC.to_vec();
+    let mut read_to = at;
+    let mut torn_chunk_messages = 0u64;
+    while at < end {
+        if let Some(stop) = whole_record_end(bytes, at, end) {
+            if bytes[at] == OP_FOOTER {
+                // A footer: whole when the end magic follows it at the very end; else (junk
+                // after it, a broken end magic) the MCAP reader says what is wrong.
+                return None;
+            }
+            mended.extend_from_slice(&bytes[at..stop]);
+            at = stop;
+            read_to = stop;
+            continue;
+        }
+        if bytes[at] == OP_CHUNK {
+            // The unfinished chunk: its header (start and end time, uncompressed size, CRC,
+            // compression, compressed size), then its records while whole.
+            let mut inner = at + 9 + 8 + 8 + 8 + 4;
+            let name_len = bytes
+                .get(inner..inner + 4)
+                .and_then(|b| b.try_into().ok())
+                .map(u32::from_le_bytes);
+            if name_len == Some(0) {
+                inner += 4 + 8;
+                while inner < end {
+                    let Some(stop) = whole_record_end(bytes, inner, end) else {
+                        break;
+                    };
+                    if bytes[inner] == OP_MESSAGE {
+                        torn_chunk_messages += 1;
+                    }
+                    mended.extend_from_slice(&bytes[inner..stop]);
+                    inner = stop;
+                    read_to = stop;
+                }
+            }
+        }
+        break;
+    }
+    // The footer: no summary section (offsets 0, CRC 0: not checked), then the end magic.
+    mended.push(OP_FOOTER);
+    mended.extend_from_slice(&20u64.to_le_bytes());
+    mended.extend_from_slice(&[0u8; 20]);
+    mended.extend_from_slice(MCAP_MAGIC);
+    let cut = CutShort {
+        file_bytes: end as u64,
+        read_bytes: read_to as u64,
+        dropped_bytes: (end - read_to) as u64,
+        torn_chunk_messages,
+    };
+    Some((mended, cut))
 }
 
 fn decode_entry(topic: &str, data: &[u8]) -> std::result::Result<Option<Entry>, String> {
@@ -735,14 +859,24 @@ impl Record {
     }
 
     /// Decodes a record from its bytes.
+    ///
+    /// A file cut short (no footer: a node killed with SIGKILL, the power lost) is read up to the
+    /// last whole record, the whole messages of a torn last chunk included, and says so in
+    /// [`Record::cut_short`]; any other damage is an error.
     pub fn from_bytes(bytes: &[u8]) -> std::result::Result<Record, String> {
         use mcap::records::Record as R;
+        let mended = mend_cut_short(bytes);
+        let (bytes, cut_short) = match &mended {
+            Some((b, cut)) => (b.as_slice(), Some(cut.clone())),
+            None => (bytes, None),
+        };
         let mut record = Record {
             setup: None,
             rocket_toml: None,
             motor_files: Vec::new(),
             events: Vec::new(),
             counts: BTreeMap::new(),
+            cut_short,
         };
         let mut topics: BTreeMap<u16, String> = BTreeMap::new();
         let mut take = |r: R<'_>| -> std::result::Result<(), String> {
@@ -911,6 +1045,8 @@ pub struct ReplayReport {
     pub differences: Vec<AdviceDiff>,
     /// Recorded advice that breaks a safety invariant.
     pub violations: Vec<Violation>,
+    /// The record was cut short (no footer): what of it was read (null: the whole file).
+    pub cut_short: Option<CutShort>,
 }
 
 /// Relative tolerance of the comparison of numbers.
@@ -1025,6 +1161,7 @@ pub fn replay(record: &Record, mut advisor: Advisor) -> ReplayReport {
     let t_s = |at: Time| at.seconds_since(started);
     let mut report = ReplayReport {
         counts: record.counts.clone(),
+        cut_short: record.cut_short.clone(),
         ..ReplayReport::default()
     };
     for ev in &record.events {

@@ -1,5 +1,6 @@
 //! `tipoff replay FILE`: re-runs today's advisor over a flight-line record and reports every
-//! recorded advice that would now differ (and any that breaks a safety invariant).
+//! recorded advice that would now differ (and any that breaks a safety invariant). A record cut
+//! short (no footer: a node killed) is replayed up to its last whole message, with a warning.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,6 +39,11 @@ pub fn run(args: &ReplayArgs) -> anyhow::Result<ExitCode> {
             .advisor()
             .context("rebuilding the advisor from the record")?,
     };
+    // A record cut short (a node killed, the power lost) is read up to its last whole message:
+    // say so, and how much was dropped, before the report (stderr, so --json stays one object).
+    if let Some(cut) = &record.cut_short {
+        eprintln!("warning: {}: {cut}", args.file.display());
+    }
     let report = replay(&record, advisor);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

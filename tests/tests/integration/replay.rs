@@ -1,7 +1,8 @@
 //! `tipoff replay` on a record the binary wrote (`tipoff run --demo --record-dir`): unaltered it
 //! replays with no difference and no violation; with one advice altered it reports that advice,
-//! and only that one, as differing; with extreme or corrupt times, or cut short, it ends with a
-//! clear error (or a report), never a panic. The altered records are rewritten with the `mcap`
+//! and only that one, as differing; with extreme or corrupt times it ends with a clear error (or
+//! a report), never a panic; cut short (a node killed with SIGKILL, a torn last chunk) it replays
+//! what is whole, with a warning naming what was dropped. The altered records are rewritten with the `mcap`
 //! crate (`fuzz/record_harness.rs`, shared with the record reader's fuzz target).
 
 use std::path::{Path, PathBuf};
@@ -166,10 +167,8 @@ fn replay_extreme_or_corrupt_times_clear_error_never_a_panic() {
     });
     let out = replay(&dir, "just-past.mcap", &just_past);
     assert_clear_error(&out, "log_time 2147483648000000000 ns is past");
-    // Cut short mid-file, and the header's magic broken: the MCAP reader's error.
+    // The header's magic broken: the MCAP reader's error (a file cut short replays: below).
     let whole = recorded();
-    let out = replay(&dir, "cut.mcap", &whole[..whole.len() / 2]);
-    assert_clear_error(&out, "cut.mcap");
     let mut broken = whole.to_vec();
     broken[3] ^= 0xff;
     let out = replay(&dir, "magic.mcap", &broken);
@@ -212,4 +211,203 @@ fn replay_extreme_or_corrupt_times_clear_error_never_a_panic() {
         ((t_s - want) / want).abs() < 1e-12,
         "t_s {t_s}, want {want}"
     );
+}
+
+const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// The top-level records of an MCAP file: (opcode, offset of the record, end of the record).
+fn top_level(bytes: &[u8]) -> Vec<(u8, usize, usize)> {
+    let mut out = Vec::new();
+    let mut at = MCAP_MAGIC.len();
+    while at + 9 <= bytes.len() {
+        let len = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().expect("8 bytes")) as usize;
+        let end = at + 9 + len;
+        assert!(end <= bytes.len(), "a whole file's records fit");
+        out.push((bytes[at], at, end));
+        at = end;
+        if out.last().is_some_and(|r| r.0 == 0x02) {
+            break;
+        }
+    }
+    out
+}
+
+/// The records inside an uncompressed chunk record at `at..end`: (opcode, offset, end).
+fn chunk_records(bytes: &[u8], at: usize, end: usize) -> Vec<(u8, usize, usize)> {
+    // Opcode and length, start and end time, uncompressed size and CRC, compression, size.
+    let name = u32::from_le_bytes(bytes[at + 37..at + 41].try_into().expect("4 bytes")) as usize;
+    assert_eq!(name, 0, "the node writes uncompressed chunks");
+    let mut inner = at + 41 + 8;
+    let mut out = Vec::new();
+    while inner < end {
+        let len =
+            u64::from_le_bytes(bytes[inner + 1..inner + 9].try_into().expect("8 bytes")) as usize;
+        out.push((bytes[inner], inner, inner + 9 + len));
+        inner += 9 + len;
+    }
+    assert_eq!(inner, end, "the chunk's records fill it");
+    out
+}
+
+#[test]
+fn replay_a_record_with_a_torn_last_chunk_reads_its_whole_messages_with_a_warning() {
+    let dir = scratch("torn");
+    let whole = recorded();
+    let total: u64 = report(&replay(&dir, "whole.mcap", whole))["counts"]
+        .as_object()
+        .expect("counts")
+        .values()
+        .map(|v| v.as_u64().expect("a count"))
+        .sum();
+    // The chunk with the most messages, made as the writer leaves a chunk it has not finished
+    // (placeholder lengths: the record's, the uncompressed size and CRC, the compressed size),
+    // and the file cut in the middle of that chunk's last message.
+    let (at, end, inner) = top_level(whole)
+        .into_iter()
+        .filter(|r| r.0 == 0x06)
+        .map(|(_, at, end)| (at, end, chunk_records(whole, at, end)))
+        .max_by_key(|(_, _, inner)| inner.iter().filter(|r| r.0 == 0x05).count())
+        .expect("the record has chunks");
+    let messages = inner.iter().filter(|r| r.0 == 0x05).count() as u64;
+    assert!(messages >= 2, "a chunk of several messages: {messages}");
+    let last = *inner.iter().rev().find(|r| r.0 == 0x05).expect("a message");
+    let cut = last.1 + (last.2 - last.1) / 2;
+    let mut torn = whole[..cut].to_vec();
+    torn[at + 1..at + 9].copy_from_slice(&u64::MAX.to_le_bytes());
+    torn[at + 25..at + 33].copy_from_slice(&u64::MAX.to_le_bytes());
+    torn[at + 33..at + 37].copy_from_slice(&u32::MAX.to_le_bytes());
+    torn[at + 41..at + 49].copy_from_slice(&u64::MAX.to_le_bytes());
+    assert!(end > cut);
+    let out = replay(&dir, "torn.mcap", &torn);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let r = report(&out);
+    assert!(
+        stderr.starts_with("warning: ") && stderr.contains("cut short"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(&format!("dropped the last {} bytes", cut - last.1)),
+        "{stderr}"
+    );
+    assert_eq!(
+        r["cut_short"]["dropped_bytes"].as_u64(),
+        Some((cut - last.1) as u64)
+    );
+    assert_eq!(r["cut_short"]["file_bytes"].as_u64(), Some(cut as u64));
+    assert_eq!(
+        r["cut_short"]["torn_chunk_messages"].as_u64(),
+        Some(messages - 1),
+        "{r:#}"
+    );
+    // Every message before the torn one, and no other: the chunks before it and the torn
+    // chunk's whole messages (the messages after that chunk are cut off with it).
+    let later: u64 = top_level(whole)
+        .into_iter()
+        .filter(|r| r.0 == 0x06 && r.1 > at)
+        .map(|(_, a, e)| {
+            chunk_records(whole, a, e)
+                .iter()
+                .filter(|r| r.0 == 0x05)
+                .count() as u64
+        })
+        .sum();
+    let read: u64 = r["counts"]
+        .as_object()
+        .expect("counts")
+        .values()
+        .map(|v| v.as_u64().expect("a count"))
+        .sum();
+    assert_eq!(read, total - later - 1, "{r:#}");
+    assert_eq!(r["violations"], Value::Array(Vec::new()), "{r:#}");
+    assert_eq!(r["differences"], Value::Array(Vec::new()), "{r:#}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    // A whole file says nothing of the kind.
+    let out = replay(&dir, "whole.mcap", whole);
+    assert!(String::from_utf8_lossy(&out.stderr).is_empty());
+    assert_eq!(report(&out)["cut_short"], Value::Null);
+}
+
+#[test]
+fn replay_the_record_of_a_node_killed_with_sigkill() {
+    let dir = scratch("killed");
+    let cfg = dir.join("node.toml");
+    std::fs::write(
+        &cfg,
+        format!(
+            "site = \"replay\"\npad = \"kpad\"\nrocket = {:?}\n[publish]\nheartbeat_s = 0.2\n[zenoh]\nmode = \"peer\"\nscouting = false\nlisten = [\"tcp/127.0.0.1:{}\"]\n",
+            repo()
+                .join("config/rockets/report-validation.toml")
+                .display()
+                .to_string(),
+            crate::common::free_port(false)
+        ),
+    )
+    .expect("write config");
+    let records = dir.join("records");
+    let mut node = Command::new(tipoff_bin())
+        .arg("run")
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--demo")
+        .arg("--record-dir")
+        .arg(&records)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("tipoff runs");
+    // Until the record holds a few flushed seconds (a chunk is flushed every second), bounded.
+    let started = std::time::Instant::now();
+    let file = loop {
+        let found = std::fs::read_dir(&records).ok().and_then(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .find(|p| p.extension().is_some_and(|e| e == "mcap"))
+        });
+        if let Some(f) = &found
+            && started.elapsed() > std::time::Duration::from_secs(4)
+            && std::fs::metadata(f).is_ok_and(|m| m.len() > 20_000)
+        {
+            break f.clone();
+        }
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(60),
+            "no record grew in 60 s: {found:?}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    // SIGKILL: no shutdown path, no summary, no footer.
+    node.kill().expect("SIGKILL");
+    let status = node.wait().expect("the node ends");
+    assert!(status.code().is_none(), "killed by a signal: {status:?}");
+    let bytes = std::fs::read(&file).expect("the record");
+    assert_ne!(&bytes[bytes.len() - 8..], MCAP_MAGIC, "no end magic");
+    let out = Command::new(tipoff_bin())
+        .arg("replay")
+        .arg(&file)
+        .arg("--json")
+        .output()
+        .expect("tipoff replay runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let r = report(&out);
+    assert!(
+        stderr.starts_with("warning: ") && stderr.contains("cut short"),
+        "{stderr}"
+    );
+    let cut = &r["cut_short"];
+    assert_eq!(
+        cut["file_bytes"].as_u64(),
+        Some(bytes.len() as u64),
+        "{r:#}"
+    );
+    let dropped = cut["dropped_bytes"].as_u64().expect("dropped_bytes");
+    assert_eq!(
+        cut["read_bytes"].as_u64().expect("read_bytes") + dropped,
+        bytes.len() as u64
+    );
+    // Over 4 s of wind every 0.5 s and heartbeats every 0.2 s, the advice of at least 3 s.
+    let compared = r["advice_compared"].as_u64().expect("advice_compared");
+    assert!(compared >= 10, "{r:#}");
+    assert_eq!(r["violations"], Value::Array(Vec::new()), "{r:#}");
+    assert_eq!(r["differences"], Value::Array(Vec::new()), "{r:#}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
 }
