@@ -98,17 +98,22 @@ impl Previewer for SimPreviewer {
         )
         .map_err(|err| format!("preview: {err}"))?;
         let s = &result.summary;
+        // The 3DOF's plane points +x toward the tilt azimuth; the message's +x is downwind (the
+        // wind heading). A launcher tilted upwind (the recovery policy) flies a plane whose +x is
+        // upwind: its x, vx and angles (positive toward +x) change sign here, so a preview ends
+        // downwind where its landing is, whichever way the launcher leans.
+        let k = downwind_sign(request.conditions.wind_from_deg, tilt_azimuth_deg);
         let summary = TrajectorySummary {
             apogee_m: s.apogee_m,
             time_to_apogee_s: s.time_to_apogee_s,
-            downrange_m: s.downrange_m,
+            downrange_m: k * s.downrange_m,
             v_tip_mps: s.v_tip_mps,
             t_tip_s: s.t_tip_s,
             alpha_peak_rad: s.alpha_peak_rad,
             t_alpha_peak_s: s.t_alpha_peak_s,
             // 0 when the flight ended before burnout; `outcome` says so.
-            vx_burnout_mps: s.vx_burnout_mps.unwrap_or(0.0),
-            gamma_burnout_rad: s.gamma_burnout_rad.unwrap_or(0.0),
+            vx_burnout_mps: k * s.vx_burnout_mps.unwrap_or(0.0),
+            gamma_burnout_rad: k * s.gamma_burnout_rad.unwrap_or(0.0),
             outcome: s.outcome.label().to_string(),
             deploy_time_s: s.deploy_time_s.unwrap_or(0.0),
             landing_time_s: s.landing_time_s.unwrap_or(0.0),
@@ -163,16 +168,28 @@ impl Previewer for SimPreviewer {
             .iter()
             .map(|p| TrajectorySample {
                 t_s: p.t_s,
-                x_m: p.x_m,
+                x_m: k * p.x_m,
                 y_m: p.y_m,
-                vx_mps: p.vx_mps,
+                vx_mps: k * p.vx_mps,
                 vy_mps: p.vy_mps,
-                theta_rad: p.theta_rad,
-                alpha_rad: p.alpha_rad,
-                gamma_rad: p.gamma_rad,
+                theta_rad: k * p.theta_rad,
+                alpha_rad: k * p.alpha_rad,
+                gamma_rad: k * p.gamma_rad,
             })
             .collect();
         Ok((summary, samples))
+    }
+}
+
+/// +1 when a launch plane toward `tilt_azimuth_deg` points downwind of a wind from
+/// `wind_from_deg` (within 90° of its heading, as every altitude-policy tilt does), −1 when it
+/// points upwind: the factor from the 3DOF's +x (toward the azimuth) to the message's (downwind).
+pub fn downwind_sign(wind_from_deg: f64, tilt_azimuth_deg: f64) -> f64 {
+    let heading = wind_from_deg + 180.0;
+    if (tilt_azimuth_deg - heading).to_radians().cos() < 0.0 {
+        -1.0
+    } else {
+        1.0
     }
 }
 
@@ -209,7 +226,7 @@ pub fn preview_message(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tipoff_estimator::advice::{Limits, estimate};
+    use tipoff_estimator::advice::{Estimate, Limits, estimate};
     use tipoff_estimator::conditions::Conditions;
     use tipoff_estimator::motor::Catalog;
     use tipoff_estimator::rocket::Rocket;
@@ -271,5 +288,78 @@ mod tests {
         let msg = preview_message(&request, Time::default(), summary, samples);
         assert_eq!(msg.advice_seq, 7);
         assert_eq!(msg.tilt_azimuth_deg, 90.0);
+    }
+
+    /// The trajectory's +x is downwind whichever way the launcher leans: a launcher tilted 20°
+    /// upwind (the recovery policy's choice in a light wind) flies a 3DOF plane whose +x points
+    /// upwind; its preview still ends where it lands, downwind (issue 23: a preview that ended at
+    /// −176 m under a plan that said "lands 175 m toward 90° E").
+    #[test]
+    fn an_upwind_tilts_preview_ends_downwind_where_it_lands() {
+        let rocket = Rocket::from_toml_str(
+            include_str!("../../config/rockets/estes-alpha-iii.toml"),
+            "estes-alpha-iii.toml",
+        )
+        .expect("rocket");
+        let motor = rocket
+            .reference_motor(&Catalog::bundled())
+            .expect("motor")
+            .expect("reference motor");
+        let conditions = Conditions {
+            wind_speed_mps: 4.0,
+            gust_mps: 4.0,
+            wind_from_deg: 270.0,
+            ..Conditions::default()
+        };
+        let limits = Limits::default();
+        let e = estimate(&rocket, &motor, &conditions, &limits).expect("estimate");
+        let landing = tipoff_estimator::sim::LandingOptions {
+            ejection_delay_s: rocket.reference_delay_s(),
+            ..tipoff_estimator::sim::LandingOptions::default()
+        };
+        let request = |tilt_deg: f64, tilt_azimuth_deg: f64| PreviewRequest {
+            advice_seq: 1,
+            site: "field".into(),
+            pad: "pad2".into(),
+            rocket: Arc::new(rocket.clone()),
+            motor: Arc::new(motor.clone()),
+            conditions: conditions.clone(),
+            limits,
+            estimate: Estimate {
+                tilt_deg,
+                tilt_azimuth_deg,
+                ..e.clone()
+            },
+            landing: landing.clone(),
+            wind_from_spread_deg: 0.0,
+            dispersion: None,
+            tilt_policy: TiltPolicy::Altitude,
+            altitude_tilt_deg: (e.tilt_deg, e.tilt_azimuth_deg),
+            field: None,
+            shape: None,
+        };
+        for (tilt, az) in [(20.0, 270.0), (e.tilt_deg, 90.0), (0.0, 90.0)] {
+            let (s, samples) = SimPreviewer.preview(&request(tilt, az)).expect("preview");
+            assert_eq!(s.outcome, "landed", "{s:?}");
+            // The wind blows toward 90° (east): the landing's distance along it.
+            let downwind_m = s.landing_east_m;
+            assert!(downwind_m > 50.0, "tilt {tilt} toward {az}: {s:?}");
+            let end = samples.last().expect("samples");
+            // The same point: the plane's x at the ground is the landing along the wind (no
+            // cross wind here; the sampled end is the last integration step, within a metre).
+            assert!(
+                (end.x_m - downwind_m).abs() < 1.0 && end.y_m.abs() < 1.0,
+                "tilt {tilt} toward {az}: ends at x {} m, lands {downwind_m} m downwind",
+                end.x_m
+            );
+            // An upwind tilt starts upwind: the first metres of the flight lean toward -x.
+            if az == 270.0 {
+                let early = samples.iter().find(|p| p.y_m > 0.5).expect("off the pad");
+                assert!(early.theta_rad < 0.0 && early.x_m <= 0.0, "{early:?}");
+            }
+        }
+        assert_eq!(downwind_sign(270.0, 90.0), 1.0);
+        assert_eq!(downwind_sign(270.0, 270.0), -1.0);
+        assert_eq!(downwind_sign(350.0, 175.0), 1.0);
     }
 }

@@ -426,16 +426,26 @@ pub fn advice_line(a: &LaunchAdvice) -> String {
     )
 }
 
+/// An age of the status in words: the message's -1 (or any negative or non-finite value) is
+/// "no WHAT yet", not an age.
+fn age_words(age_s: f64, what: &str) -> String {
+    if age_s.is_finite() && age_s >= 0.0 {
+        format!("{what} age {age_s:.1} s")
+    } else {
+        format!("no {what} yet")
+    }
+}
+
 /// A one-line summary of a status.
 pub fn status_line(s: &NodeStatus) -> String {
     format!(
-        "{}/{} {} | motor {} | wind age {:.1} s | advice age {:.1} s | wind {} motor {} bad {} estimate errors {} advice {} preview {} | heap {:.1} MiB rss {:.1} MiB{}",
+        "{}/{} {} | motor {} | {} | {} | wind {} motor {} bad {} estimate errors {} advice {} preview {} | heap {:.1} MiB rss {:.1} MiB{}",
         s.site,
         s.pad,
         s.state,
         s.motor,
-        s.wind_age_s,
-        s.advice_age_s,
+        age_words(s.wind_age_s, "wind"),
+        age_words(s.advice_age_s, "advice"),
         s.wind_received,
         s.motor_received,
         s.bad_inputs,
@@ -619,4 +629,34 @@ pub fn run_get(a: GetArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_line_says_no_wind_yet_instead_of_a_negative_age() {
+        let waiting = NodeStatus {
+            site: "field".into(),
+            pad: "pad1".into(),
+            wind_age_s: -1.0,
+            advice_age_s: -1.0,
+            ..NodeStatus::default()
+        };
+        let line = status_line(&waiting);
+        assert!(line.contains("| no wind yet |"), "{line}");
+        assert!(line.contains("| no advice yet |"), "{line}");
+        assert!(!line.contains("-1.0"), "{line}");
+        let fresh = NodeStatus {
+            wind_age_s: 0.3,
+            advice_age_s: 0.0,
+            ..waiting
+        };
+        let line = status_line(&fresh);
+        assert!(
+            line.contains("| wind age 0.3 s | advice age 0.0 s |"),
+            "{line}"
+        );
+    }
 }
