@@ -44,7 +44,7 @@ pub enum Command {
     Run(run::RunArgs),
     /// Read a field anemometer (NMEA, Gill, Tempest, Ecowitt) and publish its wind.
     Anemometer(anemometer::AnemometerArgs),
-    /// Publish a wind sample or a motor selection to a node.
+    /// Publish to a node: a wind sample, a motor selection, or a flight card (`pub rocket FILE`).
     #[command(subcommand)]
     Pub(harness::PubCommand),
     /// Serve the live dashboard of a site (every pad) to browsers, and optionally Foxglove.

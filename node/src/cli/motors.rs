@@ -53,6 +53,8 @@ struct MotorRow {
     total_mass_kg: f64,
     propellant_mass_kg: f64,
     propellant: PropellantKind,
+    /// The delays the data lists (s, or `P` = plugged), as a flyer writes them after the dash.
+    delays: Vec<String>,
     source: String,
 }
 
@@ -71,6 +73,7 @@ impl From<&Motor> for MotorRow {
             total_mass_kg: m.total_mass_kg,
             propellant_mass_kg: m.propellant_mass_kg,
             propellant: m.propellant.clone(),
+            delays: m.listed_delays().iter().map(ToString::to_string).collect(),
             source: m.source.clone(),
         }
     }
@@ -78,12 +81,12 @@ impl From<&Motor> for MotorRow {
 
 fn print_table(rows: &[MotorRow]) {
     println!(
-        "{:<10} {:<22} {:>5} {:>9} {:>8} {:>7} {:>8} {:>7}",
+        "{:<10} {:<22} {:>5} {:>9} {:>8} {:>7} {:>8} {:>7} delays (s)",
         "motor", "manufacturer", "mm", "I (N·s)", "Favg (N)", "tb (s)", "mass (g)", "prop (g)"
     );
     for r in rows {
         println!(
-            "{:<10} {:<22} {:>5.0} {:>9.2} {:>8.2} {:>7.2} {:>8.1} {:>7.1}",
+            "{:<10} {:<22} {:>5.0} {:>9.2} {:>8.2} {:>7.2} {:>8.1} {:>7.1} {}",
             r.designation,
             r.manufacturer,
             r.diameter_m * 1e3,
@@ -91,7 +94,12 @@ fn print_table(rows: &[MotorRow]) {
             r.average_thrust_n,
             r.burn_time_s,
             r.total_mass_kg * 1e3,
-            r.propellant_mass_kg * 1e3
+            r.propellant_mass_kg * 1e3,
+            if r.delays.is_empty() {
+                "none listed".to_string()
+            } else {
+                r.delays.join("-")
+            }
         );
     }
 }

@@ -376,3 +376,49 @@ async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() 
     assert_eq!(report["differences"], serde_json::json!([]), "{report:#}");
     assert_eq!(report["violations"], serde_json::json!([]), "{report:#}");
 }
+
+/// Issue 23 item 12: `tipoff motors` lists the delays a card may name (the data's, `P` =
+/// plugged), and `tipoff --help` says `pub` sends flight cards too.
+#[test]
+fn motors_list_their_delays_and_pub_help_names_the_flight_card() {
+    let out = crate::common::tipoff_ok(&["motors", "--json"]);
+    let list: serde_json::Value = serde_json::from_slice(&out.stdout).expect("motors JSON");
+    let delays = |designation: &str| -> Vec<String> {
+        list.as_array()
+            .expect("array")
+            .iter()
+            .find(|m| m["designation"] == designation)
+            .unwrap_or_else(|| panic!("{designation} in the catalog: {list}"))["delays"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{designation}: delays is a list"))
+            .iter()
+            .map(|d| d.as_str().expect("a delay is a string").to_string())
+            .collect()
+    };
+    // As the bundled files' headers list them: Estes C6 `0-3-5-7`, AeroTech H669N `0`,
+    // the J350W-L `P`.
+    assert_eq!(delays("C6"), ["0", "3", "5", "7"]);
+    assert_eq!(delays("H669N"), ["0"]);
+    assert_eq!(delays("J350W-L"), ["P"]);
+    let table = String::from_utf8(crate::common::tipoff_ok(&["motors"]).stdout).expect("utf-8");
+    let header = table.lines().next().expect("a header");
+    assert!(header.contains("delays"), "{header}");
+    let g80 = table
+        .lines()
+        .find(|l| l.starts_with("G80-SK "))
+        .unwrap_or_else(|| panic!("G80-SK row: {table}"));
+    assert!(g80.ends_with(" 14-11-9-7-5"), "{g80}");
+
+    let help = String::from_utf8(crate::common::tipoff_ok(&["--help"]).stdout).expect("utf-8");
+    let line = help
+        .lines()
+        .find(|l| l.trim_start().starts_with("pub "))
+        .unwrap_or_else(|| panic!("a pub line: {help}"));
+    assert!(line.contains("flight card"), "{line}");
+    let help =
+        String::from_utf8(crate::common::tipoff_ok(&["pub", "--help"]).stdout).expect("utf-8");
+    assert!(
+        help.contains("rocket") && help.contains("flight card"),
+        "{help}"
+    );
+}
