@@ -181,7 +181,6 @@ async fn serve(endpoint: String) {
             lost_after_s: 1.5,
             site_limit_mps: None,
         },
-        field: None,
     };
     let dash = tipoff_dashboard::start(&session, &settings, Vec::new())
         .await

@@ -18,7 +18,7 @@ use tokio::sync::watch;
 use tracing::warn;
 
 use crate::error::{Error, Result};
-use crate::state::{FieldOutline, Limits, PadDetail, PadState, PadView};
+use crate::state::{Context, Limits, PadDetail, PadState, PadView, WindTrack};
 
 /// Most pads the dashboard tracks; samples for further pads are dropped (and counted).
 pub const MAX_PADS: usize = 64;
@@ -71,6 +71,8 @@ pub struct Counters {
 #[derive(Debug)]
 struct Inner {
     pads: BTreeMap<String, PadState>,
+    /// The wind on the site's key `tipoff/<site>/wind` (the field's anemometer).
+    site_wind: WindTrack,
     details: HashMap<String, watch::Sender<Utf8Bytes>>,
     counters: Counters,
     last_error: Option<String>,
@@ -81,7 +83,6 @@ struct Inner {
 pub struct Hub {
     site: String,
     limits: Limits,
-    field: Option<FieldOutline>,
     inner: Mutex<Inner>,
     range: watch::Sender<Utf8Bytes>,
 }
@@ -100,14 +101,14 @@ pub fn decode<T: Message>(bytes: &[u8], encoding: Encoding, max_bytes: usize) ->
 
 impl Hub {
     /// An empty hub for `site`.
-    pub fn new(site: &str, limits: Limits, field: Option<FieldOutline>) -> Result<Arc<Self>> {
+    pub fn new(site: &str, limits: Limits) -> Result<Arc<Self>> {
         keys::validate_name("site", site)?;
         let hub = Arc::new(Self {
             site: site.to_string(),
             limits,
-            field,
             inner: Mutex::new(Inner {
                 pads: BTreeMap::new(),
+                site_wind: WindTrack::default(),
                 details: HashMap::new(),
                 counters: Counters::default(),
                 last_error: None,
@@ -177,6 +178,30 @@ impl Hub {
         Ok((pad.to_string(), event))
     }
 
+    /// Decodes a sample of the site's wind key `tipoff/<site>/wind`.
+    pub fn decode_site_wind(
+        &self,
+        key: &str,
+        bytes: &[u8],
+        encoding: Encoding,
+    ) -> Result<WindSample> {
+        match keys::parse_site_wind(key) {
+            Some(site) if site == self.site => decode(bytes, encoding, MAX_PAYLOAD_BYTES),
+            _ => Err(Error::Key(key.to_string())),
+        }
+    }
+
+    /// Applies a sample of the site's wind received at `now` (every pad may show it), then
+    /// pushes the new views.
+    pub fn apply_site_wind(&self, wind: WindSample, now: Instant) {
+        {
+            let mut inner = self.lock();
+            inner.counters.accepted += 1;
+            inner.site_wind.on_wind(wind, now);
+        }
+        self.publish(now);
+    }
+
     /// Counts a refused message, and logs it (the first of each kind at warn).
     pub fn refuse(&self, error: &Error) {
         let text = error.to_string();
@@ -213,19 +238,23 @@ impl Hub {
 
     /// The range view at `now`, one entry per pad in name order.
     pub fn views(&self, now: Instant) -> Vec<PadView> {
-        self.lock()
-            .pads
-            .values()
-            .map(|p| p.view(now, &self.limits))
-            .collect()
+        let inner = self.lock();
+        let ctx = self.context(&inner);
+        inner.pads.values().map(|p| p.view(now, &ctx)).collect()
+    }
+
+    fn context<'a>(&'a self, inner: &'a Inner) -> Context<'a> {
+        Context {
+            limits: &self.limits,
+            site_wind: &inner.site_wind,
+        }
     }
 
     /// The pad page of `pad` at `now`, `None` for a pad never heard from.
     pub fn detail(&self, pad: &str, now: Instant) -> Option<PadDetail> {
-        self.lock()
-            .pads
-            .get(pad)
-            .map(|p| p.detail(now, &self.limits, self.field.as_ref()))
+        let inner = self.lock();
+        let ctx = self.context(&inner);
+        inner.pads.get(pad).map(|p| p.detail(now, &ctx))
     }
 
     /// What was accepted and refused.
@@ -239,14 +268,11 @@ impl Hub {
     }
 
     fn range_json_of(&self, inner: &Inner, now: Instant) -> String {
+        let ctx = self.context(inner);
         let msg = RangeMessage {
             r#type: "pads",
             site: &self.site,
-            pads: inner
-                .pads
-                .values()
-                .map(|p| p.view(now, &self.limits))
-                .collect(),
+            pads: inner.pads.values().map(|p| p.view(now, &ctx)).collect(),
         };
         serde_json::to_string(&msg).expect("views serialize (no maps with non-string keys)")
     }
@@ -264,6 +290,7 @@ impl Hub {
     /// grow and losses show even when nothing arrives).
     pub fn publish(&self, now: Instant) {
         let mut inner = self.lock();
+        inner.site_wind.prune(now);
         self.send_range(&inner, now);
         inner.details.retain(|_, tx| tx.receiver_count() > 0);
         for pad in inner.details.keys() {
@@ -291,7 +318,7 @@ impl Hub {
             return;
         };
         if let Some(p) = inner.pads.get(pad) {
-            let detail = p.detail(now, &self.limits, self.field.as_ref());
+            let detail = p.detail(now, &self.context(inner));
             tx.send_replace(Utf8Bytes::from(self.pad_json(detail)));
         }
     }
@@ -335,7 +362,6 @@ mod tests {
                 lost_after_s: 1.5,
                 site_limit_mps: None,
             },
-            None,
         )
         .expect("hub")
     }

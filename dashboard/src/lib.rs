@@ -66,8 +66,6 @@ pub struct Settings {
     pub http: SocketAddr,
     /// Freshness limits.
     pub limits: Limits,
-    /// The recovery field drawn on the pad pages (the nodes' `[field]`), if any.
-    pub field: Option<FieldOutline>,
 }
 
 impl Settings {
@@ -85,9 +83,6 @@ impl Settings {
                 })
             }
         };
-        if let Some(f) = &self.field {
-            f.check()?;
-        }
         check("staleness_s", self.limits.staleness_s)?;
         check("lost_after_s", self.limits.lost_after_s)?;
         if let Some(l) = self.limits.site_limit_mps
@@ -162,7 +157,7 @@ pub async fn start_with(
     settings.validate()?;
     let is_https = https.is_some();
     let scheme = if is_https { "https" } else { "http" };
-    let hub = Hub::new(&settings.site, settings.limits, settings.field.clone())?;
+    let hub = Hub::new(&settings.site, settings.limits)?;
     let listener = TcpListener::bind(settings.http)
         .await
         .map_err(|source| Error::Io {

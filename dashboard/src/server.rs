@@ -297,7 +297,7 @@ mod tests {
             lost_after_s: 1.5,
             site_limit_mps: None,
         };
-        let hub = Hub::new("field", limits, None).expect("hub");
+        let hub = Hub::new("field", limits).expect("hub");
         let (_stop_tx, stop_rx) = watch::channel(false);
         let listener = TcpListener::bind("127.0.0.1:0").await.expect("bind");
         let addr = listener.local_addr().expect("addr");

@@ -33,8 +33,8 @@ pub struct Limits {
 }
 
 /// The recovery field drawn on the pad page, in metres east and north of the pad: a circle or
-/// a polygon. It is the `[field]` of the nodes' config the dashboard was given; the dashboard
-/// only draws it (whether the landing is inside is the node's verdict, `landing_inside_field`).
+/// a polygon. It is the pad's own `[field]`, as its node's status carries it; the dashboard only
+/// draws it (whether the landing is inside is the node's verdict, `landing_inside_field`).
 #[derive(Serialize, Clone, Debug, Default, PartialEq)]
 pub struct FieldOutline {
     /// A circle of this radius about the pad (m).
@@ -43,35 +43,25 @@ pub struct FieldOutline {
     pub polygon_m: Vec<[f64; 2]>,
 }
 
-/// Most polygon points a field outline may have.
-pub const MAX_FIELD_POINTS: usize = 256;
-
 impl FieldOutline {
-    /// Checks the outline: exactly one of a positive radius or 3..=[`MAX_FIELD_POINTS`] finite
-    /// points; the error names the bad field and value.
-    pub fn check(&self) -> crate::Result<()> {
-        let bad = |field, expected, value: String| {
-            Err(crate::Error::Setting {
-                field,
-                expected,
-                value,
-            })
-        };
-        match (self.radius_m, self.polygon_m.len()) {
-            (Some(r), 0) if r.is_finite() && r > 0.0 => Ok(()),
-            (Some(r), 0) => bad("field.radius_m", "finite and > 0 m", r.to_string()),
-            (None, n) if (3..=MAX_FIELD_POINTS).contains(&n) => {
-                match self.polygon_m.iter().flatten().find(|v| !v.is_finite()) {
-                    Some(v) => bad("field.polygon_m", "finite metres", v.to_string()),
-                    None => Ok(()),
-                }
-            }
-            (None, n) => bad("field.polygon_m", "3 to 256 points", format!("{n} points")),
-            (Some(_), n) => bad(
-                "field",
-                "a radius or a polygon, not both",
-                format!("a radius and {n} points"),
-            ),
+    /// The pad's field as its node's status gives it (validated: a radius, or 3 to 256 points),
+    /// `None` when the node has none.
+    pub fn of_status(s: &NodeStatus) -> Option<FieldOutline> {
+        match s.field_radius_m {
+            Some(r) => Some(FieldOutline {
+                radius_m: Some(r),
+                polygon_m: Vec::new(),
+            }),
+            None if !s.field_polygon_east_m.is_empty() => Some(FieldOutline {
+                radius_m: None,
+                polygon_m: s
+                    .field_polygon_east_m
+                    .iter()
+                    .zip(&s.field_polygon_north_m)
+                    .map(|(e, n)| [*e, *n])
+                    .collect(),
+            }),
+            None => None,
         }
     }
 }
@@ -91,7 +81,8 @@ pub struct LandingView {
     pub distance_m: f64,
     /// Bearing from the pad, deg clockwise from north.
     pub bearing_deg: f64,
-    /// The advice's verdict: inside the field. `None` when the dashboard draws no field.
+    /// The advice's verdict: inside the field. `None` when the pad has no field (as its node's
+    /// status says; before the first status, none either).
     pub inside_field: Option<bool>,
     /// Ground hit after ignition (s), from the preview of the same seq.
     pub landing_time_s: Option<f64>,
@@ -127,9 +118,110 @@ struct WindBin {
     from_deg: f64,
 }
 
+/// The wind heard on one key (a pad's own, or the site's): the newest sample with its receipt
+/// time and the last [`HISTORY_SPAN_S`] in 1 s bins. Bounded: at most
+/// `HISTORY_SPAN_S / HISTORY_BIN_S + 1` bins.
+#[derive(Clone, Debug, Default)]
+pub struct WindTrack {
+    latest: Option<(WindSample, Instant)>,
+    history: VecDeque<WindBin>,
+}
+
+/// Which key a wind sample came on: the pad's own `tipoff/<site>/<pad>/wind` or the site's
+/// `tipoff/<site>/wind` (the names of the advice's `wind_origin`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WindKey {
+    /// The pad's own key.
+    Pad,
+    /// The site's key (the field's anemometer, for every pad).
+    Site,
+}
+
+impl WindTrack {
+    /// A validated wind sample arrived at `now`: kept as the newest and binned into the history.
+    pub fn on_wind(&mut self, wind: WindSample, now: Instant) {
+        let gust = wind.peak_mps();
+        match self.history.back_mut() {
+            Some(b) if secs(now.saturating_duration_since(b.start)) < HISTORY_BIN_S => {
+                b.sum_speed_mps += wind.speed_mps;
+                b.count += 1;
+                b.max_gust_mps = b.max_gust_mps.max(gust);
+                b.from_deg = wind.direction_from_deg;
+            }
+            _ => self.history.push_back(WindBin {
+                start: now,
+                sum_speed_mps: wind.speed_mps,
+                count: 1,
+                max_gust_mps: gust,
+                from_deg: wind.direction_from_deg,
+            }),
+        }
+        self.prune(now);
+        self.latest = Some((wind, now));
+    }
+
+    /// Drops history bins older than [`HISTORY_SPAN_S`].
+    pub fn prune(&mut self, now: Instant) {
+        let span = Duration::from_secs(HISTORY_SPAN_S);
+        while let Some(b) = self.history.front() {
+            if now.saturating_duration_since(b.start) > span {
+                self.history.pop_front();
+            } else {
+                break;
+            }
+        }
+    }
+
+    /// Bins in the history (bounded by `HISTORY_SPAN_S / HISTORY_BIN_S + 1`).
+    pub fn history_len(&self) -> usize {
+        self.history.len()
+    }
+
+    /// Whether a sample arrived within `within_s` of `now`.
+    fn fresh(&self, now: Instant, within_s: f64) -> bool {
+        self.latest
+            .as_ref()
+            .is_some_and(|(_, t)| secs(now.saturating_duration_since(*t)) <= within_s)
+    }
+
+    fn view(&self, now: Instant, key: WindKey) -> Option<WindView> {
+        self.latest.as_ref().map(|(w, t)| WindView {
+            speed_mps: w.speed_mps,
+            from_deg: w.direction_from_deg,
+            gust_mps: w.gust_mps,
+            source: w.source.clone(),
+            key,
+            received_age_s: secs(now.saturating_duration_since(*t)),
+        })
+    }
+
+    fn points(&self, now: Instant) -> Vec<WindPoint> {
+        self.history
+            .iter()
+            .filter(|b| b.count > 0)
+            .map(|b| WindPoint {
+                ago_s: secs(now.saturating_duration_since(b.start)),
+                speed_mps: b.sum_speed_mps / f64::from(b.count),
+                gust_mps: b.max_gust_mps,
+                from_deg: b.from_deg,
+            })
+            .collect()
+    }
+}
+
+/// What the pad is judged and drawn with besides its own messages: the limits, and the site's
+/// wind (the field's anemometer on `tipoff/<site>/wind`).
+#[derive(Clone, Copy, Debug)]
+pub struct Context<'a> {
+    /// The limits in force.
+    pub limits: &'a Limits,
+    /// The wind on the site's key.
+    pub site_wind: &'a WindTrack,
+}
+
 /// What the dashboard holds of one pad: the latest of each topic with its receipt time, and the
-/// wind of the last [`HISTORY_SPAN_S`] in 1 s bins. Bounded: one message per topic, at most
-/// `HISTORY_SPAN_S / HISTORY_BIN_S` bins.
+/// wind on the pad's own key. Bounded: one message per topic, one [`WindTrack`].
 #[derive(Clone, Debug)]
 pub struct PadState {
     /// Pad name (a validated key chunk).
@@ -137,8 +229,7 @@ pub struct PadState {
     advice: Option<(LaunchAdvice, Instant)>,
     status: Option<(NodeStatus, Instant)>,
     preview: Option<(TrajectoryPreview, Instant)>,
-    wind: Option<(WindSample, Instant)>,
-    history: VecDeque<WindBin>,
+    wind: WindTrack,
 }
 
 /// The newest wind sample as shown.
@@ -152,6 +243,8 @@ pub struct WindView {
     pub gust_mps: Option<f64>,
     /// Who measured it (text from the network: shown as text).
     pub source: String,
+    /// The key it came on: `pad` (the pad's own) or `site` (the site's anemometer).
+    pub key: WindKey,
     /// Seconds since the dashboard received it.
     pub received_age_s: f64,
 }
@@ -220,7 +313,8 @@ pub struct PadView {
     pub node_state: Option<&'static str>,
     /// The node's last error (text).
     pub last_error: String,
-    /// The newest wind sample seen on the pad's wind key.
+    /// The newest wind sample of the key the node's advice used (its `wind_origin`: the pad's
+    /// own or the site's); before the node says, the pad's own while fresh, else the site's.
     pub wind: Option<WindView>,
     /// The site wind limit (m/s), when known.
     pub site_limit_mps: Option<f64>,
@@ -308,7 +402,7 @@ pub struct PadDetail {
     /// What the range view shows.
     #[serde(flatten)]
     pub view: PadView,
-    /// The last [`HISTORY_SPAN_S`] of wind, oldest first.
+    /// The last [`HISTORY_SPAN_S`] of the wind shown (the key of `wind`), oldest first.
     pub history: Vec<WindPoint>,
     /// The latest preview.
     pub preview: Option<PreviewView>,
@@ -316,7 +410,7 @@ pub struct PadDetail {
     pub status: Option<StatusView>,
     /// Where the latest preview's flight lands, when it flew to the ground.
     pub landing: Option<LandingView>,
-    /// The field drawn around the pad, when the dashboard was given one.
+    /// The pad's own field drawn around it, from its node's status; `None`: the pad has none.
     pub field: Option<FieldOutline>,
 }
 
@@ -337,8 +431,7 @@ impl PadState {
             advice: None,
             status: None,
             preview: None,
-            wind: None,
-            history: VecDeque::new(),
+            wind: WindTrack::default(),
         }
     }
 
@@ -357,43 +450,29 @@ impl PadState {
         self.preview = Some((preview, now));
     }
 
-    /// A validated wind sample arrived at `now`: kept as the newest and binned into the history.
+    /// A validated wind sample on the pad's own key arrived at `now`.
     pub fn on_wind(&mut self, wind: WindSample, now: Instant) {
-        let gust = wind.peak_mps();
-        match self.history.back_mut() {
-            Some(b) if secs(now.saturating_duration_since(b.start)) < HISTORY_BIN_S => {
-                b.sum_speed_mps += wind.speed_mps;
-                b.count += 1;
-                b.max_gust_mps = b.max_gust_mps.max(gust);
-                b.from_deg = wind.direction_from_deg;
-            }
-            _ => self.history.push_back(WindBin {
-                start: now,
-                sum_speed_mps: wind.speed_mps,
-                count: 1,
-                max_gust_mps: gust,
-                from_deg: wind.direction_from_deg,
-            }),
-        }
-        self.prune(now);
-        self.wind = Some((wind, now));
+        self.wind.on_wind(wind, now);
     }
 
-    /// Drops history bins older than [`HISTORY_SPAN_S`].
-    pub fn prune(&mut self, now: Instant) {
-        let span = Duration::from_secs(HISTORY_SPAN_S);
-        while let Some(b) = self.history.front() {
-            if now.saturating_duration_since(b.start) > span {
-                self.history.pop_front();
-            } else {
-                break;
-            }
-        }
+    /// The wind on the pad's own key.
+    pub fn own_wind(&self) -> &WindTrack {
+        &self.wind
     }
 
-    /// Bins in the history (bounded by `HISTORY_SPAN_S / HISTORY_BIN_S + 1`).
-    pub fn history_len(&self) -> usize {
-        self.history.len()
+    /// The wind the pad page shows: the key the node's latest advice says it used
+    /// (`wind_origin`); before the node says, the pad's own while fresh (within the staleness
+    /// limit, the node's own rule), else the site's when heard.
+    fn shown_wind<'a>(&'a self, now: Instant, ctx: &Context<'a>) -> (&'a WindTrack, WindKey) {
+        let origin = self.advice.as_ref().map(|(a, _)| a.wind_origin.as_str());
+        match origin {
+            Some("site") => (ctx.site_wind, WindKey::Site),
+            Some("pad") => (&self.wind, WindKey::Pad),
+            _ if self.wind.fresh(now, ctx.limits.staleness_s) || ctx.site_wind.latest.is_none() => {
+                (&self.wind, WindKey::Pad)
+            }
+            _ => (ctx.site_wind, WindKey::Site),
+        }
     }
 
     /// When the node was last heard from (advice or status).
@@ -403,8 +482,9 @@ impl PadState {
         a.max(s)
     }
 
-    /// What the range view shows at `now` under `limits`.
-    pub fn view(&self, now: Instant, limits: &Limits) -> PadView {
+    /// What the range view shows at `now` in `ctx`.
+    pub fn view(&self, now: Instant, ctx: &Context<'_>) -> PadView {
+        let limits = ctx.limits;
         let received_age_s = self
             .last_heard()
             .map(|t| secs(now.saturating_duration_since(t)));
@@ -502,32 +582,23 @@ impl PadState {
             wind_origin: a.map(|a| a.wind_origin.clone()).unwrap_or_default(),
             node_state: status.map(|s| s.state.as_str()),
             last_error: status.map(|s| s.last_error.clone()).unwrap_or_default(),
-            wind: self.wind.as_ref().map(|(w, t)| WindView {
-                speed_mps: w.speed_mps,
-                from_deg: w.direction_from_deg,
-                gust_mps: w.gust_mps,
-                source: w.source.clone(),
-                received_age_s: secs(now.saturating_duration_since(*t)),
-            }),
+            wind: {
+                let (track, key) = self.shown_wind(now, ctx);
+                track.view(now, key)
+            },
             site_limit_mps: limits.site_limit_mps,
             staleness_s: limits.staleness_s,
             lost_after_s: limits.lost_after_s,
         }
     }
 
-    /// Everything the pad page shows at `now`, with `field` drawn about the pad.
-    pub fn detail(&self, now: Instant, limits: &Limits, field: Option<&FieldOutline>) -> PadDetail {
-        let history = self
-            .history
-            .iter()
-            .filter(|b| b.count > 0)
-            .map(|b| WindPoint {
-                ago_s: secs(now.saturating_duration_since(b.start)),
-                speed_mps: b.sum_speed_mps / f64::from(b.count),
-                gust_mps: b.max_gust_mps,
-                from_deg: b.from_deg,
-            })
-            .collect();
+    /// Everything the pad page shows at `now`, with the pad's own field (its status's) drawn.
+    pub fn detail(&self, now: Instant, ctx: &Context<'_>) -> PadDetail {
+        let field = self
+            .status
+            .as_ref()
+            .and_then(|(s, _)| FieldOutline::of_status(s));
+        let history = self.shown_wind(now, ctx).0.points(now);
         let preview = self.preview.as_ref().map(|(p, t)| {
             let step = p.samples.len().div_ceil(MAX_PREVIEW_POINTS).max(1);
             let mut points: Vec<TrajectoryPoint> = p
@@ -588,7 +659,7 @@ impl PadState {
                 north_m: a.landing_north_m,
                 distance_m: a.landing_distance_m,
                 bearing_deg: a.landing_bearing_deg,
-                inside_field: field.map(|_| a.landing_inside_field),
+                inside_field: field.as_ref().map(|_| a.landing_inside_field),
                 landing_time_s: preview.map(|p| p.summary.landing_time_s),
                 landing_speed_mps: preview.map(|p| p.summary.landing_speed_mps),
                 ellipse: (a.landing_ellipse_semi_major_m > 0.0).then_some(EllipseView {
@@ -601,12 +672,12 @@ impl PadState {
             })
         });
         PadDetail {
-            view: self.view(now, limits),
+            view: self.view(now, ctx),
             history,
             preview,
             status,
             landing,
-            field: field.cloned(),
+            field,
         }
     }
 }
@@ -619,6 +690,14 @@ mod tests {
         staleness_s: 10.0,
         lost_after_s: 1.5,
         site_limit_mps: Some(8.94),
+    };
+    static NO_SITE_WIND: WindTrack = WindTrack {
+        latest: None,
+        history: VecDeque::new(),
+    };
+    static CTX: Context<'static> = Context {
+        limits: &LIMITS,
+        site_wind: &NO_SITE_WIND,
     };
 
     fn advice(go: bool, gust: f64, critical: f64) -> LaunchAdvice {
@@ -642,7 +721,7 @@ mod tests {
         let t0 = Instant::now();
         let mut p = PadState::new("pad1");
         p.on_advice(advice(true, 5.0, 7.0), t0);
-        let v = p.view(t0 + Duration::from_millis(500), &LIMITS);
+        let v = p.view(t0 + Duration::from_millis(500), &CTX);
         assert_eq!((v.state, v.go, v.stale, v.lost), ("go", true, false, false));
         assert_eq!(v.tilt_deg, Some(4.5));
         assert_eq!(
@@ -654,7 +733,7 @@ mod tests {
 
     #[test]
     fn view_nothing_heard_no_data() {
-        let v = PadState::new("pad1").view(Instant::now(), &LIMITS);
+        let v = PadState::new("pad1").view(Instant::now(), &CTX);
         assert_eq!(
             (v.state, v.go, v.stale, v.lost),
             ("no-data", false, true, true)
@@ -667,9 +746,9 @@ mod tests {
         let t0 = Instant::now();
         let mut p = PadState::new("pad1");
         p.on_advice(advice(true, 5.0, 7.0), t0);
-        let v = p.view(t0 + Duration::from_millis(1400), &LIMITS);
+        let v = p.view(t0 + Duration::from_millis(1400), &CTX);
         assert_eq!(v.state, "go", "within the loss limit");
-        let v = p.view(t0 + Duration::from_millis(1600), &LIMITS);
+        let v = p.view(t0 + Duration::from_millis(1600), &CTX);
         assert_eq!((v.state, v.go, v.lost), ("no-data", false, true));
         assert!(
             v.reasons[0].starts_with("node not heard from"),
@@ -686,7 +765,7 @@ mod tests {
         a.age_s = 9.0;
         p.on_advice(a, t0);
         p.on_status(NodeStatus::default(), t0 + Duration::from_millis(1200));
-        let v = p.view(t0 + Duration::from_millis(1300), &LIMITS);
+        let v = p.view(t0 + Duration::from_millis(1300), &CTX);
         assert_eq!((v.state, v.lost), ("no-data", false), "9 s + 1.3 s > 10 s");
         assert!(
             v.reasons[0].starts_with("advice is 10.3 s old"),
@@ -700,17 +779,17 @@ mod tests {
         let t0 = Instant::now();
         let mut p = PadState::new("pad1");
         p.on_advice(advice(true, 7.0, 7.0), t0);
-        let v = p.view(t0, &LIMITS);
+        let v = p.view(t0, &CTX);
         assert_eq!((v.state, v.go, v.advice_go), ("no-go", false, Some(true)));
         p.on_advice(advice(true, 9.0, 12.0), t0);
-        let v = p.view(t0, &LIMITS);
+        let v = p.view(t0, &CTX);
         assert_eq!(
             v.state, "no-go",
             "gust above the site limit: {:?}",
             v.reasons
         );
         p.on_advice(advice(true, f64::NAN, 12.0), t0);
-        assert_eq!(p.view(t0, &LIMITS).state, "no-go", "NaN is not below");
+        assert_eq!(p.view(t0, &CTX).state, "no-go", "NaN is not below");
     }
 
     #[test]
@@ -718,7 +797,7 @@ mod tests {
         let t0 = Instant::now();
         let mut p = PadState::new("pad1");
         p.on_advice(advice(false, 9.0, 7.0), t0);
-        let v = p.view(t0, &LIMITS);
+        let v = p.view(t0, &CTX);
         assert_eq!((v.state, v.go), ("no-go", false));
         assert_eq!(v.reasons, ["gust"]);
     }
@@ -732,8 +811,12 @@ mod tests {
             w.gust_mps = Some(3.0 + f64::from(i % 10));
             p.on_wind(w, t0 + Duration::from_millis(100 * u64::from(i as u32)));
         }
-        assert!(p.history_len() <= 601, "{}", p.history_len());
-        let d = p.detail(t0 + Duration::from_secs(1200), &LIMITS, None);
+        assert!(
+            p.own_wind().history_len() <= 601,
+            "{}",
+            p.own_wind().history_len()
+        );
+        let d = p.detail(t0 + Duration::from_secs(1200), &CTX);
         assert!(d.history.iter().all(|b| b.ago_s <= 600.0 + 1e-9));
         assert!(d.history.iter().all(|b| (b.gust_mps - 12.0).abs() < 1e-9));
         assert!(d.history.iter().all(|b| (b.speed_mps - 3.0).abs() < 1e-9));
@@ -757,7 +840,7 @@ mod tests {
             },
             t0,
         );
-        let d = p.detail(t0, &LIMITS, None);
+        let d = p.detail(t0, &CTX);
         let pts = d.preview.expect("preview").points;
         assert!(pts.len() <= MAX_PREVIEW_POINTS + 1, "{}", pts.len());
         assert_eq!(pts.last().expect("points").y_m, 1000.0);
@@ -785,6 +868,12 @@ mod tests {
             polygon_m: Vec::new(),
         };
         let mut p = PadState::new("pad1");
+        // The pad's field is its node's: a 300 m circle in its status.
+        let with_field = NodeStatus {
+            field_radius_m: Some(300.0),
+            ..NodeStatus::default()
+        };
+        p.on_status(with_field.clone(), t0);
         let mut a = advice(true, 3.0, 8.0);
         a.seq = 7;
         a.landing_east_m = 488.0;
@@ -793,10 +882,7 @@ mod tests {
         a.landing_inside_field = false;
         p.on_advice(a.clone(), t0);
         // No preview yet: the advice's point and verdict, no time or speed.
-        let l = p
-            .detail(t0, &LIMITS, Some(&field))
-            .landing
-            .expect("a landing");
+        let l = p.detail(t0, &CTX).landing.expect("a landing");
         assert_eq!((l.east_m, l.north_m, l.advice_seq), (488.0, -1.5, 7));
         assert_eq!(l.inside_field, Some(false));
         assert_eq!(l.landing_time_s, None);
@@ -807,11 +893,7 @@ mod tests {
         a.landing_ellipse_semi_minor_m = 20.0;
         a.landing_ellipse_bearing_deg = 95.0;
         p.on_advice(a.clone(), t0);
-        let e = p
-            .detail(t0, &LIMITS, Some(&field))
-            .landing
-            .expect("l")
-            .ellipse;
+        let e = p.detail(t0, &CTX).landing.expect("l").ellipse;
         let e = e.expect("the advice's ellipse");
         assert_eq!(
             (e.east_m, e.semi_major_m, e.major_bearing_deg),
@@ -819,80 +901,43 @@ mod tests {
         );
         // The preview of the same seq adds its time and speed; its own point is not used.
         p.on_preview(landed_preview(7, 10.0, 0.0), t0);
-        let d = p.detail(t0, &LIMITS, Some(&field));
+        let d = p.detail(t0, &CTX);
         let l = d.landing.expect("landing");
         assert_eq!((l.east_m, l.landing_time_s), (488.0, Some(98.0)));
         assert_eq!(d.field.as_ref(), Some(&field));
         // A preview of another seq adds nothing.
         p.on_preview(landed_preview(6, 10.0, 0.0), t0);
-        let l = p
-            .detail(t0, &LIMITS, Some(&field))
-            .landing
-            .expect("landing");
+        let l = p.detail(t0, &CTX).landing.expect("landing");
         assert_eq!(l.landing_time_s, None);
-        // No field drawn: no inside/outside shown either.
-        assert_eq!(
-            p.detail(t0, &LIMITS, None).landing.expect("l").inside_field,
-            None
+        // The node says it has no field: none drawn, no inside/outside shown either.
+        p.on_status(NodeStatus::default(), t0);
+        let d = p.detail(t0, &CTX);
+        assert_eq!(d.field, None);
+        assert_eq!(d.landing.expect("l").inside_field, None);
+        // A polygon field, as the status carries it.
+        p.on_status(
+            NodeStatus {
+                field_polygon_east_m: vec![-100.0, 100.0, 0.0],
+                field_polygon_north_m: vec![-50.0, -50.0, 200.0],
+                ..NodeStatus::default()
+            },
+            t0,
         );
+        let d = p.detail(t0, &CTX);
+        assert_eq!(
+            d.field.expect("a polygon").polygon_m,
+            [[-100.0, -50.0], [100.0, -50.0], [0.0, 200.0]]
+        );
+        assert_eq!(d.landing.expect("l").inside_field, Some(false));
+        p.on_status(with_field, t0);
         // An advice that predicted no landing (all zero) and no landed preview: nothing drawn.
         a.landing_east_m = 0.0;
         a.landing_north_m = 0.0;
         a.landing_distance_m = 0.0;
         p.on_advice(a.clone(), t0);
-        assert!(p.detail(t0, &LIMITS, Some(&field)).landing.is_none());
+        assert!(p.detail(t0, &CTX).landing.is_none());
         // ... but a landed preview of that seq says it came down at the pad.
         p.on_preview(landed_preview(7, 0.0, 0.0), t0);
-        assert!(p.detail(t0, &LIMITS, Some(&field)).landing.is_some());
-    }
-
-    #[test]
-    fn field_outline_checked_naming_the_field() {
-        let circle = |r| FieldOutline {
-            radius_m: Some(r),
-            polygon_m: Vec::new(),
-        };
-        assert!(circle(250.0).check().is_ok());
-        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-            let e = circle(bad).check().expect_err("bad radius").to_string();
-            assert!(e.contains("field.radius_m"), "{e}");
-        }
-        let square = vec![
-            [-100.0, -100.0],
-            [100.0, -100.0],
-            [100.0, 100.0],
-            [-100.0, 100.0],
-        ];
-        let poly = |pts: Vec<[f64; 2]>| FieldOutline {
-            radius_m: None,
-            polygon_m: pts,
-        };
-        assert!(poly(square.clone()).check().is_ok());
-        let e = poly(square[..2].to_vec())
-            .check()
-            .expect_err("2 points")
-            .to_string();
-        assert!(
-            e.contains("field.polygon_m") && e.contains("2 points"),
-            "{e}"
-        );
-        let mut nan = square.clone();
-        nan[1][0] = f64::NAN;
-        assert!(poly(nan).check().is_err());
-        assert!(
-            poly(vec![[0.0, 0.0]; MAX_FIELD_POINTS + 1])
-                .check()
-                .is_err()
-        );
-        let both = FieldOutline {
-            radius_m: Some(10.0),
-            polygon_m: square,
-        };
-        assert!(
-            both.check()
-                .expect_err("both")
-                .to_string()
-                .contains("not both")
-        );
+        assert!(p.detail(t0, &CTX).landing.is_some());
     }
 }

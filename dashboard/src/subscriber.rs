@@ -1,5 +1,5 @@
-//! The Zenoh side: subscribers on `tipoff/<site>/*/{advice,status,preview,wind}` (key
-//! expressions from `tipoff_msgs::keys` only). Read-only: the dashboard declares no publisher
+//! The Zenoh side: subscribers on `tipoff/<site>/*/{advice,status,preview,wind}` and the site's
+//! wind `tipoff/<site>/wind` (key expressions from `tipoff_msgs::keys` only). Read-only: the dashboard declares no publisher
 //! and no queryable, and puts nothing.
 
 use std::sync::Arc;
@@ -49,6 +49,20 @@ fn on_sample(hub: &Hub, sinks: &[Arc<dyn Sink>], sample: &Sample) {
     }
 }
 
+fn on_site_sample(hub: &Hub, sample: &Sample) {
+    let decoded = payload_encoding(sample.encoding()).and_then(|enc| {
+        hub.decode_site_wind(
+            sample.key_expr().as_str(),
+            &sample.payload().to_bytes(),
+            enc,
+        )
+    });
+    match decoded {
+        Ok(w) => hub.apply_site_wind(w, Instant::now()),
+        Err(e) => hub.refuse(&e),
+    }
+}
+
 /// Declares the subscribers on `session` and spawns the task that feeds `hub` (and `sinks`)
 /// until `stop` turns true.
 ///
@@ -79,6 +93,15 @@ pub async fn spawn(
             .map_err(|e| declare_error(&key, e))?;
         inline.push(sub);
     }
+    // The site's wind (the field's one anemometer for every pad), `tipoff/<site>/wind`.
+    let key = keys::site_wind(hub.site());
+    let site_hub = Arc::clone(&hub);
+    let sub = session
+        .declare_subscriber(key.clone())
+        .callback(move |sample| on_site_sample(&site_hub, &sample))
+        .await
+        .map_err(|e| declare_error(&key, e))?;
+    inline.push(sub);
     let key = keys::all_pads(hub.site(), Topic::Preview);
     let preview = session
         .declare_subscriber(key.clone())

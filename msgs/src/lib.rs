@@ -297,6 +297,9 @@ message!(
         ("heap_live_bytes", "uint64"),
         ("rss_bytes", "uint64"),
         ("wind_sources", "WindSourceStatus[<=16]"),
+        ("field_radius_m", "float64[<=1]"),
+        ("field_polygon_east_m", "float64[<=256]"),
+        ("field_polygon_north_m", "float64[<=256]"),
     ],
     |s| s.validate()
 );

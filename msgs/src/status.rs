@@ -107,7 +107,22 @@ pub struct NodeStatus {
     /// Each wind source heard, at most [`MAX_WIND_SOURCES`] (empty in messages from before it).
     #[serde(default)]
     pub wind_sources: Vec<WindSourceStatus>,
+    /// The pad's recovery field (`[field]`) as a circle of this radius about the pad (m); none
+    /// when the field is a polygon or there is none.
+    #[serde(default, with = "crate::optional")]
+    pub field_radius_m: Option<f64>,
+    /// The pad's field as a polygon: its points east of the pad (m), in order around it, 3 to
+    /// [`MAX_FIELD_POINTS`]; empty when a circle or none. No radius and no points: the pad has
+    /// no field, and its advice's `landing_inside_field` says nothing.
+    #[serde(default)]
+    pub field_polygon_east_m: Vec<f64>,
+    /// The same points north of the pad (m), as many as `field_polygon_east_m`.
+    #[serde(default)]
+    pub field_polygon_north_m: Vec<f64>,
 }
+
+/// Most points of a field polygon a status carries (`float64[<=256]`), as the node's `[field]`.
+pub const MAX_FIELD_POINTS: usize = 256;
 
 /// Most wind sources a status lists (`WindSourceStatus[<=16]`); a node hearing more drops the
 /// one silent longest.
@@ -210,6 +225,56 @@ impl NodeStatus {
                     format!("{:?}", w.source),
                 )
             })?;
+        }
+        self.validate_field()
+    }
+
+    /// The field: a finite radius > 0, or 3 to [`MAX_FIELD_POINTS`] finite points with as many
+    /// east as north, or nothing; not both a radius and points.
+    fn validate_field(&self) -> Result<()> {
+        let (east, north) = (&self.field_polygon_east_m, &self.field_polygon_north_m);
+        if let Some(r) = self.field_radius_m
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Error::invalid(
+                "field_radius_m",
+                "must be finite and > 0",
+                r,
+            ));
+        }
+        if east.len() != north.len() {
+            return Err(Error::invalid(
+                "field_polygon_north_m",
+                format!(
+                    "must have as many points as field_polygon_east_m ({})",
+                    east.len()
+                ),
+                north.len(),
+            ));
+        }
+        if !east.is_empty() {
+            if self.field_radius_m.is_some() {
+                return Err(Error::invalid(
+                    "field_polygon_east_m",
+                    "must be empty when field_radius_m is given",
+                    east.len(),
+                ));
+            }
+            if !(3..=MAX_FIELD_POINTS).contains(&east.len()) {
+                return Err(Error::invalid(
+                    "field_polygon_east_m",
+                    format!("must have 3 to {MAX_FIELD_POINTS} points"),
+                    east.len(),
+                ));
+            }
+        }
+        for (field, v) in [
+            ("field_polygon_east_m", east),
+            ("field_polygon_north_m", north),
+        ] {
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(Error::invalid(field, "must be finite", *x));
+            }
         }
         Ok(())
     }

@@ -733,6 +733,10 @@ impl Advisor {
     pub fn status(&self, now: Time) -> NodeStatus {
         let state = self.state();
         let (last_error_stamp, last_error) = self.last_error.clone().unwrap_or_default();
+        let field = self.settings.landing.field.as_ref();
+        let polygon = field
+            .and_then(|f| f.polygon_m.as_deref())
+            .unwrap_or_default();
         NodeStatus {
             stamp: now,
             site: self.settings.site.clone(),
@@ -762,6 +766,10 @@ impl Advisor {
             heap_live_bytes: crate::memory::heap_live_bytes(),
             rss_bytes: crate::memory::rss_bytes(),
             wind_sources: self.wind_sources.status(now),
+            // The pad's own field, so a dashboard draws and judges each pad by its own.
+            field_radius_m: field.and_then(|f| f.radius_m),
+            field_polygon_east_m: polygon.iter().map(|p| p[0]).collect(),
+            field_polygon_north_m: polygon.iter().map(|p| p[1]).collect(),
         }
     }
 

@@ -9,8 +9,10 @@ is the anemometer (eclipse-zenoh, listening so the dashboard reads the wind too)
   2. the tilt and azimuth shown equal the node's advice of the seq the tile shows;
   3. pad2's rocket name is shown as text (no <img> element anywhere, no alert);
   4. the pad page draws its chart, compass (wind arrow and lean) and trajectory, and its plan
-     view the field (pad1's `[field]`, a circle) and the landing point of the node's preview,
-     with the node's inside/outside verdict for that seq;
+     view the field (pad1's `[field]`, a circle, from pad1's node: the dashboard has no
+     --config) and the landing point of the node's preview, with the node's inside/outside
+     verdict for that seq; pad2's page (wind from the site's key `tipoff/<site>/wind`, the
+     README's one anemometer; no field) shows that wind, its chart, and no field or verdict;
   5. a gust above the critical wind turns pad1's tile GO -> NO-GO;
   6. pad1's node killed (SIGKILL) -> its tile shows NO DATA within 2 s;
   7. the dashboard killed -> the page shows NO DATA on every tile within 2 s (its own clock).
@@ -76,31 +78,30 @@ def wait_http(port, what):
 
 
 class Wind(threading.Thread):
-    """Publishes wind on every pad at 5 Hz; `gust` can be changed while it runs."""
+    """Publishes wind at 5 Hz on each key of `keys` (name -> key expression); `gust[name]` can
+    be changed while it runs."""
 
-    def __init__(self, session, pads):
+    def __init__(self, session, keys):
         super().__init__(daemon=True)
         self.pubs = {
-            p: session.declare_publisher(
-                f"tipoff/{SITE}/{p}/wind", encoding=zenoh.Encoding.APPLICATION_JSON
-            )
-            for p in pads
+            name: session.declare_publisher(key, encoding=zenoh.Encoding.APPLICATION_JSON)
+            for name, key in keys.items()
         }
-        self.gust = {p: 2.6 for p in pads}
+        self.gust = {name: 2.6 for name in keys}
         self.stop = threading.Event()
 
     def run(self):
         t0 = time.monotonic()
         while not self.stop.is_set():
             t = time.monotonic() - t0
-            for pad, pub in self.pubs.items():
+            for name, pub in self.pubs.items():
                 # A steady mean (the advice stays put) with a little gust texture for the chart.
-                gust = self.gust[pad] + 0.3 * ((int(t * 5) * 7919) % 11) / 10
+                gust = self.gust[name] + 0.3 * ((int(t * 5) * 7919) % 11) / 10
                 sample = {
                     "speed_mps": 2.0,
                     "direction_from_deg": 250.0,
                     "gust_mps": gust,
-                    "source": "browser-test-anemometer",
+                    "source": f"browser-test-{name}",
                 }
                 pub.put(json.dumps(sample))
             time.sleep(0.2)
@@ -181,7 +182,8 @@ def main():
         connect = []
         for p in list(ports.values()) + [wind_port]:
             connect += ["--connect", f"tcp/127.0.0.1:{p}"]
-        spawn("dashboard", [args.tipoff, "dashboard", "--site", SITE, "--config", configs["pad1"],
+        # No --config: each pad's field and limits are its node's.
+        spawn("dashboard", [args.tipoff, "dashboard", "--site", SITE,
                             "--http", f"127.0.0.1:{http_port}", *connect])
         wait_http(http_port, "the dashboard's HTTP port")
         advices = {}
@@ -201,7 +203,9 @@ def main():
                 previews[(p["pad"], p["advice_seq"])] = p
 
         preview_sub = session.declare_subscriber(f"tipoff/{SITE}/*/preview", on_preview)
-        wind = Wind(session, list(configs))
+        # pad1 has an anemometer of its own (its gust is raised below); pad2 takes the site's,
+        # the README's one anemometer for every pad on tipoff/<site>/wind.
+        wind = Wind(session, {"pad1": f"tipoff/{SITE}/pad1/wind", "site": f"tipoff/{SITE}/wind"})
         wind.start()
 
         opts = webdriver.ChromeOptions()
@@ -328,6 +332,28 @@ def main():
             path = os.path.join(args.screenshots, "dashboard-pad-desktop.png")
             driver.save_screenshot(path)
             checks.append(f"screenshot {path}")
+
+        # 4b. pad2 has no anemometer of its own and no field: its page shows the site's wind
+        # (the sample the node used, the chart) and draws no field and gives no verdict.
+        driver.get(base + "/pad/pad2")
+
+        def site_wind_shown():
+            return driver.execute_script(
+                "const q = (s) => document.querySelector(s);"
+                "const pts = (s) => (q(s) && q(s).getAttribute('points') || '').trim().split(' ').length;"
+                "const row = [...document.querySelectorAll('#inputs tr')]"
+                ".find((r) => r.firstChild.textContent === 'Wind sample');"
+                "if (!row || pts('#chart-speed') < 3 || !q('#landing-point')) return null;"
+                "return [row.lastChild.textContent, !!q('#field-outline'),"
+                " q('#landing-summary').textContent];"
+            )
+
+        row, outline, text = wait_for("pad2's page with the site's wind", site_wind_shown)
+        assert "browser-test-site on the site's key" in row, row
+        assert not outline, "pad2's node has no field: none drawn"
+        assert "inside the field" not in text and "OUTSIDE" not in text, text
+        assert "has no field" in text, text
+        checks.append(f"pad2's page: the site's wind ({row}); no field, no verdict ({text})")
 
         # 5. GO -> NO-GO on a gust above the critical wind.
         driver.set_window_size(412, 915)

@@ -189,7 +189,7 @@
       T.bearing(p.tilt_azimuth_deg) + "; " + String(p.outcome || "") + "; received " + T.fmt(p.received_age_s, 1, " s") + " ago";
   }
 
-  // Plan view, north up, metres east/north of the pad: the field (from the dashboard's config),
+  // Plan view, north up, metres east/north of the pad: the pad's own field (its node's status),
   // the pad, the drift line and the predicted landing point (and its ellipse when sent).
   function drawLanding(d) {
     const g = document.getElementById("landing-map");
@@ -239,9 +239,9 @@
       summary.textContent = "lands " + T.fmt(l.distance_m, 0, " m") + " toward " + T.bearing(l.bearing_deg) +
         (T.num(l.landing_time_s) ? " after " + T.fmt(l.landing_time_s, 0, " s") + " at " + T.fmt(l.landing_speed_mps, 1, " m/s") : "") + where +
         (e ? "; ellipse " + T.fmt(e.semi_major_m, 0, " m") + " × " + T.fmt(e.semi_minor_m, 0, " m") : "") +
-        (f ? "" : "; no field configured");
+        (f ? "" : "; this pad's node has no field");
     } else {
-      summary.textContent = "no landing predicted yet" + (f ? "" : "; no field configured");
+      summary.textContent = "no landing predicted yet" + (f ? "" : "; this pad's node has no field");
     }
     g.appendChild(S("circle", { cx: 0, cy: 0, r: 5, fill: "#000", id: "landing-pad" }));
   }
@@ -256,7 +256,8 @@
       body.appendChild(tr);
     };
     const w = d.wind;
-    row("Wind sample", w ? T.fmt(w.speed_mps, 1, " m/s") + " from " + T.bearing(w.from_deg) + ", gust " + T.fmt(w.gust_mps, 1, " m/s") + ", " + (w.source || "no source") + ", received " + T.fmt(w.received_age_s, 1, " s") + " ago" : "none received");
+    const onKey = (k) => (k === "site" ? "the site's key (every pad)" : "the pad's own key");
+    row("Wind sample", w ? T.fmt(w.speed_mps, 1, " m/s") + " from " + T.bearing(w.from_deg) + ", gust " + T.fmt(w.gust_mps, 1, " m/s") + ", " + (w.source || "no source") + " on " + onKey(w.key) + ", received " + T.fmt(w.received_age_s, 1, " s") + " ago" : "none received");
     row("Advice", d.seq === null ? "none received" : "#" + d.seq + ", " + (j.age === null ? "" : j.age.toFixed(1) + " s old") + ", node says " + (d.advice_go ? "GO" : "NO-GO"));
     row("Advice's wind", T.fmt(d.wind_speed_mps, 1, " m/s") + " from " + T.bearing(d.wind_from_deg) + ", gust " + T.fmt(d.gust_mps, 1, " m/s") + ", " + (d.wind_samples ?? "—") + " samples, newest " + T.fmt(d.wind_age_s, 1, " s") + " old at compute" + (d.wind_source || d.wind_origin ? ", from " + (d.wind_source || "an unnamed source") + " (" + (d.wind_origin || "?") + ")" : ""));
     row("Rocket", (d.rocket || "—") + ", launcher " + T.fmt(d.launcher_m, 2, " m") + ", margin " + T.fmt(d.static_margin_cal, 2, " cal") + ", apogee tilted " + T.fmt(d.ymax_tilted_m, 0, " m"));

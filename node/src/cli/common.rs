@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::Args;
-use tipoff_dashboard::{DEFAULT_LOST_AFTER_S, FieldOutline, Limits};
+use tipoff_dashboard::{DEFAULT_LOST_AFTER_S, Limits};
 use tipoff_msgs::Encoding;
 use tracing::info;
 
@@ -117,14 +117,6 @@ pub fn limits_for(config: &NodeConfig) -> Limits {
         lost_after_s: (1.5 * config.publish.heartbeat_s).max(DEFAULT_LOST_AFTER_S),
         site_limit_mps: Some(config.limits.site_wind_limit_mps),
     }
-}
-
-/// The config's `[field]` as the dashboard draws it.
-pub fn field_for(config: &NodeConfig) -> Option<FieldOutline> {
-    config.field.as_ref().map(|f| FieldOutline {
-        radius_m: f.radius_m,
-        polygon_m: f.polygon_m.clone().unwrap_or_default(),
-    })
 }
 
 /// `--encoding json|cdr`, the payload encoding of the commands that publish or read.

@@ -16,7 +16,7 @@ use tipoff_dashboard::{
     DEFAULT_HTTP_ADDR, DEFAULT_LOST_AFTER_S, DEFAULT_STALENESS_S, Limits, Settings,
 };
 
-use super::common::{ZenohArgs, field_for, limits_for, shutdown_signal};
+use super::common::{ZenohArgs, limits_for, shutdown_signal};
 use crate::config::{DEFAULT_SITE, NodeConfig};
 use crate::transport::zenoh::{self as zt, Role};
 
@@ -97,7 +97,6 @@ pub fn settings(args: &DashboardArgs) -> anyhow::Result<Settings> {
         site,
         http: args.http,
         limits,
-        field: config.as_ref().and_then(field_for),
     };
     settings.validate()?;
     Ok(settings)

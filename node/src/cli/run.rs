@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use tipoff_msgs::{LaunchAdvice, Topic, WindSample, keys};
 
-use super::common::{ZenohArgs, field_for, limits_for, shutdown_signal};
+use super::common::{ZenohArgs, limits_for, shutdown_signal};
 use crate::config::{NodeConfig, ZenohMode, ZenohSettings};
 use crate::daemon;
 use crate::demo::{SyntheticAnemometer, table_header, table_row};
@@ -192,7 +192,6 @@ async fn start_dashboard(
         site: config.site.clone(),
         http,
         limits: limits_for(config),
-        field: field_for(config),
     };
     match tipoff_dashboard::start(session, &settings, Vec::new()).await {
         Ok(d) => Ok(d),

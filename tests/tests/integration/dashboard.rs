@@ -84,7 +84,6 @@ async fn rig(c: &NodeConfig) -> Rig {
         site: SITE.into(),
         http: "127.0.0.1:0".parse().expect("addr"),
         limits: limits(),
-        field: None,
     };
     let dash = bounded(
         "the dashboard to start",
@@ -336,4 +335,197 @@ async fn dashboard_push_carries_markup_names_as_text_and_pages_carry_no_data() {
     assert_eq!(d["wind"]["source"], "test-anemometer");
     rig.close().await;
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `/api/pads/<pad>` until `pred` holds, calling `poke` before each look (a put that keeps the
+/// wind coming); returns the pad's page data.
+async fn detail_until<F: std::future::Future<Output = ()>>(
+    addr: SocketAddr,
+    pad: &str,
+    what: &str,
+    poke: impl Fn() -> F,
+    pred: impl Fn(&Value) -> bool,
+) -> Value {
+    bounded(what, async {
+        loop {
+            poke().await;
+            let (status, _, body) = get(addr, &format!("/api/pads/{pad}")).await;
+            if status == 200 {
+                let d: Value = serde_json::from_str(&body).expect("JSON");
+                if pred(&d) {
+                    return d;
+                }
+            }
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+    })
+    .await
+}
+
+/// The README's field (issue 23, item 6): one anemometer on the site key `tipoff/<site>/wind`
+/// for every pad. Each pad's page shows that wind (sample and chart) because the node's advice
+/// used it (`wind_origin` "site"); a pad whose own wind the node takes shows its own, the other
+/// pad still the site's.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_shows_the_site_wind_the_node_used_on_every_pad() {
+    let mut c = config("pad1");
+    c.pads = vec!["pad1".into(), "pad2".into()];
+    let rig = rig(&c).await;
+    let addr = rig.dash.http_addr();
+    let site =
+        zt::declare_publisher::<WindSample>(&rig.anemometer, keys::site_wind(SITE), Encoding::Json)
+            .await
+            .expect("site wind publisher");
+    assert!(zt::wait_for_subscriber(&site, Duration::from_secs(10)).await);
+    let put_site = || async {
+        let w = WindSample {
+            stamp: zt::now(),
+            speed_mps: 3.0,
+            direction_from_deg: 200.0,
+            gust_mps: Some(3.5),
+            source: "field-anemometer".into(),
+        };
+        site.put(Encoding::Json.encode(&w).expect("encodes"))
+            .await
+            .expect("put site wind");
+    };
+    for pad in ["pad1", "pad2"] {
+        let d = detail_until(
+            addr,
+            pad,
+            "the site's wind on the pad's page",
+            put_site,
+            |d| d["wind_origin"] == "site" && d["wind"]["key"] == "site",
+        )
+        .await;
+        assert_eq!(d["wind"]["source"], "field-anemometer", "{pad}: {d}");
+        assert_eq!(d["wind"]["from_deg"].as_f64(), Some(200.0), "{pad}");
+        assert_eq!(d["wind_source"], "field-anemometer", "{pad}");
+        let history = d["history"].as_array().expect("history");
+        assert!(!history.is_empty(), "{pad}: the chart has the site's wind");
+        assert!(
+            history.iter().all(|b| b["speed_mps"].as_f64() == Some(3.0)),
+            "{pad}: {history:?}"
+        );
+    }
+    // pad1's own anemometer: the node takes it for pad1 (fresh own wind wins), so pad1's page
+    // shows it; pad2 keeps the site's.
+    let d = detail_until(
+        addr,
+        "pad1",
+        "pad1's own wind on its page",
+        || rig.send(2.0, 90.0, 2.5),
+        |d| d["wind_origin"] == "pad" && d["wind"]["key"] == "pad",
+    )
+    .await;
+    assert_eq!(d["wind"]["source"], "test-anemometer");
+    assert_eq!(d["wind"]["from_deg"].as_f64(), Some(90.0));
+    let d = detail_until(addr, "pad2", "pad2 still on the site's", put_site, |d| {
+        d["wind"]["key"] == "site"
+    })
+    .await;
+    assert_eq!(d["wind_origin"], "site");
+    assert_eq!(d["wind"]["source"], "field-anemometer");
+    drop(site);
+    rig.close().await;
+}
+
+/// Each pad's field is its own node's (issue 23, item 6): a dashboard given no config draws
+/// the 800 m circle of the node that has one (from its status) with that node's
+/// inside/outside verdict, and for the pad whose node has no field draws none and gives no
+/// verdict (it said "OUTSIDE the field" when it drew its own config's field on every pad).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_draws_each_pads_own_field_and_no_verdict_without_one() {
+    let mut with_field = config("fieldpad");
+    with_field.field = Some(tipoff_estimator::field::Field::circle(800.0));
+    let open = config("open");
+    let start = |c: NodeConfig| async move {
+        bounded(
+            "a node to start",
+            daemon::start(&c, daemon::default_options(&c)),
+        )
+        .await
+        .expect("node starts")
+    };
+    let (a, b) = (start(with_field).await, start(open).await);
+    let locators: Vec<String> = a.locators().iter().chain(b.locators()).cloned().collect();
+    let session = client(&locators).await;
+    let mut winds = Vec::new();
+    for pad in ["fieldpad", "open"] {
+        let p = zt::declare_publisher::<WindSample>(
+            &session,
+            keys::key(SITE, pad, Topic::Wind),
+            Encoding::Json,
+        )
+        .await
+        .expect("wind publisher");
+        assert!(zt::wait_for_subscriber(&p, Duration::from_secs(10)).await);
+        winds.push(p);
+    }
+    let settings = Settings {
+        site: SITE.into(),
+        http: "127.0.0.1:0".parse().expect("addr"),
+        limits: limits(),
+    };
+    let dash = bounded(
+        "the dashboard to start",
+        tipoff_dashboard::start(&session, &settings, Vec::new()),
+    )
+    .await
+    .expect("dashboard starts");
+    let addr = dash.http_addr();
+    let put = |i: usize| {
+        let w = WindSample {
+            stamp: zt::now(),
+            speed_mps: 2.0,
+            direction_from_deg: 270.0,
+            gust_mps: Some(2.5),
+            source: "test-anemometer".into(),
+        };
+        let bytes = Encoding::Json.encode(&w).expect("encodes");
+        let p = &winds[i];
+        async move { p.put(bytes).await.expect("put") }
+    };
+    let d = detail_until(
+        addr,
+        "fieldpad",
+        "fieldpad's field and its verdict",
+        || put(0),
+        |d| d["landing"]["inside_field"].is_boolean() && d["status"].is_object(),
+    )
+    .await;
+    assert_eq!(
+        d["field"]["radius_m"].as_f64(),
+        Some(800.0),
+        "{}",
+        d["field"]
+    );
+    let a_now = latest_advice(&a);
+    assert!(
+        a_now.landing_distance_m > 0.0,
+        "the node predicted a landing"
+    );
+    let d = detail_until(
+        addr,
+        "open",
+        "open's landing with its status",
+        || put(1),
+        |d| d["landing"].is_object() && d["status"].is_object(),
+    )
+    .await;
+    assert!(
+        d["field"].is_null(),
+        "no field on a pad without one: {}",
+        d["field"]
+    );
+    assert!(
+        d["landing"]["inside_field"].is_null(),
+        "no verdict without a field: {}",
+        d["landing"]
+    );
+    dash.stop().await;
+    drop(winds);
+    let _ = session.close().await;
+    let _ = a.stop().await;
+    let _ = b.stop().await;
 }

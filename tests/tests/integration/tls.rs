@@ -468,7 +468,6 @@ async fn dashboard_over_https_with_the_field_certificates() {
             lost_after_s: 1.5,
             site_limit_mps: None,
         },
-        field: None,
     };
     let https = tipoff_dashboard::https::server_config(&cert, &key).expect("server config");
     let dash = bounded(

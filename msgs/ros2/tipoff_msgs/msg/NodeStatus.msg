@@ -1,4 +1,5 @@
-# Health of a tipoff node: state, the last bad input or failure, counters, the wind sources it hears.
+# Health of a tipoff node: state, the last bad input or failure, counters, the wind sources it hears,
+# and the pad's recovery field (what its landing verdict is judged against).
 
 builtin_interfaces/Time stamp
 string site
@@ -19,3 +20,6 @@ uint64 preview_published
 uint64 heap_live_bytes          # heap bytes held (allocated, not freed); 0 when not counted
 uint64 rss_bytes                # resident set size; 0 when unknown
 WindSourceStatus[<=16] wind_sources  # each wind source heard (pad and site), the longest silent dropped beyond 16
+float64[<=1] field_radius_m     # the pad's recovery field as a circle of this radius about the pad (m); empty: not a circle
+float64[<=256] field_polygon_east_m   # or as a polygon: its points east of the pad (m), in order around it
+float64[<=256] field_polygon_north_m  # the same points north of the pad (m); both empty and no radius: the pad has no field
