@@ -18,7 +18,7 @@ use tokio::sync::watch;
 use tracing::warn;
 
 use crate::error::{Error, Result};
-use crate::state::{Context, Limits, PadDetail, PadState, PadView, WindTrack};
+use crate::state::{Context, LINK_UP, Limits, LinkView, PadDetail, PadState, PadView, WindTrack};
 
 /// Most pads the dashboard tracks; samples for further pads are dropped (and counted).
 pub const MAX_PADS: usize = 64;
@@ -45,6 +45,8 @@ pub enum Event {
 struct RangeMessage<'a> {
     r#type: &'static str,
     site: &'a str,
+    /// The dashboard's own Zenoh connection.
+    link: LinkView,
     pads: Vec<PadView>,
 }
 
@@ -53,6 +55,8 @@ struct RangeMessage<'a> {
 struct PadMessage<'a> {
     r#type: &'static str,
     site: &'a str,
+    /// The dashboard's own Zenoh connection.
+    link: LinkView,
     #[serde(flatten)]
     detail: PadDetail,
 }
@@ -68,11 +72,23 @@ pub struct Counters {
     pub pads_dropped: u64,
 }
 
+/// The dashboard session's link as last counted.
+#[derive(Clone, Copy, Debug)]
+struct Link {
+    routers: usize,
+    peers: usize,
+    down_since: Option<Instant>,
+    had_router: bool,
+}
+
 #[derive(Debug)]
 struct Inner {
     pads: BTreeMap<String, PadState>,
     /// The wind on the site's key `tipoff/<site>/wind` (the field's anemometer).
     site_wind: WindTrack,
+    /// The session's routers and peers as last counted, since when there were none, and
+    /// whether it ever had a router; `None` before the first count (taken as up).
+    link: Option<Link>,
     details: HashMap<String, watch::Sender<Utf8Bytes>>,
     counters: Counters,
     last_error: Option<String>,
@@ -109,6 +125,7 @@ impl Hub {
             inner: Mutex::new(Inner {
                 pads: BTreeMap::new(),
                 site_wind: WindTrack::default(),
+                link: None,
                 details: HashMap::new(),
                 counters: Counters::default(),
                 last_error: None,
@@ -239,21 +256,76 @@ impl Hub {
     /// The range view at `now`, one entry per pad in name order.
     pub fn views(&self, now: Instant) -> Vec<PadView> {
         let inner = self.lock();
-        let ctx = self.context(&inner);
+        let ctx = self.context(&inner, now);
         inner.pads.values().map(|p| p.view(now, &ctx)).collect()
     }
 
-    fn context<'a>(&'a self, inner: &'a Inner) -> Context<'a> {
+    fn context<'a>(&'a self, inner: &'a Inner, now: Instant) -> Context<'a> {
         Context {
             limits: &self.limits,
             site_wind: &inner.site_wind,
+            link: Self::link_of(inner, now),
         }
+    }
+
+    fn link_of(inner: &Inner, now: Instant) -> LinkView {
+        match inner.link {
+            None => LINK_UP,
+            Some(l) => LinkView::new(
+                l.routers,
+                l.peers,
+                l.down_since
+                    .map_or(0.0, |t| now.saturating_duration_since(t).as_secs_f64()),
+                l.had_router,
+            ),
+        }
+    }
+
+    /// The dashboard's session counted `routers` and `peers` at `now`; pushes the views when the
+    /// link came up or went down.
+    pub fn set_link(&self, routers: usize, peers: usize, now: Instant) {
+        let changed = {
+            let mut inner = self.lock();
+            let was_up = Self::link_of(&inner, now).up;
+            let up = routers + peers > 0;
+            let down_since = match inner.link {
+                _ if up => None,
+                Some(Link {
+                    down_since: Some(t),
+                    ..
+                }) => Some(t),
+                _ => Some(now),
+            };
+            let had_router = routers > 0 || inner.link.is_some_and(|l| l.had_router);
+            inner.link = Some(Link {
+                routers,
+                peers,
+                down_since,
+                had_router,
+            });
+            if up != was_up {
+                if up {
+                    tracing::info!(routers, peers, "the dashboard's Zenoh link is up");
+                } else {
+                    warn!("the dashboard lost its Zenoh link: no router or peer");
+                }
+            }
+            up != was_up
+        };
+        if changed {
+            self.publish(now);
+        }
+    }
+
+    /// The dashboard's Zenoh link at `now`.
+    pub fn link(&self, now: Instant) -> LinkView {
+        Self::link_of(&self.lock(), now)
     }
 
     /// The pad page of `pad` at `now`, `None` for a pad never heard from.
     pub fn detail(&self, pad: &str, now: Instant) -> Option<PadDetail> {
         let inner = self.lock();
-        let ctx = self.context(&inner);
+        let ctx = self.context(&inner, now);
         inner.pads.get(pad).map(|p| p.detail(now, &ctx))
     }
 
@@ -268,19 +340,21 @@ impl Hub {
     }
 
     fn range_json_of(&self, inner: &Inner, now: Instant) -> String {
-        let ctx = self.context(inner);
+        let ctx = self.context(inner, now);
         let msg = RangeMessage {
             r#type: "pads",
             site: &self.site,
+            link: ctx.link,
             pads: inner.pads.values().map(|p| p.view(now, &ctx)).collect(),
         };
         serde_json::to_string(&msg).expect("views serialize (no maps with non-string keys)")
     }
 
-    fn pad_json(&self, detail: PadDetail) -> String {
+    fn pad_json(&self, link: LinkView, detail: PadDetail) -> String {
         let msg = PadMessage {
             r#type: "pad",
             site: &self.site,
+            link,
             detail,
         };
         serde_json::to_string(&msg).expect("details serialize")
@@ -318,8 +392,9 @@ impl Hub {
             return;
         };
         if let Some(p) = inner.pads.get(pad) {
-            let detail = p.detail(now, &self.context(inner));
-            tx.send_replace(Utf8Bytes::from(self.pad_json(detail)));
+            let ctx = self.context(inner, now);
+            let detail = p.detail(now, &ctx);
+            tx.send_replace(Utf8Bytes::from(self.pad_json(ctx.link, detail)));
         }
     }
 

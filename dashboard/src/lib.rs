@@ -22,7 +22,9 @@
 //! - **NO DATA** when the advice is older than the node's staleness limit
 //!   ([`state::Limits::staleness_s`]) or the node has not been heard from within
 //!   [`state::Limits::lost_after_s`]; the pages apply the same rule on their own clock, and
-//!   when their connection drops.
+//!   when their connection drops. Also at once when the dashboard's own Zenoh session has no
+//!   router or peer left (counted every [`TICK`]): then the tiles and the badge say the
+//!   dashboard is cut off, not that the node is silent.
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -168,19 +170,26 @@ pub async fn start_with(
         what: "reading the bound HTTP address".into(),
         source,
     })?;
+    let (routers, peers) = subscriber::link_counts(session).await;
+    hub.set_link(routers, peers, Instant::now());
     let (stop_tx, stop_rx) = watch::channel(false);
     let mut tasks = Vec::new();
     tasks.push(subscriber::spawn(session, Arc::clone(&hub), sinks, stop_rx.clone()).await?);
     {
         let hub = Arc::clone(&hub);
         let mut stop = stop_rx.clone();
+        let session = session.clone();
         tasks.push(tokio::spawn(async move {
             let mut tick = tokio::time::interval(TICK);
             tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
             loop {
                 tokio::select! {
                     _ = stop.changed() => break,
-                    _ = tick.tick() => hub.publish(Instant::now()),
+                    _ = tick.tick() => {
+                        let (routers, peers) = subscriber::link_counts(&session).await;
+                        hub.set_link(routers, peers, Instant::now());
+                        hub.publish(Instant::now());
+                    }
                 }
             }
         }));

@@ -1,7 +1,8 @@
 //! The HTTP side: the pages, the JSON API and the WebSocket pushes, all assets embedded.
 //!
 //! Routes: `/` (range view), `/pad/{pad}` (one pad), `/assets/*` (CSS and JS), `/api/pads`
-//! (JSON list), `/api/pads/{pad}` (one pad's page data), `/ws` and `/ws/pad/{pad}` (pushes).
+//! (JSON list), `/api/pads/{pad}` (one pad's page data), `/api/link` (the dashboard's own Zenoh
+//! connection), `/ws` and `/ws/pad/{pad}` (pushes).
 //! The pages carry no data: scripts fetch it and write it with `textContent`, and the
 //! Content-Security-Policy forbids inline scripts, so a name that looks like markup stays text.
 //!
@@ -126,6 +127,7 @@ pub fn router(hub: Arc<Hub>, stop: watch::Receiver<bool>) -> Router {
         )
         .route("/api/pads", get(api_pads))
         .route("/api/pads/{pad}", get(api_pad))
+        .route("/api/link", get(api_link))
         .route("/ws", get(ws_range))
         .route("/ws/pad/{pad}", get(ws_pad))
         .fallback(|| async { not_found("no such page") })
@@ -143,6 +145,11 @@ async fn pad_page(Path(pad): Path<String>) -> Response {
 async fn api_pads(State(s): State<AppState>) -> Response {
     let views = s.hub.views(Instant::now());
     let body = serde_json::to_string(&views).expect("views serialize");
+    with_headers("application/json", body)
+}
+
+async fn api_link(State(s): State<AppState>) -> Response {
+    let body = serde_json::to_string(&s.hub.link(Instant::now())).expect("link serializes");
     with_headers("application/json", body)
 }
 

@@ -210,14 +210,70 @@ impl WindTrack {
     }
 }
 
-/// What the pad is judged and drawn with besides its own messages: the limits, and the site's
-/// wind (the field's anemometer on `tipoff/<site>/wind`).
+/// The dashboard's own Zenoh connection: the routers and peers its session has. With none, no
+/// node can reach it, so a silent pad says nothing about its node.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq)]
+pub struct LinkView {
+    /// At least one router or peer.
+    pub up: bool,
+    /// Routers the session is connected to.
+    pub routers: usize,
+    /// Peers the session is connected to.
+    pub peers: usize,
+    /// Seconds since the last router or peer went away, while there is none.
+    pub down_for_s: Option<f64>,
+    /// Whether the session has had a router since it started (the field's layout: then a
+    /// link down is the router lost).
+    pub had_router: bool,
+}
+
+impl LinkView {
+    /// A link with `routers` and `peers` (down for `down_for_s` when both are 0).
+    pub fn new(routers: usize, peers: usize, down_for_s: f64, had_router: bool) -> Self {
+        let up = routers + peers > 0;
+        Self {
+            up,
+            routers,
+            peers,
+            down_for_s: (!up).then_some(down_for_s),
+            had_router: had_router || routers > 0,
+        }
+    }
+
+    /// The reason a tile gives while the link is down.
+    pub fn reason(&self) -> String {
+        let s = self.down_for_s.unwrap_or(0.0);
+        if self.had_router {
+            format!(
+                "dashboard lost its router (Zenoh connection) {s:.1} s ago: it hears no node; the pad's node may be fine"
+            )
+        } else {
+            format!(
+                "dashboard has no Zenoh peer left ({s:.1} s): it hears no node (the dashboard's connection, or every node it connects to, is down)"
+            )
+        }
+    }
+}
+
+/// A link with one router: what a test or a hub that never counted assumes.
+pub const LINK_UP: LinkView = LinkView {
+    up: true,
+    routers: 1,
+    peers: 0,
+    down_for_s: None,
+    had_router: true,
+};
+
+/// What the pad is judged and drawn with besides its own messages: the limits, the site's wind
+/// (the field's anemometer on `tipoff/<site>/wind`), and the dashboard's own Zenoh link.
 #[derive(Clone, Copy, Debug)]
 pub struct Context<'a> {
     /// The limits in force.
     pub limits: &'a Limits,
     /// The wind on the site's key.
     pub site_wind: &'a WindTrack,
+    /// The dashboard's Zenoh connection.
+    pub link: LinkView,
 }
 
 /// What the dashboard holds of one pad: the latest of each topic with its receipt time, and the
@@ -265,6 +321,9 @@ pub struct PadView {
     pub stale: bool,
     /// True when the node has not been heard from within the loss limit.
     pub lost: bool,
+    /// Whether the dashboard's own Zenoh session has a router or peer; false: NO DATA because
+    /// the dashboard is cut off, not because the node is silent.
+    pub zenoh_link_up: bool,
     /// Advised tilt from vertical (deg).
     pub tilt_deg: Option<f64>,
     /// Azimuth the launcher leans toward, deg clockwise from north.
@@ -492,7 +551,12 @@ impl PadState {
         let advice = self.advice.as_ref();
         let age_s = advice.map(|(a, t)| a.age_s.max(0.0) + secs(now.saturating_duration_since(*t)));
         let mut reasons: Vec<String> = Vec::new();
-        let mut stale = lost;
+        // Cut off from Zenoh, nothing fresh can arrive: NO DATA at once, and the reason is the
+        // dashboard's link, not the node.
+        let mut stale = lost || !ctx.link.up;
+        if !ctx.link.up {
+            reasons.push(ctx.link.reason());
+        }
         match (advice, received_age_s) {
             (None, _) => {
                 stale = true;
@@ -500,7 +564,7 @@ impl PadState {
             }
             (Some((a, _)), heard) => {
                 reasons.extend(a.reasons.iter().cloned());
-                if lost {
+                if lost && ctx.link.up {
                     reasons.push(format!(
                         "node not heard from for {:.1} s (limit {:.1} s)",
                         heard.unwrap_or(f64::INFINITY),
@@ -558,6 +622,7 @@ impl PadState {
             go,
             stale,
             lost,
+            zenoh_link_up: ctx.link.up,
             tilt_deg: a.map(|a| a.tilt_deg),
             tilt_azimuth_deg: a.map(|a| a.tilt_azimuth_deg),
             critical_wind_mps: a.map(|a| a.critical_wind_mps),
@@ -698,6 +763,7 @@ mod tests {
     static CTX: Context<'static> = Context {
         limits: &LIMITS,
         site_wind: &NO_SITE_WIND,
+        link: LINK_UP,
     };
 
     fn advice(go: bool, gust: f64, critical: f64) -> LaunchAdvice {
@@ -939,5 +1005,43 @@ mod tests {
         // ... but a landed preview of that seq says it came down at the pad.
         p.on_preview(landed_preview(7, 0.0, 0.0), t0);
         assert!(p.detail(t0, &CTX).landing.is_some());
+    }
+
+    #[test]
+    fn link_down_is_no_data_blaming_the_dashboard_not_the_node() {
+        let t0 = Instant::now();
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(true, 5.0, 7.0), t0);
+        let down = Context {
+            link: LinkView::new(0, 0, 0.3, true),
+            ..CTX
+        };
+        // Heard 0.5 s ago, within the loss limit: still NO DATA, the dashboard is cut off.
+        let v = p.view(t0 + Duration::from_millis(500), &down);
+        assert_eq!((v.state, v.go, v.zenoh_link_up), ("no-data", false, false));
+        assert!(v.reasons[0].contains("lost its router"), "{:?}", v.reasons);
+        // Past the loss limit: the link is the reason, not the node.
+        let v = p.view(t0 + Duration::from_secs(3), &down);
+        assert!(
+            v.reasons.iter().all(|r| !r.contains("node not heard from")),
+            "{:?}",
+            v.reasons
+        );
+        // Link up, node silent: the node is blamed.
+        let v = p.view(t0 + Duration::from_secs(3), &CTX);
+        assert!(v.zenoh_link_up);
+        assert!(
+            v.reasons.iter().any(|r| r.contains("node not heard from")),
+            "{:?}",
+            v.reasons
+        );
+        let peers = LinkView::new(0, 2, 1.0, false);
+        assert!(peers.up && peers.down_for_s.is_none() && !peers.had_router);
+        let gone = LinkView::new(0, 0, 1.0, false);
+        assert!(
+            gone.reason().contains("no Zenoh peer left"),
+            "{}",
+            gone.reason()
+        );
     }
 }

@@ -63,6 +63,15 @@ fn on_site_sample(hub: &Hub, sample: &Sample) {
     }
 }
 
+/// The routers and peers `session` is connected to now (Zenoh's session info), for
+/// [`Hub::set_link`].
+pub async fn link_counts(session: &Session) -> (usize, usize) {
+    let info = session.info();
+    let routers = info.routers_zid().await.count();
+    let peers = info.peers_zid().await.count();
+    (routers, peers)
+}
+
 /// Declares the subscribers on `session` and spawns the task that feeds `hub` (and `sinks`)
 /// until `stop` turns true.
 ///

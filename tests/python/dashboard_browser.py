@@ -4,7 +4,8 @@
 
 Starts two `tipoff run` nodes (pad1 with the report's rocket, pad2 with a rocket named
 `<img src=x onerror=...>`) and `tipoff dashboard`, each its own process on loopback; this script
-is the anemometer (eclipse-zenoh, listening so the dashboard reads the wind too). Checks:
+is the field's router and its anemometer (eclipse-zenoh in router mode: the nodes and the
+dashboard are its clients, as in the README's field). Checks:
   1. the range page loads with no console error and both tiles show GO;
   2. the tilt and azimuth shown equal the node's advice of the seq the tile shows;
   3. pad2's rocket name is shown as text (no <img> element anywhere, no alert);
@@ -15,7 +16,10 @@ is the anemometer (eclipse-zenoh, listening so the dashboard reads the wind too)
      README's one anemometer; no field) shows that wind, its chart, and no field or verdict;
   5. a gust above the critical wind turns pad1's tile GO -> NO-GO;
   6. pad1's node killed (SIGKILL) -> its tile shows NO DATA within 2 s;
-  7. the dashboard killed -> the page shows NO DATA on every tile within 2 s (its own clock).
+  7. the router stopped -> within 2 s the badge says "dashboard lost its router" and every tile
+     NO DATA naming it, none blaming its node;
+  8. the dashboard killed -> the page shows NO DATA on every tile and "connection lost" within
+     2 s (its own clock).
 With --screenshots DIR it also writes the range view at phone size and a pad view at desktop
 size. Every wait is bounded. Exit code 0 when every check passes.
 
@@ -160,31 +164,29 @@ def main():
         logs[name] = tempfile.TemporaryFile(mode="w+")
         procs[name] = subprocess.Popen(argv, stdout=logs[name], stderr=subprocess.STDOUT, env=env)
 
-    ports = {pad: free_port() for pad in configs}
-    for pad, path in configs.items():
-        spawn(pad, [args.tipoff, "run", "--config", path, "--pad", pad,
-                    "--listen", f"tcp/127.0.0.1:{ports[pad]}"])
-    wind_port = free_port()
+    # The README's field: one router (this script's session, also the anemometer), the pad
+    # nodes and the dashboard its clients.
+    router_port = free_port()
+    router = f"tcp/127.0.0.1:{router_port}"
     conf = zenoh.Config()
-    conf.insert_json5("mode", '"peer"')
-    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{wind_port}"]))
-    conf.insert_json5(
-        "connect/endpoints", json.dumps([f"tcp/127.0.0.1:{p}" for p in ports.values()])
-    )
+    conf.insert_json5("mode", '"router"')
+    conf.insert_json5("listen/endpoints", json.dumps([router]))
     conf.insert_json5("scouting/multicast/enabled", "false")
+    conf.insert_json5("scouting/gossip/enabled", "false")
     session = None
     driver = None
     wind = None
     checks = []
     try:
         session = zenoh.open(conf)
+        for pad, path in configs.items():
+            # --listen: a port of its own (the config's 7447 is the router's on a field).
+            spawn(pad, [args.tipoff, "run", "--config", path, "--pad", pad, "--mode", "client",
+                        "--connect", router, "--listen", f"tcp/127.0.0.1:{free_port()}"])
         http_port = free_port()
-        connect = []
-        for p in list(ports.values()) + [wind_port]:
-            connect += ["--connect", f"tcp/127.0.0.1:{p}"]
         # No --config: each pad's field and limits are its node's.
         spawn("dashboard", [args.tipoff, "dashboard", "--site", SITE,
-                            "--http", f"127.0.0.1:{http_port}", *connect])
+                            "--http", f"127.0.0.1:{http_port}", "--connect", router])
         wait_http(http_port, "the dashboard's HTTP port")
         advices = {}
         lock = threading.Lock()
@@ -384,14 +386,42 @@ def main():
         assert tile_state(driver, "pad2") == "go", "pad2 is unaffected"
         checks.append(f"pad1's node killed: NO DATA after {took:.2f} s (limit {NO_DATA_WITHIN_S} s)")
 
-        # 7. The dashboard killed -> every tile NO DATA within 2 s, by the page's own clock.
+        # 7. The router stops -> within 2 s the badge and every tile say the dashboard lost its
+        # router; no tile blames its node.
+        wind.stop.set()
+        wind.join(timeout=10)
+        del advice_sub, preview_sub
+        session.close()
+        session = None
+        t0 = time.monotonic()
+
+        def router_lost():
+            badge, states, reasons = driver.execute_script(
+                "const ts = [...document.querySelectorAll('article.tile')];"
+                "return [document.getElementById('conn').textContent,"
+                " ts.map((t) => t.dataset.state), ts.map((t) => t.querySelector('.reasons').textContent)];"
+            )
+            ok = badge == "dashboard lost its router" and states == ["no-data", "no-data"] and all(
+                "lost its router" in r for r in reasons)
+            return (badge, reasons) if ok else None
+
+        badge, reasons = wait_for("the router's loss on the page", router_lost,
+                                  timeout=NO_DATA_WITHIN_S, period=0.02)
+        assert all("node not heard from" not in r for r in reasons), reasons
+        checks.append(f"router stopped: badge '{badge}' and both tiles NO DATA naming it after"
+                      f" {time.monotonic() - t0:.2f} s ({reasons[1]})")
+
+        # 8. The dashboard killed -> the badge says the page lost it within 2 s, every tile
+        # NO DATA, by the page's own clock.
         procs["dashboard"].send_signal(signal.SIGKILL)
         procs["dashboard"].wait(timeout=10)
         t0 = time.monotonic()
-        wait_for("pad2 NO DATA", lambda: tile_state(driver, "pad2") == "no-data",
+        wait_for("the badge: connection lost",
+                 lambda: driver.find_element(By.ID, "conn").text == "connection lost"
+                 and tile_state(driver, "pad2") == "no-data",
                  timeout=NO_DATA_WITHIN_S, period=0.02)
-        checks.append(f"dashboard killed: the page shows NO DATA after {time.monotonic() - t0:.2f} s")
-        del advice_sub, preview_sub
+        checks.append(f"dashboard killed: the page shows NO DATA and 'connection lost' after"
+                      f" {time.monotonic() - t0:.2f} s")
     except Exception:
         for name, log in logs.items():
             log.seek(0)

@@ -73,6 +73,8 @@ const TIPOFF = (() => {
 
   // The safety rule again, on the page's own clock: GO only from a fresh push of fresh advice
   // of a node heard from within the loss limit; anything else NO DATA (or the node's NO-GO).
+  // A pad silent while the dashboard has no Zenoh link (p.zenoh_link_up false) is the
+  // dashboard's outage, and the dashboard's reasons say so; the node is not blamed.
   function judge(p, receivedAt, link) {
     const elapsed = (performance.now() - receivedAt) / 1000;
     const extra = [];
@@ -80,7 +82,7 @@ const TIPOFF = (() => {
     const heard = num(p.received_age_s) ? p.received_age_s + elapsed : null;
     if (!link.up()) extra.push("connection to the dashboard lost");
     else if (link.ageS() > LINK_LOST_S) extra.push("no update from the dashboard for " + link.ageS().toFixed(1) + " s");
-    if (!p.stale && (heard === null || heard > p.lost_after_s)) extra.push("node not heard from for " + fmt(heard, 1, " s"));
+    if (!p.stale && p.zenoh_link_up !== false && (heard === null || heard > p.lost_after_s)) extra.push("node not heard from for " + fmt(heard, 1, " s"));
     if (!p.stale && age !== null && age > p.staleness_s) extra.push("advice is " + age.toFixed(1) + " s old");
     const noData = p.stale === true || extra.length > 0;
     const state = noData ? "no-data" : (p.go === true && p.state === "go" ? "go" : "no-go");
@@ -94,9 +96,15 @@ const TIPOFF = (() => {
     for (const r of reasons) ul.appendChild(el("li", null, String(r)));
   }
 
-  function setConn(node, up) {
-    node.textContent = up ? "live" : "connection lost";
-    node.className = "conn " + (up ? "up" : "down");
+  // The badge: the page's link to the dashboard (up), then the dashboard's own Zenoh link
+  // (zlink, from its pushes: up, routers, peers, down_for_s).
+  function setConn(node, up, zlink) {
+    let text = "live", cls = "up";
+    if (!up) { text = "connection lost"; cls = "down"; }
+    else if (zlink && zlink.up === false) { text = zlink.had_router ? "dashboard lost its router" : "dashboard: no Zenoh peer"; cls = "zdown"; }
+    node.textContent = text;
+    node.className = "conn " + cls;
+    node.dataset.state = cls;
   }
 
   return { LINK_LOST_S, PAD_RE, el, svg, clear, num, fmt, cardinal, bearing, connect, judge, LABEL, setReasons, setConn };

@@ -20,7 +20,7 @@
       receivedAt = at;
       render();
     }
-  }, (up) => { T.setConn(conn, up); render(); });
+  }, (up) => { T.setConn(conn, up, data && data.link); render(); });
 
   // x right, y down; bearing clockwise from north.
   function polar(r, deg) {
@@ -291,7 +291,7 @@
   }
 
   setInterval(() => {
-    T.setConn(conn, link.up() && link.ageS() <= T.LINK_LOST_S);
+    T.setConn(conn, link.up() && link.ageS() <= T.LINK_LOST_S, data && data.link);
     render();
   }, 250);
 })();

@@ -16,7 +16,7 @@
       receivedAt = at;
       render();
     }
-  }, (up) => { T.setConn(conn, up); render(); });
+  }, (up) => { T.setConn(conn, up, snapshot && snapshot.link); render(); });
 
   function fact(dl, label, cls) {
     dl.appendChild(T.el("dt", null, label));
@@ -106,7 +106,7 @@
   }
 
   setInterval(() => {
-    T.setConn(conn, link.up() && link.ageS() <= T.LINK_LOST_S);
+    T.setConn(conn, link.up() && link.ageS() <= T.LINK_LOST_S, snapshot && snapshot.link);
     render();
   }, 200);
 })();

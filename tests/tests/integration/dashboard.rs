@@ -249,10 +249,14 @@ async fn dashboard_api_go_then_nogo_then_no_data_within_2s() {
     .await;
     let took = stopped.elapsed();
     assert!(took < Duration::from_secs(2), "NO DATA after {took:?}");
+    // The node was the dashboard's only peer here (no router): its session has none left, and
+    // the tile says so rather than guess which side went away.
     assert_eq!(
-        (p["go"].clone(), p["lost"].clone()),
-        (false.into(), true.into())
+        (p["go"].clone(), p["zenoh_link_up"].clone()),
+        (false.into(), false.into())
     );
+    let reasons = p["reasons"].to_string();
+    assert!(reasons.contains("no Zenoh peer left"), "{reasons}");
     dash.stop().await;
     let _ = dash_session.close().await;
 }
@@ -528,4 +532,145 @@ async fn dashboard_draws_each_pads_own_field_and_no_verdict_without_one() {
     let _ = session.close().await;
     let _ = a.stop().await;
     let _ = b.stop().await;
+}
+
+/// Outages told apart (issue 23, item 11), the README's field: a router, two pad nodes and the
+/// dashboard its clients. pad1's node stopped while the router is up: pad1's tile blames its
+/// node, pad2 stays GO, the link is up. The router stopped: within 2 s every tile is NO DATA
+/// naming the dashboard's lost router, none blames its node, `/api/link` says down.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_tells_its_lost_router_from_a_silent_node() {
+    use tipoff_node::config::{ZenohMode, ZenohSettings};
+    let ep = zt::resolve_ephemeral_ports(&["tcp/127.0.0.1:0".into()]).expect("a port");
+    let via_router = |mode| ZenohSettings {
+        mode: Some(mode),
+        listen: if mode == ZenohMode::Router {
+            ep.clone()
+        } else {
+            vec![]
+        },
+        connect: if mode == ZenohMode::Router {
+            vec![]
+        } else {
+            ep.clone()
+        },
+        ..ZenohSettings::default()
+    };
+    let router = bounded(
+        "the router",
+        zt::open(&via_router(ZenohMode::Router), Role::Node),
+    )
+    .await
+    .expect("router opens");
+    let mut nodes = Vec::new();
+    for pad in ["pad1", "pad2"] {
+        let mut c = config(pad);
+        c.zenoh = via_router(ZenohMode::Client);
+        nodes.push(
+            bounded(
+                "a node to start",
+                daemon::start(&c, daemon::default_options(&c)),
+            )
+            .await
+            .expect("node starts"),
+        );
+    }
+    let session = bounded("the dashboard's session", async {
+        zt::open(&via_router(ZenohMode::Client), Role::Client).await
+    })
+    .await
+    .expect("client opens");
+    let site = zt::declare_publisher::<WindSample>(&session, keys::site_wind(SITE), Encoding::Json)
+        .await
+        .expect("site wind publisher");
+    assert!(zt::wait_for_subscriber(&site, Duration::from_secs(10)).await);
+    let settings = Settings {
+        site: SITE.into(),
+        http: "127.0.0.1:0".parse().expect("addr"),
+        limits: limits(),
+    };
+    let dash = bounded(
+        "the dashboard to start",
+        tipoff_dashboard::start(&session, &settings, Vec::new()),
+    )
+    .await
+    .expect("dashboard starts");
+    let addr = dash.http_addr();
+    let put = || async {
+        let w = WindSample {
+            stamp: zt::now(),
+            speed_mps: 2.0,
+            direction_from_deg: 270.0,
+            gust_mps: Some(2.5),
+            source: "field-anemometer".into(),
+        };
+        site.put(Encoding::Json.encode(&w).expect("encodes"))
+            .await
+            .expect("put");
+    };
+    for pad in ["pad1", "pad2"] {
+        detail_until(addr, pad, "GO on the site's wind", put, |d| {
+            d["state"] == "go"
+        })
+        .await;
+    }
+    let link = |addr| async move {
+        let (status, _, body) = get(addr, "/api/link").await;
+        assert_eq!(status, 200);
+        serde_json::from_str::<Value>(&body).expect("JSON")
+    };
+    let l = link(addr).await;
+    assert_eq!(
+        (l["up"].clone(), l["routers"].clone()),
+        (true.into(), 1.into()),
+        "{l}"
+    );
+
+    // pad1's node stops; the router is up: pad1 blames its node.
+    let pad1 = nodes.remove(0);
+    bounded("pad1's node to stop", pad1.stop())
+        .await
+        .expect("clean stop");
+    let p = detail_until(addr, "pad1", "pad1 NO DATA", put, |d| {
+        d["state"] == "no-data"
+    })
+    .await;
+    assert_eq!(p["zenoh_link_up"], true);
+    let reasons = p["reasons"].to_string();
+    assert!(reasons.contains("node not heard from"), "{reasons}");
+    assert!(!reasons.contains("router"), "{reasons}");
+    let p = detail_until(addr, "pad2", "pad2 still GO", put, |d| d["state"] == "go").await;
+    assert_eq!(p["zenoh_link_up"], true);
+
+    // The router stops: every tile NO DATA within 2 s, naming the dashboard's link.
+    bounded("the router to close", router.close())
+        .await
+        .expect("router closes");
+    let stopped = Instant::now();
+    for pad in ["pad1", "pad2"] {
+        let p = until(addr, pad, "NO DATA naming the router", |p| {
+            p["state"] == "no-data" && p["zenoh_link_up"] == false
+        })
+        .await;
+        let reasons = p["reasons"].to_string();
+        assert!(reasons.contains("lost its router"), "{pad}: {reasons}");
+        assert!(!reasons.contains("node not heard from"), "{pad}: {reasons}");
+    }
+    let took = stopped.elapsed();
+    assert!(
+        took < Duration::from_secs(2),
+        "the router's loss shown after {took:?}"
+    );
+    let l = link(addr).await;
+    assert_eq!(
+        (l["up"].clone(), l["routers"].clone()),
+        (false.into(), 0.into()),
+        "{l}"
+    );
+    dash.stop().await;
+    drop(site);
+    let _ = session.close().await;
+    for n in nodes {
+        let _ = n.stop().await;
+    }
 }
