@@ -101,6 +101,9 @@ pub struct RecoveryTilt {
     pub tilt_deg: f64,
     /// Azimuth the launcher leans toward (deg clockwise from north).
     pub tilt_azimuth_deg: f64,
+    /// The tilt signed along the wind's axis (deg): + downwind (toward the wind heading),
+    /// − upwind (toward where the wind comes from).
+    pub signed_tilt_deg: f64,
     /// The predicted landing from it.
     pub landing: LandingPoint,
     /// The ellipse about it, when a shape was given.
@@ -114,6 +117,71 @@ pub struct RecoveryTilt {
 
 /// Coarse steps of the recovery search over `[−max, +max]` (then two refinements).
 pub const RECOVERY_SEARCH_STEPS: usize = 16;
+
+/// How much more margin (m) another tilt must keep than the recovery tilt in force, each
+/// judged with a landing ellipse of its own, before the advice moves to it
+/// ([`recovery_tilt_held`]). In a steady wind the margin of a tilt wanders by a few metres
+/// from one advice to the next (the window's mean, gust and direction, the in-line flight);
+/// 10 m is above that and small beside a field (a 150 m half-width) or an ellipse (≈ 60 × 110 m
+/// for the Alpha III in 1.6 m/s).
+pub const RECOVERY_HOLD_M: f64 = 10.0;
+
+/// +1 when a launcher leaning toward `tilt_azimuth_deg` leans downwind of a wind from
+/// `wind_from_deg` (within 90° of the wind heading), −1 when it leans upwind.
+pub fn downwind_sign(wind_from_deg: f64, tilt_azimuth_deg: f64) -> f64 {
+    let heading = wind_from_deg + 180.0;
+    if (tilt_azimuth_deg - heading).to_radians().cos() < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// A recovery candidate's score (m): the field margin of the landing and its ellipse, or,
+/// without a field, minus the distance of the landing (the ellipse's centre) from the pad.
+fn recovery_score(field: Option<&Field>, p: &LandingPoint, e: Option<&LandingEllipse>) -> f64 {
+    match field {
+        Some(f) => {
+            let m = f.margin_m(p.east_m, p.north_m);
+            e.map_or(m, |e| m.min(e.margin_m(f)))
+        }
+        None => -e.map_or(p.distance_m, |e| e.east_m.hypot(e.north_m)),
+    }
+}
+
+/// One candidate of the recovery policy: the launcher `signed_tilt_deg` along the wind's axis
+/// (+ downwind, − upwind), flown to the ground under `cond`, the ellipse `shape` carried to its
+/// landing, scored as [`recovery_tilt`] scores. None when the flight does not come down whole.
+pub fn recovery_candidate(
+    rocket: &Rocket,
+    motor: &Motor,
+    cond: &Conditions,
+    signed_tilt_deg: f64,
+    options: &LandingOptions,
+    field: Option<&Field>,
+    shape: Option<&EllipseShape>,
+) -> Result<Option<RecoveryTilt>> {
+    let (tilt, az) = if signed_tilt_deg >= 0.0 {
+        (
+            signed_tilt_deg,
+            (cond.wind_from_deg + 180.0).rem_euclid(360.0),
+        )
+    } else {
+        (-signed_tilt_deg, cond.wind_from_deg.rem_euclid(360.0))
+    };
+    let (point, apogee) = predict_landing(rocket, motor, cond, tilt, az, options)?;
+    let Some(p) = point else { return Ok(None) };
+    let ellipse = shape.map(|s| s.about(p.east_m, p.north_m));
+    Ok(Some(RecoveryTilt {
+        tilt_deg: tilt,
+        tilt_azimuth_deg: az,
+        signed_tilt_deg,
+        landing: p,
+        ellipse,
+        score_m: recovery_score(field, &p, ellipse.as_ref()),
+        apogee_m: apogee,
+    }))
+}
 
 /// The recovery policy: over tilts within `max_tilt_deg` along the wind's axis (downwind
 /// toward the wind heading, upwind toward where it comes from), the one whose landing keeps
@@ -131,33 +199,7 @@ pub fn recovery_tilt(
     shape: Option<&EllipseShape>,
 ) -> Result<Option<RecoveryTilt>> {
     let max = max_tilt_deg.clamp(0.0, crate::sim::MAX_TILT_DEG);
-    let downwind = (cond.wind_from_deg + 180.0).rem_euclid(360.0);
-    let upwind = cond.wind_from_deg.rem_euclid(360.0);
-    let fly = |signed: f64| -> Result<Option<RecoveryTilt>> {
-        let (tilt, az) = if signed >= 0.0 {
-            (signed, downwind)
-        } else {
-            (-signed, upwind)
-        };
-        let (point, apogee) = predict_landing(rocket, motor, cond, tilt, az, options)?;
-        let Some(p) = point else { return Ok(None) };
-        let ellipse = shape.map(|s| s.about(p.east_m, p.north_m));
-        let score_m = match field {
-            Some(f) => {
-                let m = f.margin_m(p.east_m, p.north_m);
-                ellipse.map_or(m, |e| m.min(e.margin_m(f)))
-            }
-            None => -ellipse.map_or(p.distance_m, |e| e.east_m.hypot(e.north_m)),
-        };
-        Ok(Some(RecoveryTilt {
-            tilt_deg: tilt,
-            tilt_azimuth_deg: az,
-            landing: p,
-            ellipse,
-            score_m,
-            apogee_m: apogee,
-        }))
-    };
+    let fly = |signed: f64| recovery_candidate(rocket, motor, cond, signed, options, field, shape);
     let better = |a: &Option<(f64, RecoveryTilt)>, b: &RecoveryTilt| {
         a.as_ref().is_none_or(|(_, x)| b.score_m > x.score_m)
     };
@@ -187,6 +229,89 @@ pub fn recovery_tilt(
         }
     }
     Ok(best.map(|(_, r)| r))
+}
+
+/// The recovery policy with the tilt in force held: the search ([`recovery_tilt`]) scores every
+/// candidate with the latest ellipse's shape, which was computed for the tilt in force and is
+/// carried to the others; far from that tilt the carried shape can be badly wrong (for the
+/// Alpha III in 1.6 m/s the ellipse's centre lies ≈ 80 m upwind of the nominal landing from a
+/// 14° upwind tilt and ≈ 90 m downwind of it from vertical), and over a field whose margin is
+/// set by its width across the wind many tilts score within a few metres of each other, so
+/// the search's best moved with every breath of the wind (issue 23: GO at 20° upwind, NO-GO
+/// at 0°, every second). So the advice moves from the tilt in force (`in_force`, signed along
+/// the wind's axis, flown again in this wind) only when the search's best beats it by more than
+/// [`RECOVERY_HOLD_M`] (by any margin while the tilt in force is outside the field, score ≤ 0),
+/// and still does so judged with an ellipse of its own (`ellipse_of`, the landing dispersion
+/// flown from it; none: the carried shape's score stands). Returns the tilt advised and the
+/// ellipse `ellipse_of` gave for it. Without a tilt in force (the first search, or it no longer
+/// comes down whole): the search's best.
+#[allow(clippy::too_many_arguments)]
+pub fn recovery_tilt_held(
+    rocket: &Rocket,
+    motor: &Motor,
+    cond: &Conditions,
+    max_tilt_deg: f64,
+    options: &LandingOptions,
+    field: Option<&Field>,
+    shape: Option<&EllipseShape>,
+    in_force: Option<f64>,
+    mut ellipse_of: impl FnMut(&RecoveryTilt) -> Result<Option<LandingEllipse>>,
+) -> Result<Option<(RecoveryTilt, Option<LandingEllipse>)>> {
+    let max = max_tilt_deg.clamp(0.0, crate::sim::MAX_TILT_DEG);
+    let best = recovery_tilt(rocket, motor, cond, max_tilt_deg, options, field, shape)?;
+    let held = match in_force.filter(|s| s.is_finite()) {
+        Some(s) => recovery_candidate(
+            rocket,
+            motor,
+            cond,
+            s.clamp(-max, max),
+            options,
+            field,
+            shape,
+        )?,
+        None => None,
+    };
+    let beats = |score: f64, h: &RecoveryTilt| {
+        score > h.score_m + RECOVERY_HOLD_M || (h.score_m <= 0.0 && score > h.score_m)
+    };
+    let choose = |r: RecoveryTilt, e: Option<LandingEllipse>| {
+        let score_m = e.map_or(r.score_m, |e| recovery_score(field, &r.landing, Some(&e)));
+        let ellipse = e.or(r.ellipse);
+        (
+            RecoveryTilt {
+                ellipse,
+                score_m,
+                ..r
+            },
+            e,
+        )
+    };
+    Ok(match (best, held) {
+        (None, None) => None,
+        (Some(b), None) => {
+            let e = ellipse_of(&b)?;
+            Some(choose(b, e))
+        }
+        (None, Some(h)) => {
+            let e = ellipse_of(&h)?;
+            Some(choose(h, e))
+        }
+        (Some(b), Some(h)) => {
+            if !beats(b.score_m, &h) {
+                let e = ellipse_of(&h)?;
+                Some(choose(h, e))
+            } else {
+                let e = ellipse_of(&b)?;
+                let (b, e) = choose(b, e);
+                if beats(b.score_m, &h) {
+                    Some((b, e))
+                } else {
+                    let e = ellipse_of(&h)?;
+                    Some(choose(h, e))
+                }
+            }
+        }
+    })
 }
 
 #[cfg(test)]

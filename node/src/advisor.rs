@@ -153,6 +153,10 @@ pub struct PreviewRequest {
     pub field: Option<tipoff_estimator::field::Field>,
     /// The latest landing ellipse with the landing it was computed about (its shape).
     pub shape: Option<EllipseShape>,
+    /// The recovery tilt in force, signed along the wind's axis (deg, + downwind, − upwind):
+    /// the previewer holds it unless another tilt beats it
+    /// ([`tipoff_estimator::landing::recovery_tilt_held`]); none before the first search.
+    pub recovery_in_force: Option<f64>,
 }
 
 /// What to publish after an event.
@@ -192,6 +196,8 @@ struct ActiveMotor {
 struct RecoveryChoice {
     tilt_deg: f64,
     tilt_azimuth_deg: f64,
+    /// The tilt signed along the wind's axis (deg, + downwind, − upwind).
+    signed_tilt_deg: f64,
     /// 3DOF apogee lost against the altitude policy's tilt (m).
     altitude_cost_m: f64,
 }
@@ -512,9 +518,11 @@ impl Advisor {
             Ok((rocket, active)) => {
                 self.rocket = Arc::new(rocket);
                 self.motor = Some(active);
-                // As for a new motor: the ellipse of the old flight no longer applies.
+                // As for a new motor: the ellipse and the recovery tilt of the old flight no
+                // longer apply.
                 self.ellipse = None;
                 self.preview_landing = None;
+                self.recovery = None;
                 self.motor_seq = self.seq;
                 self.card = Some(CardInForce {
                     flyer: card.flyer,
@@ -677,9 +685,14 @@ impl Advisor {
             && finite
             && (0.0..=self.settings.limits.max_tilt_deg).contains(&s.recovery_tilt_deg)
         {
+            // Which side of the wind it leans to: the azimuth is the wind heading or where the
+            // wind comes from of the preview's window, which the current one is close to.
+            let from = self.wind_summary().map_or(0.0, |(_, from, _)| from);
+            let side = tipoff_estimator::landing::downwind_sign(from, s.recovery_tilt_azimuth_deg);
             self.recovery = Some(RecoveryChoice {
                 tilt_deg: s.recovery_tilt_deg,
                 tilt_azimuth_deg: s.recovery_tilt_azimuth_deg.rem_euclid(360.0),
+                signed_tilt_deg: side * s.recovery_tilt_deg,
                 altitude_cost_m: s.altitude_tilt_apogee_m - s.apogee_m,
             });
         }
@@ -892,6 +905,7 @@ impl Advisor {
                 altitude_tilt_deg,
                 field: self.settings.landing.field.clone(),
                 shape: self.ellipse,
+                recovery_in_force: self.recovery.map(|r| r.signed_tilt_deg),
                 dispersion: self
                     .settings
                     .landing

@@ -10,7 +10,7 @@
 use std::fmt::Debug;
 use std::sync::Arc;
 
-use tipoff_estimator::landing::TiltPolicy;
+use tipoff_estimator::landing::{TiltPolicy, downwind_sign};
 use tipoff_msgs::{Time, TrajectoryPreview, TrajectorySample, TrajectorySummary};
 
 pub use crate::advisor::PreviewRequest;
@@ -67,11 +67,27 @@ impl Previewer for SimPreviewer {
         request: &PreviewRequest,
     ) -> Result<(TrajectorySummary, Vec<TrajectorySample>), String> {
         let e = &request.estimate;
+        // The landing ellipse of `tilt` toward `azimuth`, when the request asks for one (a field
+        // is configured).
+        let ellipse_of = |tilt_deg: f64, tilt_azimuth_deg: f64| match &request.dispersion {
+            Some(config) => tipoff_estimator::sim::dispersion::landing_ellipse(
+                &request.rocket,
+                &request.motor,
+                &request.conditions,
+                request.wind_from_spread_deg,
+                tilt_deg,
+                tilt_azimuth_deg,
+                &request.landing,
+                config,
+            ),
+            None => Ok(None),
+        };
         // Under the recovery policy, search the tilt first (21 flights to the ground), with the
-        // latest ellipse's shape carried to each candidate's landing.
+        // latest ellipse's shape carried to each candidate's landing, holding the tilt in force
+        // unless another beats it, by an ellipse of its own, by more than RECOVERY_HOLD_M.
         let recovery = match request.tilt_policy {
             TiltPolicy::Altitude => None,
-            TiltPolicy::Recovery => tipoff_estimator::landing::recovery_tilt(
+            TiltPolicy::Recovery => tipoff_estimator::landing::recovery_tilt_held(
                 &request.rocket,
                 &request.motor,
                 &request.conditions,
@@ -79,12 +95,14 @@ impl Previewer for SimPreviewer {
                 &request.landing,
                 request.field.as_ref(),
                 request.shape.as_ref(),
+                request.recovery_in_force,
+                |c| ellipse_of(c.tilt_deg, c.tilt_azimuth_deg),
             )
             .map_err(|err| format!("recovery tilt: {err}"))?,
         };
         let (tilt_deg, tilt_azimuth_deg) = recovery
             .as_ref()
-            .map_or((e.tilt_deg, e.tilt_azimuth_deg), |r| {
+            .map_or((e.tilt_deg, e.tilt_azimuth_deg), |(r, _)| {
                 (r.tilt_deg, r.tilt_azimuth_deg)
             });
         let result = tipoff_estimator::sim::preview(
@@ -142,17 +160,12 @@ impl Previewer for SimPreviewer {
             summary.altitude_tilt_apogee_m = apogee;
         }
         if let Some(config) = &request.dispersion {
-            let ellipse = tipoff_estimator::sim::dispersion::landing_ellipse(
-                &request.rocket,
-                &request.motor,
-                &request.conditions,
-                request.wind_from_spread_deg,
-                tilt_deg,
-                tilt_azimuth_deg,
-                &request.landing,
-                config,
-            )
-            .map_err(|err| format!("landing ellipse: {err}"))?;
+            // Under the recovery policy the choice came with its own ellipse.
+            let ellipse = match recovery {
+                Some((_, ellipse)) => ellipse,
+                None => ellipse_of(tilt_deg, tilt_azimuth_deg)
+                    .map_err(|err| format!("landing ellipse: {err}"))?,
+            };
             summary.ellipse_flights = u32::try_from(config.flights).unwrap_or(u32::MAX);
             if let Some(l) = ellipse {
                 summary.ellipse_landed = u32::try_from(l.landed).unwrap_or(u32::MAX);
@@ -178,18 +191,6 @@ impl Previewer for SimPreviewer {
             })
             .collect();
         Ok((summary, samples))
-    }
-}
-
-/// +1 when a launch plane toward `tilt_azimuth_deg` points downwind of a wind from
-/// `wind_from_deg` (within 90° of its heading, as every altitude-policy tilt does), −1 when it
-/// points upwind: the factor from the 3DOF's +x (toward the azimuth) to the message's (downwind).
-pub fn downwind_sign(wind_from_deg: f64, tilt_azimuth_deg: f64) -> f64 {
-    let heading = wind_from_deg + 180.0;
-    if (tilt_azimuth_deg - heading).to_radians().cos() < 0.0 {
-        -1.0
-    } else {
-        1.0
     }
 }
 
@@ -268,6 +269,7 @@ mod tests {
             altitude_tilt_deg: (e.tilt_deg, e.tilt_azimuth_deg),
             field: None,
             shape: None,
+            recovery_in_force: None,
         };
         let previewer = default_previewer().expect("the binary has a 3DOF");
         let (summary, samples) = previewer.preview(&request).expect("preview");
@@ -337,6 +339,7 @@ mod tests {
             altitude_tilt_deg: (e.tilt_deg, e.tilt_azimuth_deg),
             field: None,
             shape: None,
+            recovery_in_force: None,
         };
         for (tilt, az) in [(20.0, 270.0), (e.tilt_deg, 90.0), (0.0, 90.0)] {
             let (s, samples) = SimPreviewer.preview(&request(tilt, az)).expect("preview");
