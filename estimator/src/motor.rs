@@ -21,11 +21,13 @@ mod catalog;
 mod curve;
 mod launcher;
 mod parse;
+pub mod repair;
 
-pub use catalog::{BUNDLED_FILES, Catalog, PROVENANCE, Provenance, TcSource};
+pub use catalog::{BUNDLED_FILES, Catalog, PROVENANCE, Provenance, TcSource, simfile_id_of};
 pub use curve::ThrustCurve;
 pub use launcher::LauncherExit;
-pub use parse::{parse_eng, parse_file, parse_rse};
+pub use parse::{ParsedFile, is_motor_file, parse_eng, parse_file, parse_rse, read_file};
+pub use repair::Repairs;
 
 use serde::{Deserialize, Serialize};
 
@@ -72,6 +74,81 @@ pub struct Motor {
     pub curve: ThrustCurve,
     /// The data file the motor was read from, or `generic`.
     pub source: String,
+    /// Identity and provenance beyond the file header (thrustcurve.org's metadata, where a
+    /// folder carries it); empty for a file read alone.
+    #[serde(skip_serializing_if = "MotorInfo::is_empty")]
+    pub info: MotorInfo,
+}
+
+/// What is known of a motor beyond its data file's header: thrustcurve.org's record of it (from
+/// a folder's `motors_metadata.json` and `simfile_to_motor.json`) and the file's provenance.
+/// Every field is optional; [`Catalog`] ranks a motor's files by `data_source` and
+/// `public_domain`, and matches `aliases` like the designation.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct MotorInfo {
+    /// Other designations the motor goes by (thrustcurve.org's, e.g. `7579M1520-P` for a file
+    /// headed `M1520-BS`; OpenRocket's), matched like the designation.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub aliases: Vec<String>,
+    /// thrustcurve.org's simfile id of the data file (also in its name: `K828_<id>.eng`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simfile_id: Option<String>,
+    /// thrustcurve.org's motor id (several files may give one motor).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor_id: Option<String>,
+    /// Where the data came from: certification, manufacturer, user.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub data_source: Option<TcSource>,
+    /// Marked public domain by thrustcurve.org.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub public_domain: bool,
+    /// Motor type: `SU` (single use), `reload`, `hybrid`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor_type: Option<String>,
+    /// The case (`RMS-54/2560`, `Pro98-3G`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub case_info: Option<String>,
+    /// The propellant by name (`Blue Streak`, `Black Max`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub propellant_info: Option<String>,
+    /// A sparky (titanium sponge) propellant.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sparky: Option<bool>,
+    /// thrustcurve.org's own total impulse of the motor, N·s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tc_total_impulse_ns: Option<f64>,
+    /// thrustcurve.org's own burn time of the motor, s (its definition, not ours).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tc_burn_time_s: Option<f64>,
+}
+
+impl MotorInfo {
+    /// Whether nothing is known beyond the header.
+    pub fn is_empty(&self) -> bool {
+        *self == MotorInfo::default()
+    }
+}
+
+/// The impulse class of a total impulse (NAR/TRA): `1/8A` up to 0.3125 N·s, `1/4A`, `1/2A` up
+/// to 1.25, `A` up to 2.5 N·s, and each later letter doubling (`B` 5, `C` 10, ... `O` 81 920);
+/// `?` beyond `Z` or for a non-positive impulse.
+pub fn impulse_class(total_impulse_ns: f64) -> String {
+    if total_impulse_ns.is_nan() || total_impulse_ns <= 0.0 {
+        return "?".into();
+    }
+    for (limit, name) in [(0.3125, "1/8A"), (0.625, "1/4A"), (1.25, "1/2A")] {
+        if total_impulse_ns <= limit {
+            return name.into();
+        }
+    }
+    let mut limit = 2.5;
+    for letter in 'A'..='Z' {
+        if total_impulse_ns <= limit * (1.0 + 1e-9) {
+            return letter.to_string();
+        }
+        limit *= 2.0;
+    }
+    "?".into()
 }
 
 /// Manufacturers the catalog knows by several spellings: canonical name, then lower-case
@@ -79,7 +156,14 @@ pub struct Motor {
 const MANUFACTURER_ALIASES: &[(&str, &[&str])] = &[
     (
         "Estes Industries",
-        &["estes industries", "estes", "e", "es"],
+        &[
+            "estes industries",
+            "estes",
+            "e",
+            "es",
+            "estes industries, inc.",
+            "estes industries inc",
+        ],
     ),
     (
         "AeroTech",
@@ -91,6 +175,7 @@ const MANUFACTURER_ALIASES: &[(&str, &[&str])] = &[
             "rcs",
             "aerotech/rcs",
             "rcs/aerotech",
+            "at/rcs",
             "at-rms",
             "aero",
         ],
@@ -100,21 +185,96 @@ const MANUFACTURER_ALIASES: &[(&str, &[&str])] = &[
         &[
             "cesaroni technology",
             "cesaroni technology inc.",
+            "cesaroni technology inc",
             "cesaroni",
             "cti",
+            "csr",
+            "ces",
         ],
     ),
-    ("Quest Aerospace", &["quest aerospace", "quest", "q"]),
+    ("Quest Aerospace", &["quest aerospace", "quest", "q", "qu"]),
     ("Apogee Components", &["apogee components", "apogee", "a"]),
     ("Loki Research", &["loki research", "loki", "lr"]),
     ("Hypertek", &["hypertek", "ht"]),
+    ("Alpha Hybrids", &["alpha hybrids", "alpha", "ahr"]),
+    (
+        "Animal Motor Works",
+        &[
+            "animal motor works",
+            "amw",
+            "amw-prox",
+            "amw/prox",
+            "amwprox",
+            "animal",
+            "aw",
+        ],
+    ),
+    ("Contrail Rockets", &["contrail rockets", "contrail"]),
+    ("Ellis Mountain", &["ellis mountain", "ellis", "em"]),
+    (
+        "Gorilla Rocket Motors",
+        &["gorilla rocket motors", "gorilla motors", "gorilla"],
+    ),
+    ("Kosdon TRM", &["kosdon trm", "kosdon"]),
+    (
+        "Kosdon by AeroTech",
+        &["kosdon by aerotech", "kosdon-by-aerotech", "kba", "kos"],
+    ),
+    (
+        "Piotr Tendera Rocket Motors",
+        &["piotr tendera rocket motors", "tendera", "tsp"],
+    ),
+    (
+        "Propulsion Polymers",
+        &["propulsion polymers", "propulsion-polymers", "pp"],
+    ),
+    (
+        "Public Missiles Ltd",
+        &[
+            "public missiles ltd",
+            "public missiles, ltd.",
+            "public missiles",
+            "pml",
+        ],
+    ),
+    (
+        "RATT Works",
+        &["ratt works", "r.a.t.t. works", "ratt", "rtw"],
+    ),
+    (
+        "Raketenmodellbau Klima",
+        &["raketenmodellbau klima", "klima"],
+    ),
+    (
+        "Roadrunner Rocketry",
+        &["roadrunner rocketry", "roadrunner", "rr"],
+    ),
+    (
+        "Rocketvision Flight-Star",
+        &["rocketvision flight-star", "rocketvision", "rv"],
+    ),
+    (
+        "Sky Ripper Systems",
+        &["sky ripper systems", "sky ripper", "skyr", "srs"],
+    ),
+    (
+        "Southern Cross Rocketry",
+        &["southern cross rocketry", "scr"],
+    ),
+    ("West Coast Hybrids", &["west coast hybrids", "wch"]),
 ];
 
 /// The canonical spelling of a manufacturer (`E`, `Estes` → `Estes Industries`; `AT`,
-/// `Aerotech` → `AeroTech`; `CTI`, `Cesaroni` → `Cesaroni Technology`); unknown names come back
-/// trimmed.
+/// `Aerotech` → `AeroTech`; `CTI`, `Cesaroni` → `Cesaroni Technology`; `AMW`, `Loki`, `KBA`,
+/// ... for the 27 manufacturers of thrustcurve.org's files, as their headers write them, `_`
+/// read as a blank); unknown names come back trimmed.
 pub fn canonical_manufacturer(name: &str) -> String {
-    let lower = name.trim().to_ascii_lowercase();
+    let lower = name
+        .replace('_', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .to_ascii_lowercase();
     MANUFACTURER_ALIASES
         .iter()
         .find(|(_, aliases)| aliases.contains(&lower.as_str()))
@@ -208,6 +368,7 @@ impl Motor {
             delays: String::new(),
             curve,
             source: "generic".to_string(),
+            info: MotorInfo::default(),
         };
         motor.validate()?;
         Ok(motor)
@@ -385,6 +546,23 @@ mod tests {
     }
 
     #[test]
+    fn impulse_classes() {
+        for (i, class) in [
+            (0.3, "1/8A"),
+            (1.09, "1/2A"),
+            (2.5, "A"),
+            (2.51, "B"),
+            (8.82, "C"),
+            (2120.0, "K"),
+            (7579.0, "M"),
+            (0.0, "?"),
+            (f64::NAN, "?"),
+        ] {
+            assert_eq!(impulse_class(i), class, "{i}");
+        }
+    }
+
+    #[test]
     fn delays_from_names() {
         for (name, d) in [
             ("C6-5", Some(5.0)),
@@ -431,7 +609,12 @@ mod tests {
         assert_eq!(canonical_manufacturer("AT"), "AeroTech");
         assert_eq!(canonical_manufacturer("Aerotech"), "AeroTech");
         assert_eq!(canonical_manufacturer("CTI"), "Cesaroni Technology");
-        assert_eq!(canonical_manufacturer("Kosdon"), "Kosdon");
+        assert_eq!(canonical_manufacturer("Acme Rocketry"), "Acme Rocketry");
+        assert_eq!(
+            canonical_manufacturer("Animal_Motor_Works"),
+            "Animal Motor Works"
+        );
+        assert_eq!(canonical_manufacturer("KBA"), "Kosdon by AeroTech");
         assert!(manufacturer_matches("Estes", "Estes Industries"));
         assert!(manufacturer_matches("estes ind", "Estes Industries"));
         assert!(manufacturer_matches("AT", "AeroTech"));
@@ -445,10 +628,7 @@ mod tests {
         assert!(manufacturer_matches("HyperTEK", "HT"));
         assert_eq!(propellant_of_manufacturer("E"), PropellantKind::BlackPowder);
         assert_eq!(propellant_of_manufacturer("CTI"), PropellantKind::Composite);
-        assert_eq!(
-            propellant_of_manufacturer("Kosdon"),
-            PropellantKind::Unknown
-        );
+        assert_eq!(propellant_of_manufacturer("Acme"), PropellantKind::Unknown);
     }
 
     #[test]

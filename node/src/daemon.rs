@@ -7,7 +7,7 @@ use std::path::Path;
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
 use tipoff_msgs::Time;
-use tracing::info;
+use tracing::{info, warn};
 
 use crate::advisor::{Advisor, AdvisorSettings};
 use crate::config::NodeConfig;
@@ -15,40 +15,22 @@ use crate::error::{Error, Result};
 use crate::preview::default_previewer;
 use crate::transport::zenoh::{self as zt, NodeHandle, NodeOptions};
 
-fn read(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
-}
-
-/// The bundled catalog merged with the `.eng`/`.rse` files of `dir`, if given.
+/// The bundled catalog and every motor file under `dir`, if given (`tipoff_motors::load`), read
+/// once at start: each file skipped is one warning in the log (file, line, why), then one summary
+/// line. Only a folder that cannot be read at all fails.
 pub fn load_catalog(dir: Option<&Path>) -> Result<Catalog> {
-    let mut catalog = Catalog::bundled();
-    if let Some(dir) = dir {
-        let entries = std::fs::read_dir(dir).map_err(|e| Error::Io {
-            path: dir.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let mut sources = Vec::new();
-        for entry in entries {
-            let path = entry
-                .map_err(|e| Error::Io {
-                    path: dir.to_path_buf(),
-                    message: e.to_string(),
-                })?
-                .path();
-            let ext = path
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
-            if matches!(ext.as_deref(), Some("eng" | "rse")) {
-                sources.push((path.display().to_string(), read(&path)?));
-            }
-        }
-        catalog.merge(Catalog::from_sources(sources)?);
+    let dirs: Vec<_> = dir.map(Path::to_path_buf).into_iter().collect();
+    let loaded = tipoff_motors::load(&dirs).map_err(|e| Error::Io {
+        path: e.path.into(),
+        message: e.message,
+    })?;
+    for skipped in &loaded.report.skipped {
+        warn!(file = %skipped.file, line = skipped.line, "motor file skipped: {}", skipped.reason);
     }
-    Ok(catalog)
+    if !dirs.is_empty() {
+        info!("motors: {}", loaded.report.summary());
+    }
+    Ok(loaded.catalog)
 }
 
 /// The advisor's default motor: `name` (of `manufacturer`) from the catalog, else the rocket

@@ -1,12 +1,18 @@
 //! The motor catalog: the bundled thrust curves, user files, and look-up by name.
 
+use std::collections::HashMap;
 use std::sync::OnceLock;
 
-use super::{Motor, canonical_manufacturer, manufacturer_matches, normalize_fraction, parse_file};
+use serde::Serialize;
+
+use super::{
+    Motor, MotorInfo, canonical_manufacturer, manufacturer_matches, normalize_fraction, parse_file,
+};
 use crate::{Error, Result};
 
 /// Where thrustcurve.org says a simfile's data came from (`SOURCES.md`, "TC source").
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum TcSource {
     /// A certification-body measurement (NAR, TRA, CAR).
     Cert,
@@ -36,9 +42,9 @@ const fn prov(file: &'static str, public_domain: bool, tc_source: TcSource) -> P
 }
 
 /// Provenance of the bundled files, in the order of `SOURCES.md`'s first table. When several
-/// files give the same motor (same manufacturer and designation) the catalog keeps one: a
-/// public-domain curve first, then a certification curve, then others; among equals, the one
-/// listed first here. Files not listed (a user's) rank after all listed ones.
+/// files give the same motor the catalog chooses one by [`Catalog::insert`]'s rule
+/// (certification data first, then manufacturer's, then user's, then unknown; public domain
+/// first among those; then the first inserted — the bundled files in this order).
 ///
 /// `Cesaroni_M1670.eng` and `Estes_A8.rse` have no thrustcurve.org record of their own;
 /// `SOURCES.md` notes they hold the same data as the certification files
@@ -101,6 +107,16 @@ fn openrocket_designation(source: &str) -> Option<&'static str> {
         .map(|(_, d)| *d)
 }
 
+/// thrustcurve.org's simfile id in a data file's name (`K828_5f4294d20002e9000000042a.eng` →
+/// `5f4294d20002e9000000042a`): the 24 hexadecimal digits after the last `_`, before the
+/// extension; any directory part is ignored.
+pub fn simfile_id_of(file: &str) -> Option<&str> {
+    let name = file.rsplit(['/', '\\']).next().unwrap_or(file);
+    let stem = name.rsplit_once('.').map_or(name, |(s, _)| s);
+    let id = stem.rsplit_once('_')?.1;
+    (id.len() == 24 && id.bytes().all(|b| b.is_ascii_hexdigit())).then_some(id)
+}
+
 macro_rules! bundled_files {
     ($($file:literal),* $(,)?) => {
         &[$(($file, include_str!(concat!("../../data/motors/", $file)))),*]
@@ -148,39 +164,76 @@ pub const BUNDLED_FILES: &[(&str, &str)] = bundled_files![
     "Estes_A8.rse",
 ];
 
-/// Preference of a motor's source file: lower is preferred. `(class, index)` with class 0 for
-/// public domain, 1 for certification data, 2 for the rest, and the index in [`PROVENANCE`]
-/// (files not listed come last).
-fn rank(source: &str) -> (u8, usize) {
-    PROVENANCE
-        .iter()
-        .position(|p| p.file == source)
-        .map_or((2, usize::MAX), |i| {
-            let p = &PROVENANCE[i];
-            let class = if p.public_domain {
-                0
-            } else if p.tc_source == TcSource::Cert {
-                1
-            } else {
-                2
-            };
-            (class, i)
-        })
+/// Preference of one data file of a motor: lower is preferred. Data source (certification 0,
+/// manufacturer 1, user 2, unknown 3), then public domain (0) before not (1), then insertion
+/// order.
+type Rank = (u8, u8, u64);
+
+fn rank_of(motor: &Motor, seq: u64) -> Rank {
+    let source = match motor.info.data_source {
+        Some(TcSource::Cert) => 0,
+        Some(TcSource::Mfr) => 1,
+        Some(TcSource::User) => 2,
+        None => 3,
+    };
+    (source, u8::from(!motor.info.public_domain), seq)
 }
 
-/// Identity of a motor for de-duplication: manufacturer and designation, ignoring case and the
-/// `12A`/`1/2A` spelling.
-fn same_motor(a: &Motor, b: &Motor) -> bool {
-    canonical_manufacturer(&a.manufacturer)
-        .eq_ignore_ascii_case(&canonical_manufacturer(&b.manufacturer))
-        && normalize_fraction(&a.designation)
-            .eq_ignore_ascii_case(&normalize_fraction(&b.designation))
+/// A name as the indexes hold it: the `12A`/`1/2A` spelling made `1/2A`, lower case, no blanks.
+fn name_key(name: &str) -> String {
+    normalize_fraction(name)
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .flat_map(char::to_lowercase)
+        .collect()
 }
 
-/// A set of motors, one entry per manufacturer and designation.
+/// Identity of a motor: thrustcurve.org's motor id where known, else the canonical manufacturer
+/// and the designation (ignoring case and the `12A`/`1/2A` spelling).
+fn identity_key(motor: &Motor) -> String {
+    match &motor.info.motor_id {
+        Some(id) => format!("id:{id}"),
+        None => name_identity_key(motor),
+    }
+}
+
+/// The identity by manufacturer and designation alone.
+fn name_identity_key(motor: &Motor) -> String {
+    format!(
+        "mfr:{}|{}",
+        canonical_manufacturer(&motor.manufacturer).to_ascii_lowercase(),
+        name_key(&motor.designation)
+    )
+}
+
+/// The delay suffix a name may carry after its last `-`: seconds (`-6`, `-10`) or plugged
+/// (`-P`); the name without it, if it has one.
+fn without_delay(name: &str) -> Option<&str> {
+    let (stem, suffix) = name.rsplit_once('-')?;
+    let is_delay = suffix.eq_ignore_ascii_case("p")
+        || (!suffix.is_empty() && suffix.chars().all(|c| c.is_ascii_digit() || c == '.'));
+    (is_delay && !stem.is_empty()).then_some(stem)
+}
+
+/// A set of motors: one chosen data file per motor (its identity: thrustcurve.org's motor id, or
+/// manufacturer and designation), the other files of the same motor kept and reachable by file
+/// name or simfile id ([`Catalog::find_file`]). Names are indexed: a look-up does not scan.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Catalog {
+    /// The chosen file of each motor, in order of first insertion.
     motors: Vec<Motor>,
+    /// The rank of each chosen file.
+    ranks: Vec<Rank>,
+    /// The other files of the motors.
+    others: Vec<Motor>,
+    /// Identity → index in `motors`.
+    identities: HashMap<String, usize>,
+    /// Designation or alias key → indexes in `motors`.
+    designations: HashMap<String, Vec<usize>>,
+    /// Common-name key → indexes in `motors`.
+    common_names: HashMap<String, Vec<usize>>,
+    /// Insertion counter (the last key of the rank).
+    seq: u64,
 }
 
 impl Catalog {
@@ -189,20 +242,30 @@ impl Catalog {
         Self::default()
     }
 
-    /// The bundled catalog, parsed once from [`BUNDLED_FILES`].
+    /// The bundled catalog, parsed once from [`BUNDLED_FILES`], each file's provenance
+    /// ([`PROVENANCE`]), simfile id and OpenRocket name in its [`MotorInfo`].
     pub fn bundled() -> Catalog {
         static BUNDLED: OnceLock<Catalog> = OnceLock::new();
         BUNDLED
             .get_or_init(|| {
-                Catalog::from_sources(BUNDLED_FILES.iter().copied())
-                    .expect("every bundled motor file parses (tested in motor::catalog::tests)")
+                let mut catalog = Catalog::new();
+                for (name, text) in BUNDLED_FILES {
+                    let motors = parse_file(text, name).expect(
+                        "every bundled motor file parses (tested in motor::catalog::tests)",
+                    );
+                    for mut motor in motors {
+                        bundled_info(name, &mut motor.info);
+                        catalog.insert_valid(motor);
+                    }
+                }
+                catalog
             })
             .clone()
     }
 
     /// A catalog from `(file name, text)` pairs, the format chosen by the extension (`.eng`,
-    /// `.rse`). The caller reads the files (the estimator does no I/O). Every file is parsed and
-    /// all failures are reported together.
+    /// `.rasp`, `.rse`). The caller reads the files (the estimator does no I/O). Every file is
+    /// parsed and all failures are reported together.
     pub fn from_sources<I, N, T>(sources: I) -> Result<Catalog>
     where
         I: IntoIterator<Item = (N, T)>,
@@ -225,40 +288,102 @@ impl Catalog {
     }
 
     /// Adds a motor after [`Motor::validate`]. If the catalog already has the same motor
-    /// (manufacturer and designation), the preferred source is kept (see [`PROVENANCE`]); on a
-    /// tie the one already present stays.
+    /// (identity: thrustcurve.org's motor id, else manufacturer and designation), one file is
+    /// chosen by this rule: certification data first, then manufacturer's, then user's, then of
+    /// unknown source; among those a public-domain file first; on a tie the one already present.
+    /// The other is kept ([`Catalog::find_file`]), and its names find the motor too.
     pub fn insert(&mut self, motor: Motor) -> Result<()> {
         motor.validate()?;
         self.insert_valid(motor);
         Ok(())
     }
 
-    fn insert_valid(&mut self, motor: Motor) {
-        match self.motors.iter_mut().find(|m| same_motor(m, &motor)) {
-            Some(existing) => {
-                if rank(&motor.source) < rank(&existing.source) {
-                    *existing = motor;
+    /// [`Catalog::insert`] of a motor the caller has validated (the parsers' motors are).
+    pub fn insert_valid(&mut self, motor: Motor) {
+        let rank = rank_of(&motor, self.seq);
+        self.seq += 1;
+        let key = identity_key(&motor);
+        // A motor known by its id also answers to its manufacturer and designation, so a file
+        // without metadata (a user's copy, RocketPy's Cesaroni_M1670.eng) joins it.
+        let by_name = motor
+            .info
+            .motor_id
+            .as_ref()
+            .map(|_| name_identity_key(&motor));
+        let slot = match self.identities.get(&key) {
+            Some(&slot) => slot,
+            None => {
+                let slot = self.motors.len();
+                self.identities.insert(key, slot);
+                if let Some(k) = by_name {
+                    self.identities.entry(k).or_insert(slot);
                 }
+                self.motors.push(motor.clone());
+                self.ranks.push(rank);
+                self.index(slot, &motor);
+                return;
             }
-            None => self.motors.push(motor),
+        };
+        if let Some(k) = by_name {
+            self.identities.entry(k).or_insert(slot);
+        }
+        self.index(slot, &motor);
+        if rank < self.ranks[slot] {
+            self.ranks[slot] = rank;
+            let old = std::mem::replace(&mut self.motors[slot], motor);
+            self.others.push(old);
+        } else {
+            self.others.push(motor);
         }
     }
 
-    /// Adds every motor of `other`, with the same preference as [`Catalog::insert`]: e.g.
-    /// `bundled.merge(user)` adds a user's new motors, while for a motor both have a bundled
-    /// public-domain or certification curve stays.
+    /// Indexes the names of `motor` (designation, aliases, common names) to `slot`.
+    fn index(&mut self, slot: usize, motor: &Motor) {
+        let add = |map: &mut HashMap<String, Vec<usize>>, name: &str| {
+            let key = name_key(name);
+            if key.is_empty() {
+                return;
+            }
+            let slots = map.entry(key).or_default();
+            if !slots.contains(&slot) {
+                slots.push(slot);
+            }
+        };
+        add(&mut self.designations, &motor.designation);
+        add(&mut self.common_names, &motor.common_name);
+        for alias in &motor.info.aliases {
+            add(&mut self.designations, alias);
+        }
+    }
+
+    /// Adds every motor of `other` (its chosen files and its others), with the same rule as
+    /// [`Catalog::insert`]: e.g. `bundled.merge(user)` adds a user's new motors, while for a
+    /// motor both have a bundled certification curve stays.
     pub fn merge(&mut self, other: Catalog) {
-        for motor in other.motors {
+        for motor in other.motors.into_iter().chain(other.others) {
             self.insert_valid(motor);
         }
     }
 
-    /// All motors, in insertion order.
+    /// The chosen file of each motor, in order of first insertion.
     pub fn motors(&self) -> &[Motor] {
         &self.motors
     }
 
-    /// Number of motors.
+    /// The other files of the catalog's motors (not chosen by [`Catalog::insert`]'s rule).
+    pub fn others(&self) -> &[Motor] {
+        &self.others
+    }
+
+    /// The other files of the motor `motor` was chosen for (same identity).
+    pub fn others_of<'a>(&'a self, motor: &'a Motor) -> impl Iterator<Item = &'a Motor> + 'a {
+        let slot = self.identities.get(&identity_key(motor)).copied();
+        self.others.iter().filter(move |m| {
+            slot.is_some() && self.identities.get(&identity_key(m)).copied() == slot
+        })
+    }
+
+    /// Number of motors (one per identity).
     pub fn len(&self) -> usize {
         self.motors.len()
     }
@@ -268,50 +393,83 @@ impl Catalog {
         self.motors.is_empty()
     }
 
+    /// A motor by one of its data files, chosen or not: the file name (with or without its
+    /// directory, as the motor's `source` ends) or thrustcurve.org's simfile id.
+    pub fn find_file(&self, file_or_id: &str) -> Option<&Motor> {
+        let q = file_or_id.trim();
+        if q.is_empty() {
+            return None;
+        }
+        self.motors.iter().chain(&self.others).find(|m| {
+            m.info.simfile_id.as_deref() == Some(q)
+                || m.source == q
+                || m.source
+                    .rsplit(['/', '\\'])
+                    .next()
+                    .is_some_and(|name| name == q)
+        })
+    }
+
     /// Finds a motor by name, optionally restricted to a manufacturer.
     ///
     /// Matching, case-insensitive, with `12A3` read as `1/2A3`:
-    /// 1. the designation (`1/2A3T`, `H128W`, `G80-SK`), or the name OpenRocket gives the file
-    ///    ([`OPENROCKET_DESIGNATIONS`]: `G80T`, `2800CC172L-L540`);
+    /// 1. the designation (`1/2A3T`, `H128W`, `G80-SK`), or another the motor goes by
+    ///    ([`MotorInfo::aliases`]: thrustcurve.org's `7579M1520-P`, OpenRocket's `G80T`);
     /// 2. else the common name (`1/2A3`, `G80`); where one manufacturer has several motors of
-    ///    that common name, the preferred source wins (public domain, then certification);
-    /// 3. else 1 and 2 again with the name cut at its first `-` (a delay suffix: `C6-5` → `C6`).
+    ///    that common name, the preferred source wins (certification data, then public domain);
+    /// 3. else 1 and 2 again without a delay suffix (`K828FJ-6` → `K828FJ`, `C6-P` → `C6`), then
+    ///    with the name cut at its first `-` (`C6-5` → `C6`);
+    /// 4. else, with no manufacturer given, a name of several words is read as a manufacturer
+    ///    and a motor: `AeroTech K828FJ-6`, `CTI 7579M1520-P`, `Loki G66-LR`.
     ///
     /// The manufacturer is matched tolerantly (`Estes` = `Estes Industries` = `E`, `AT` =
     /// `AeroTech`, `CTI` = `Cesaroni Technology`).
     ///
     /// # Errors
-    /// `Error::Invalid { field: "motor", .. }` when the name is unknown (listing the known
-    /// designations), made by another manufacturer than the one given, or made by several
-    /// manufacturers and none was given (listing the candidates).
+    /// `Error::Invalid { field: "motor", .. }` when the name is unknown (naming the closest
+    /// names), made by another manufacturer than the one given, or made by several
+    /// manufacturers and none was given (listing the candidates and what tells them apart).
     pub fn find(&self, name: &str, manufacturer: Option<&str>) -> Result<&Motor> {
         let query = normalize_fraction(name);
         if query.is_empty() {
             return Err(Error::invalid("motor", "the motor name is empty"));
         }
         let mut queries = vec![query.clone()];
+        if let Some(stem) = without_delay(&query) {
+            queries.push(stem.to_string());
+        }
         if let Some(i) = query.find('-').filter(|&i| i > 0) {
             queries.push(query[..i].to_string());
         }
+        queries.dedup();
         let wanted =
             |m: &Motor| manufacturer.is_none_or(|q| manufacturer_matches(q, &m.manufacturer));
         let mut any_maker: Vec<&Motor> = Vec::new();
         for q in &queries {
-            let by_designation = |m: &&Motor| {
-                normalize_fraction(&m.designation).eq_ignore_ascii_case(q)
-                    || openrocket_designation(&m.source).is_some_and(|d| d.eq_ignore_ascii_case(q))
-            };
-            let by_common = |m: &&Motor| m.common_name.eq_ignore_ascii_case(q);
-            for matches in [&by_designation as &dyn Fn(&&Motor) -> bool, &by_common] {
-                let all: Vec<&Motor> = self.motors.iter().filter(|m| matches(m)).collect();
+            let key = name_key(q);
+            for map in [&self.designations, &self.common_names] {
+                let all: Vec<&Motor> = map
+                    .get(&key)
+                    .map(|slots| slots.iter().map(|&i| &self.motors[i]).collect())
+                    .unwrap_or_default();
                 let found: Vec<&Motor> = all.iter().copied().filter(|m| wanted(m)).collect();
                 if !found.is_empty() {
-                    return Self::resolve(name, found);
+                    return self.resolve(name, found);
                 }
                 if any_maker.is_empty() {
                     any_maker = all;
                 }
             }
+        }
+        if manufacturer.is_none()
+            && let Some((maker, motor)) = query.trim().rsplit_once(char::is_whitespace)
+            && !maker.trim().is_empty()
+            && self
+                .motors
+                .iter()
+                .any(|m| manufacturer_matches(maker.trim(), &m.manufacturer))
+        {
+            return self.find(motor, Some(maker.trim()));
         }
         if let (Some(maker), false) = (manufacturer, any_maker.is_empty()) {
             return Err(Error::invalid(
@@ -322,24 +480,60 @@ impl Catalog {
                 ),
             ));
         }
-        let mut known: Vec<&str> = self.motors.iter().map(|m| m.designation.as_str()).collect();
-        known.sort_unstable();
-        known.dedup();
+        let closest = self.closest(without_delay(&query).unwrap_or(&query), 5);
         Err(Error::invalid(
             "motor",
-            format!("unknown motor '{name}'; known: {}", known.join(", ")),
+            format!(
+                "unknown motor '{name}'{}; closest: {} (of {} motors)",
+                manufacturer.map_or(String::new(), |m| format!(" from '{m}'")),
+                Self::describe(&closest),
+                self.motors.len()
+            ),
         ))
     }
 
+    /// The `n` motors whose designation, alias or common name is closest to `name` (edit
+    /// distance on the lower-case names, the shortest first among equals).
+    pub fn closest(&self, name: &str, n: usize) -> Vec<&Motor> {
+        let key = name_key(name);
+        let mut scored: Vec<(usize, usize, usize)> = Vec::new();
+        for map in [&self.designations, &self.common_names] {
+            for (k, slots) in map {
+                let d = strsim::damerau_levenshtein(&key, k);
+                for &slot in slots {
+                    scored.push((d, k.len(), slot));
+                }
+            }
+        }
+        scored.sort_unstable();
+        let mut out: Vec<&Motor> = Vec::new();
+        let mut seen = Vec::new();
+        for (_, _, slot) in scored {
+            if !seen.contains(&slot) {
+                seen.push(slot);
+                out.push(&self.motors[slot]);
+                if out.len() == n {
+                    break;
+                }
+            }
+        }
+        out
+    }
+
     /// One motor per manufacturer (the best-ranked); an error if several manufacturers remain.
-    fn resolve<'a>(name: &str, found: Vec<&'a Motor>) -> Result<&'a Motor> {
+    fn resolve<'a>(&self, name: &str, found: Vec<&'a Motor>) -> Result<&'a Motor> {
+        let rank = |m: &Motor| {
+            self.identities
+                .get(&identity_key(m))
+                .map_or((u8::MAX, u8::MAX, u64::MAX), |&slot| self.ranks[slot])
+        };
         let mut best: Vec<&'a Motor> = Vec::new();
         for m in found {
             match best.iter_mut().find(|b| {
                 canonical_manufacturer(&b.manufacturer) == canonical_manufacturer(&m.manufacturer)
             }) {
                 Some(b) => {
-                    if rank(&m.source) < rank(&b.source) {
+                    if rank(m) < rank(b) {
                         *b = m;
                     }
                 }
@@ -358,12 +552,36 @@ impl Catalog {
         }
     }
 
+    /// `designation (manufacturer; diameter, impulse, file)` of each motor: what tells motors
+    /// of one name apart.
     fn describe(motors: &[&Motor]) -> String {
         motors
             .iter()
-            .map(|m| format!("{} ({})", m.designation, m.manufacturer))
+            .map(|m| {
+                format!(
+                    "{} ({}; {:.0} mm, {:.0} N·s, {})",
+                    m.designation,
+                    m.manufacturer,
+                    m.diameter_m * 1e3,
+                    m.total_impulse_ns(),
+                    m.source.rsplit(['/', '\\']).next().unwrap_or(&m.source)
+                )
+            })
             .collect::<Vec<_>>()
             .join(", ")
+    }
+}
+
+/// The provenance of a bundled file in its motor's [`MotorInfo`]: [`PROVENANCE`]'s source and
+/// licence, the simfile id of its name, and [`OPENROCKET_DESIGNATIONS`]' name as an alias.
+fn bundled_info(file: &str, info: &mut MotorInfo) {
+    if let Some(p) = PROVENANCE.iter().find(|p| p.file == file) {
+        info.data_source = Some(p.tc_source);
+        info.public_domain = p.public_domain;
+    }
+    info.simfile_id = simfile_id_of(file).map(str::to_string);
+    if let Some(alias) = openrocket_designation(file) {
+        info.aliases.push(alias.to_string());
     }
 }
 
@@ -705,8 +923,8 @@ mod tests {
         assert_eq!(field, "motor");
         for needle in [
             "ambiguous",
-            "G80NBT (AeroTech)",
-            "G80-SK (Cesaroni Technology)",
+            "G80NBT (AeroTech; 29 mm, 136 N·s, G80_5f4294d20002e900000007dd.eng)",
+            "G80-SK (Cesaroni Technology; 29 mm, 94 N·s",
             "give the manufacturer",
         ] {
             assert!(message.contains(needle), "{message}");
@@ -718,12 +936,18 @@ mod tests {
         };
         assert_eq!(field, "motor");
         assert!(
-            message.starts_with("unknown motor 'Z99'; known: "),
+            message.starts_with("unknown motor 'Z99'; closest: "),
             "{message}"
         );
+        assert!(message.ends_with("(of 28 motors)"), "{message}");
+        // The closest names by edit distance: a C6 misspelt finds the C6 first.
+        let err = c
+            .find("C7", Some("Estes"))
+            .expect_err("unknown")
+            .to_string();
         assert!(
-            message.contains("1/2A3T") && message.contains("M1670-BS"),
-            "{message}"
+            err.contains("closest: C6 (Estes Industries; 18 mm"),
+            "{err}"
         );
 
         let err = c.find("G80", Some("Klima")).expect_err("wrong maker");
@@ -774,6 +998,50 @@ mod tests {
             text.contains("a.eng:2:") && text.contains("b.rse:1:") && text.contains("c.txt:0:"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn names_with_a_maker_a_delay_or_a_file() {
+        let c = Catalog::bundled();
+        let find = |name: &str| c.find(name, None).map(|m| m.source.clone());
+        assert_eq!(
+            find("AeroTech H128W-14").expect("maker and delay"),
+            "H128_5f4294d20002e9000000000d.eng"
+        );
+        assert_eq!(
+            find("CTI G80-SK-7").expect("maker, designation with a dash, delay"),
+            "G80_5f4294d20002e900000006f0.eng"
+        );
+        assert_eq!(
+            find("Estes C6-P").expect("plugged"),
+            "C6_69eb2379c7d63000021d8c29.eng"
+        );
+        // A maker that made no such motor.
+        let err = c.find("Estes H128W", None).expect_err("not Estes");
+        assert!(
+            err.to_string()
+                .contains("no motor 'H128W' from manufacturer 'Estes'"),
+            "{err}"
+        );
+        // The files not chosen are reachable by file name or simfile id.
+        let other = c
+            .find_file("H128_5f4294d20002e90000000397.rse")
+            .expect("the user .rse");
+        assert_eq!(other.designation, "H128W");
+        assert_eq!(
+            c.find_file("5f4294d20002e90000000397")
+                .expect("by id")
+                .source,
+            other.source
+        );
+        let chosen = c.find("H128W", None).expect("chosen");
+        assert_eq!(c.others_of(chosen).count(), 1);
+        assert!(c.find_file("nothing.eng").is_none());
+        assert_eq!(
+            simfile_id_of("dir/K828_5f4294d20002e9000000042a.rasp"),
+            Some("5f4294d20002e9000000042a")
+        );
+        assert_eq!(simfile_id_of("Cesaroni_M1670.eng"), None);
     }
 
     #[test]

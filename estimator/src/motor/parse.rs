@@ -8,8 +8,20 @@
 //! skips comments, processing instructions, text (including a stray `<` in a comment) and
 //! unknown elements.
 
-use super::{Motor, ThrustCurve, canonical_manufacturer, common_name, propellant_of_manufacturer};
+use super::repair::{RawPoint, Repairs, repair_points};
+use super::{
+    Motor, MotorInfo, ThrustCurve, canonical_manufacturer, common_name, propellant_of_manufacturer,
+};
 use crate::{Error, Result};
+
+/// The motors of one file and the repairs made to their curves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParsedFile {
+    /// Every motor of the file, in file order.
+    pub motors: Vec<Motor>,
+    /// The points repaired (see [`super::repair`]).
+    pub repairs: Repairs,
+}
 
 fn parse_error(file: &str, line: usize, message: impl Into<String>) -> Error {
     Error::Parse {
@@ -19,20 +31,34 @@ fn parse_error(file: &str, line: usize, message: impl Into<String>) -> Error {
     }
 }
 
-/// Reads a motor file, choosing the format from the extension (`.eng` or `.rse`, any case).
+/// Reads a motor file, choosing the format from the extension (`.eng` or `.rasp`: RASP;
+/// `.rse`: RockSim; any case).
 pub fn parse_file(text: &str, file_name: &str) -> Result<Vec<Motor>> {
+    read_file(text, file_name).map(|p| p.motors)
+}
+
+/// [`parse_file`] with the count of the points repaired.
+pub fn read_file(text: &str, file_name: &str) -> Result<ParsedFile> {
     let lower = file_name.to_ascii_lowercase();
-    if lower.ends_with(".eng") {
-        parse_eng(text, file_name)
+    let mut repairs = Repairs::default();
+    let motors = if lower.ends_with(".eng") || lower.ends_with(".rasp") {
+        read_eng(text, file_name, &mut repairs)?
     } else if lower.ends_with(".rse") {
-        parse_rse(text, file_name)
+        read_rse(text, file_name, &mut repairs)?
     } else {
-        Err(parse_error(
+        return Err(parse_error(
             file_name,
             0,
-            "unknown motor file type: expected a .eng (RASP) or .rse (RockSim) file",
-        ))
-    }
+            "unknown motor file type: expected a .eng or .rasp (RASP) or .rse (RockSim) file",
+        ));
+    };
+    Ok(ParsedFile { motors, repairs })
+}
+
+/// Whether a file name is one [`read_file`] reads (`.eng`, `.rasp`, `.rse`, any case).
+pub fn is_motor_file(file_name: &str) -> bool {
+    let lower = file_name.to_ascii_lowercase();
+    [".eng", ".rasp", ".rse"].iter().any(|e| lower.ends_with(e))
 }
 
 /// Header values common to both formats, in SI units.
@@ -47,8 +73,14 @@ struct Header {
     total_mass_kg: f64,
 }
 
-/// Builds and validates a motor; errors are reported at the header's line.
-fn build_motor(file: &str, h: Header, points: Vec<(f64, f64)>) -> Result<Motor> {
+/// Builds and validates a motor after the repair of its points; errors are reported at the
+/// header's line (a refused repeated time at its own line).
+fn build_motor(
+    file: &str,
+    h: Header,
+    points: Vec<RawPoint>,
+    repairs: &mut Repairs,
+) -> Result<Motor> {
     if points.is_empty() {
         return Err(parse_error(
             file,
@@ -56,6 +88,16 @@ fn build_motor(file: &str, h: Header, points: Vec<(f64, f64)>) -> Result<Motor> 
             format!("motor '{}' has no thrust data points", h.designation),
         ));
     }
+    let points = repair_points(points, repairs).map_err(|r| {
+        parse_error(
+            file,
+            r.line,
+            format!(
+                "motor '{}': two points at {} s with different thrusts inside the burn (a repeated time is repaired only at t = 0 and at burnout)",
+                h.designation, r.t_s
+            ),
+        )
+    })?;
     let curve = ThrustCurve::new(points)
         .map_err(|e| parse_error(file, h.line, format!("motor '{}': {e}", h.designation)))?;
     let manufacturer = canonical_manufacturer(&h.manufacturer);
@@ -71,6 +113,7 @@ fn build_motor(file: &str, h: Header, points: Vec<(f64, f64)>) -> Result<Motor> 
         delays: h.delays,
         curve,
         source: file.to_string(),
+        info: MotorInfo::default(),
     };
     motor
         .validate()
@@ -104,8 +147,8 @@ fn positive(file: &str, line: usize, field: &str, text: &str) -> Result<f64> {
     }
 }
 
-/// Checks one data point against the previous one.
-fn check_point(file: &str, line: usize, prev: Option<(f64, f64)>, t: f64, f: f64) -> Result<()> {
+/// Checks one data point: time and thrust not negative (their order is the repair's).
+fn check_point(file: &str, line: usize, t: f64, f: f64) -> Result<()> {
     if t < 0.0 {
         return Err(parse_error(
             file,
@@ -118,17 +161,6 @@ fn check_point(file: &str, line: usize, prev: Option<(f64, f64)>, t: f64, f: f64
             file,
             line,
             format!("thrust must be >= 0 N, got {f} at t = {t} s"),
-        ));
-    }
-    if let Some((t_prev, _)) = prev
-        && t <= t_prev
-    {
-        return Err(parse_error(
-            file,
-            line,
-            format!(
-                "time {t} s is not after the previous point's {t_prev} s (times must strictly increase)"
-            ),
         ));
     }
     Ok(())
@@ -189,10 +221,15 @@ fn parse_eng_header(file: &str, line: usize, tokens: &[&str]) -> Result<Header> 
 /// Parses a RASP `.eng` file: `;` starts a comment (whole line or trailing), a header line
 /// `name diameter_mm length_mm delays propellant_kg total_kg manufacturer`, then `t_s thrust_n`
 /// lines, ended by a point with zero thrust after `t = 0` or by the end of the file. Several
-/// motors may follow one another. The implicit `(0, 0)` start is added when absent.
+/// motors may follow one another. The implicit `(0, 0)` start is added when absent; repeated
+/// and backward times are repaired (see [`super::repair`]).
 pub fn parse_eng(text: &str, file_name: &str) -> Result<Vec<Motor>> {
+    read_eng(text, file_name, &mut Repairs::default())
+}
+
+fn read_eng(text: &str, file_name: &str, repairs: &mut Repairs) -> Result<Vec<Motor>> {
     let mut motors = Vec::new();
-    let mut current: Option<(Header, Vec<(f64, f64)>)> = None;
+    let mut current: Option<(Header, Vec<RawPoint>)> = None;
     // Line at which the last motor was closed by a zero-thrust point, for a clearer error.
     let mut closed_at: Option<usize> = None;
     for (index, raw) in text.lines().enumerate() {
@@ -220,7 +257,7 @@ pub fn parse_eng(text: &str, file_name: &str) -> Result<Vec<Motor>> {
             Some((header, mut points)) => {
                 if tokens.len() >= 7 && !is_number(tokens[0]) {
                     // A new header without a zero-thrust point closing the previous curve.
-                    motors.push(build_motor(file_name, header, points)?);
+                    motors.push(build_motor(file_name, header, points, repairs)?);
                     current = Some((parse_eng_header(file_name, line, &tokens)?, Vec::new()));
                     continue;
                 }
@@ -236,10 +273,14 @@ pub fn parse_eng(text: &str, file_name: &str) -> Result<Vec<Motor>> {
                 }
                 let t = number(file_name, line, "time", tokens[0])?;
                 let f = number(file_name, line, "thrust", tokens[1])?;
-                check_point(file_name, line, points.last().copied(), t, f)?;
-                points.push((t, f));
+                check_point(file_name, line, t, f)?;
+                points.push(RawPoint {
+                    t_s: t,
+                    thrust_n: f,
+                    line,
+                });
                 if f == 0.0 && t > 0.0 {
-                    motors.push(build_motor(file_name, header, points)?);
+                    motors.push(build_motor(file_name, header, points, repairs)?);
                     closed_at = Some(line);
                 } else {
                     current = Some((header, points));
@@ -248,7 +289,7 @@ pub fn parse_eng(text: &str, file_name: &str) -> Result<Vec<Motor>> {
         }
     }
     if let Some((header, points)) = current {
-        motors.push(build_motor(file_name, header, points)?);
+        motors.push(build_motor(file_name, header, points, repairs)?);
     }
     if motors.is_empty() {
         return Err(parse_error(
@@ -497,8 +538,13 @@ fn rse_header(file: &str, tag: &Tag<'_>) -> Result<Header> {
 /// Parses a RockSim `.rse` file: `<engine code= mfg= dia= len= initWt= propWt= delays= ...>`
 /// elements (dimensions in mm, masses in g) with `<eng-data t= f= .../>` points. The `m` and
 /// `cg` columns are not used: propellant burns in proportion to impulse. Trailing zero-thrust
-/// points after the first one are dropped so the burn time is where thrust ends.
+/// points after the first one are dropped so the burn time is where thrust ends; repeated and
+/// backward times are repaired (see [`super::repair`]).
 pub fn parse_rse(text: &str, file_name: &str) -> Result<Vec<Motor>> {
+    read_rse(text, file_name, &mut Repairs::default())
+}
+
+fn read_rse(text: &str, file_name: &str, repairs: &mut Repairs) -> Result<Vec<Motor>> {
     let mut scanner = Scanner {
         text,
         pos: 0,
@@ -506,7 +552,7 @@ pub fn parse_rse(text: &str, file_name: &str) -> Result<Vec<Motor>> {
         file: file_name,
     };
     let mut motors = Vec::new();
-    let mut current: Option<(Header, Vec<(f64, f64)>)> = None;
+    let mut current: Option<(Header, Vec<RawPoint>)> = None;
     while let Some(tag) = scanner.next_tag()? {
         let name = tag.name.to_ascii_lowercase();
         match (name.as_str(), tag.closing) {
@@ -544,8 +590,12 @@ pub fn parse_rse(text: &str, file_name: &str) -> Result<Vec<Motor>> {
                     &format!("<eng-data> f{what}"),
                     required(file_name, &tag, "f", &what)?,
                 )?;
-                check_point(file_name, tag.line, points.last().copied(), t, f)?;
-                points.push((t, f));
+                check_point(file_name, tag.line, t, f)?;
+                points.push(RawPoint {
+                    t_s: t,
+                    thrust_n: f,
+                    line: tag.line,
+                });
             }
             ("engine", true) => {
                 let Some((header, mut points)) = current.take() else {
@@ -556,12 +606,12 @@ pub fn parse_rse(text: &str, file_name: &str) -> Result<Vec<Motor>> {
                     ));
                 };
                 while points.len() >= 2
-                    && points[points.len() - 1].1 == 0.0
-                    && points[points.len() - 2].1 == 0.0
+                    && points[points.len() - 1].thrust_n == 0.0
+                    && points[points.len() - 2].thrust_n == 0.0
                 {
                     points.pop();
                 }
-                motors.push(build_motor(file_name, header, points)?);
+                motors.push(build_motor(file_name, header, points, repairs)?);
             }
             _ => {}
         }
@@ -663,9 +713,9 @@ mod tests {
                 "thrust must be >= 0 N, got -3",
             ),
             (
-                "X7 18 70 3-5 0.0033 0.0163 Estes\n0.2 5\n0.1 3\n",
-                3,
-                "time 0.1 s is not after the previous point's 0.2 s",
+                "X7 18 70 3-5 0.0033 0.0163 Estes\n0.1 5\n0.2 5\n0.2 3\n0.3 1\n",
+                4,
+                "two points at 0.2 s with different thrusts inside the burn",
             ),
             (
                 "X7 18 70 3-5 0.0033 0.0163 Estes\n0.1 five\n",
@@ -767,9 +817,9 @@ mod tests {
                 "propWt 200 g must be less than initWt 121.4 g",
             ),
             (
-                good.replace(r#"t='0.5'"#, r#"t='0.05'"#),
+                good.replace(r#"t='0.5'"#, r#"t='0.1'"#),
                 9,
-                "time 0.05 s is not after the previous point's 0.1 s",
+                "two points at 0.1 s with different thrusts inside the burn",
             ),
             (
                 good.replace(r#"f="50.""#, r#"f="-5""#),
@@ -808,6 +858,34 @@ mod tests {
         assert!(message.contains("no <engine>"), "{message}");
         let (_, message) = parse_err(parse_rse("", "empty.rse"));
         assert!(message.contains("no <engine>"), "{message}");
+    }
+
+    #[test]
+    fn real_files_repeated_and_backward_times_are_repaired_and_counted() {
+        // A backward point (0.2 after 0.3), two points at t = 0, and a zero-thrust point at the
+        // burnout time after the last thrust, with CRLF: as thrustcurve.org's files carry them.
+        let text = "X7 18 70 3-5 0.0033 0.0163 Estes\r\n0 0\r\n0 4\r\n0.1 5\r\n0.3 6\r\n0.2 5.5\r\n0.4 2\r\n0.4 0\r\n";
+        let parsed = read_file(text, "r.eng").expect("repaired");
+        assert_eq!(
+            parsed.motors[0].curve.points(),
+            &[(0.0, 4.0), (0.1, 5.0), (0.2, 5.5), (0.3, 6.0), (0.4, 2.0)]
+        );
+        assert_eq!(
+            parsed.repairs,
+            Repairs {
+                reordered: 1,
+                duplicates: 0,
+                zero_time: 1,
+                final_zero: 1
+            }
+        );
+        // The same in RockSim, and a .rasp file is RASP.
+        let rse = RSE.replace(r#"t="0.6" f="0.""#, r#"t="0.5" f="0.""#);
+        let parsed = read_file(&rse, "r.rse").expect("repaired");
+        assert_eq!(parsed.repairs.final_zero, 1, "{:?}", parsed.motors[0].curve);
+        assert_eq!(parsed.motors[0].burn_time_s(), 0.5);
+        assert_eq!(parse_file(ENG, "x.rasp").expect("rasp").len(), 1);
+        assert!(is_motor_file("A/B/K828_x.RASP") && !is_motor_file("notes.txt"));
     }
 
     #[test]

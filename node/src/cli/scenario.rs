@@ -164,28 +164,18 @@ pub fn load_rocket(path: &Path) -> anyhow::Result<Rocket> {
     Ok(loaded.rocket)
 }
 
-/// The bundled catalog plus every `.eng`/`.rse` file of `dirs`.
+/// The bundled catalog plus every motor file under `dirs` (`tipoff_motors::load`): each file
+/// skipped is one warning on stderr (file, line, why), then one summary line when folders were
+/// given. Only a folder that cannot be read at all fails.
 pub fn load_catalog(dirs: &[PathBuf]) -> anyhow::Result<Catalog> {
-    let mut catalog = Catalog::bundled();
-    for dir in dirs {
-        let mut sources = Vec::new();
-        let entries = std::fs::read_dir(dir)
-            .with_context(|| format!("cannot read motor directory {}", dir.display()))?;
-        for entry in entries {
-            let path = entry?.path();
-            let ext = path
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
-            if matches!(ext.as_deref(), Some("eng" | "rse")) {
-                let text = std::fs::read_to_string(&path)
-                    .with_context(|| format!("cannot read motor file {}", path.display()))?;
-                sources.push((path.display().to_string(), text));
-            }
+    let loaded = tipoff_motors::load(dirs)?;
+    if !dirs.is_empty() {
+        for skipped in &loaded.report.skipped {
+            eprintln!("warning: motor file skipped: {skipped}");
         }
-        catalog.merge(Catalog::from_sources(sources)?);
+        eprintln!("motors: {}", loaded.report.summary());
     }
-    Ok(catalog)
+    Ok(loaded.catalog)
 }
 
 /// Loaded rocket, motor and catalog of one command.

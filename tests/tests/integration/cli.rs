@@ -196,16 +196,42 @@ fn bad_rocket_files_name_the_field() {
 }
 
 #[test]
-fn malformed_motor_file_names_file_and_line() {
+fn malformed_motor_file_is_skipped_naming_file_and_line() {
+    // A folder as flyers have one: a good file one folder down, a broken one beside it. The
+    // broken one is skipped with one warning naming the file, the line and why; the rest loads.
     let dir = scratch("cli", "motors");
+    std::fs::create_dir_all(dir.join("Acme")).expect("mkdir");
     std::fs::write(
         dir.join("broken.eng"),
         "; a broken file\nX9 13 45 0 0.002 0.0066 Test\n0.1 1.0\n0.2 oops\n",
     )
     .expect("write");
-    let err = fails(&["motors", "--motor-dir", dir.to_str().expect("utf-8")]);
+    std::fs::write(
+        dir.join("Acme/K9.rasp"),
+        "K9Z 54 400 P 1.0 2.0 Acme\r\n0 0\r\n0 900\r\n1.5 800\r\n2.0 0\r\n",
+    )
+    .expect("write");
+    let dir = dir.to_str().expect("utf-8");
+    let out = tipoff_ok(&["motors", "--motor-dir", dir, "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("broken.eng:4"), "{err}");
     assert!(err.contains("oops"), "{err}");
+    assert!(
+        err.contains("2 motor files found: 1 loaded (1 curves), 1 repaired")
+            && err.contains("1 skipped"),
+        "{err}"
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let k9 = v
+        .as_array()
+        .expect("array")
+        .iter()
+        .find(|m| m["designation"] == "K9Z")
+        .expect("the file one folder down");
+    assert_eq!(k9["manufacturer"], "Acme");
+    // A folder that does not exist fails, naming it.
+    let err = fails(&["motors", "--motor-dir", "no/such/folder"]);
+    assert!(err.contains("no/such/folder"), "{err}");
 }
 
 #[test]
@@ -235,6 +261,18 @@ fn motors_json_lists_the_catalog() {
         err.contains("AeroTech") && err.contains("Cesaroni"),
         "{err}"
     );
+    // The whole thrustcurve.org folder: the motors of the issue by the names flyers use.
+    let folder = "../shared/motors/thrustcurve.org";
+    let list = json(&["motors", "--motor-dir", folder, "--json"]);
+    assert_eq!(list.as_array().expect("array").len(), 1070);
+    for (name, manufacturer) in [
+        ("AeroTech K828FJ-6", "AeroTech"),
+        ("CTI 7579M1520-P", "Cesaroni Technology"),
+        ("Loki G66-LR", "Loki Research"),
+    ] {
+        let shown = json(&["motor", "show", name, "--motor-dir", folder, "--json"]);
+        assert_eq!(shown["manufacturer"], manufacturer, "{name}");
+    }
 }
 
 /// `tipoff run --pads`: a bad list is refused before any session opens, naming the pad.
