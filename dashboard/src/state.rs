@@ -375,7 +375,8 @@ pub struct PadView {
     /// The newest wind sample of the key the node's advice used (its `wind_origin`: the pad's
     /// own or the site's); before the node says, the pad's own while fresh, else the site's.
     pub wind: Option<WindView>,
-    /// The site wind limit (m/s), when known.
+    /// The site wind limit (m/s): the one the node's verdict applies (its status), else the
+    /// dashboard's own (`--site-limit-mps`, `--config`); none when neither is known.
     pub site_limit_mps: Option<f64>,
     /// The staleness limit in force (s).
     pub staleness_s: f64,
@@ -583,7 +584,16 @@ impl PadState {
             }
         }
         // The dashboard's own check on a GO, no arithmetic shared with the node: the advice's
-        // gust must be below its critical wind and the site limit.
+        // gust must be below its critical wind and the site limit (the lower of the node's and
+        // the dashboard's own, when both are known).
+        let node_limit = self
+            .status
+            .as_ref()
+            .and_then(|(s, _)| s.site_wind_limit_mps);
+        let check_limit = match (node_limit, limits.site_limit_mps) {
+            (Some(n), Some(d)) => Some(n.min(d)),
+            (n, d) => n.or(d),
+        };
         let mut consistent = true;
         if let Some((a, _)) = advice
             && a.go
@@ -595,7 +605,7 @@ impl PadState {
                     a.gust_mps, a.critical_wind_mps
                 ));
             }
-            if let Some(limit) = limits.site_limit_mps
+            if let Some(limit) = check_limit
                 && !below(a.gust_mps, limit)
             {
                 consistent = false;
@@ -651,7 +661,7 @@ impl PadState {
                 let (track, key) = self.shown_wind(now, ctx);
                 track.view(now, key)
             },
-            site_limit_mps: limits.site_limit_mps,
+            site_limit_mps: node_limit.or(limits.site_limit_mps),
             staleness_s: limits.staleness_s,
             lost_after_s: limits.lost_after_s,
         }
@@ -1043,5 +1053,56 @@ mod tests {
             "{}",
             gone.reason()
         );
+    }
+
+    #[test]
+    fn site_limit_is_the_nodes_and_a_go_past_either_limit_is_no_go() {
+        let t0 = Instant::now();
+        let no_limit = Limits {
+            site_limit_mps: None,
+            ..LIMITS
+        };
+        let ctx = Context {
+            limits: &no_limit,
+            ..CTX
+        };
+        let mut p = PadState::new("pad1");
+        p.on_advice(advice(true, 5.0, 9.0), t0);
+        assert_eq!(p.view(t0, &ctx).site_limit_mps, None, "nobody told");
+        p.on_status(
+            NodeStatus {
+                site_wind_limit_mps: Some(4.5),
+                ..NodeStatus::default()
+            },
+            t0,
+        );
+        let v = p.view(t0, &ctx);
+        assert_eq!(v.site_limit_mps, Some(4.5), "the node's limit");
+        assert_eq!(
+            v.state, "no-go",
+            "gust 5 past the node's 4.5: {:?}",
+            v.reasons
+        );
+        // The dashboard's own, lower, limit is checked too; the node's is shown.
+        p.on_status(
+            NodeStatus {
+                site_wind_limit_mps: Some(12.0),
+                ..NodeStatus::default()
+            },
+            t0,
+        );
+        let low = Limits {
+            site_limit_mps: Some(4.0),
+            ..LIMITS
+        };
+        let v = p.view(
+            t0,
+            &Context {
+                limits: &low,
+                ..CTX
+            },
+        );
+        assert_eq!((v.site_limit_mps, v.state), (Some(12.0), "no-go"));
+        assert_eq!(p.view(t0, &CTX).state, "go", "5 < 8.94 and < 12");
     }
 }

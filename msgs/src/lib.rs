@@ -300,6 +300,7 @@ message!(
         ("field_radius_m", "float64[<=1]"),
         ("field_polygon_east_m", "float64[<=256]"),
         ("field_polygon_north_m", "float64[<=256]"),
+        ("site_wind_limit_mps", "float64[<=1]"),
     ],
     |s| s.validate()
 );

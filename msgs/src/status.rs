@@ -119,6 +119,10 @@ pub struct NodeStatus {
     /// The same points north of the pad (m), as many as `field_polygon_east_m`.
     #[serde(default)]
     pub field_polygon_north_m: Vec<f64>,
+    /// The site wind limit the node's verdict applies (m/s): a gust at or above it is NO-GO.
+    /// None when not told (a sender from before it).
+    #[serde(default, with = "crate::optional")]
+    pub site_wind_limit_mps: Option<f64>,
 }
 
 /// Most points of a field polygon a status carries (`float64[<=256]`), as the node's `[field]`.
@@ -225,6 +229,15 @@ impl NodeStatus {
                     format!("{:?}", w.source),
                 )
             })?;
+        }
+        if let Some(l) = self.site_wind_limit_mps
+            && !(l.is_finite() && l > 0.0)
+        {
+            return Err(Error::invalid(
+                "site_wind_limit_mps",
+                "must be finite and > 0",
+                l,
+            ));
         }
         self.validate_field()
     }

@@ -231,6 +231,83 @@ fn msg_files_fields_and_serde_order_agree() {
     });
 }
 
+/// The pad's field and site limit in the status (issue 23): round trips in JSON and CDR, and
+/// every bad shape refused naming the field.
+#[test]
+fn status_field_and_site_limit_checked() {
+    let base = NodeStatus {
+        site: "f".into(),
+        pad: "p".into(),
+        ..Default::default()
+    };
+    let circle = NodeStatus {
+        field_radius_m: Some(300.0),
+        site_wind_limit_mps: Some(8.94),
+        ..base.clone()
+    };
+    let polygon = NodeStatus {
+        field_polygon_east_m: vec![-100.0, 100.0, 0.0],
+        field_polygon_north_m: vec![-50.0, -50.0, 200.0],
+        ..base.clone()
+    };
+    for s in [&base, &circle, &polygon] {
+        check(s);
+        for enc in [Encoding::Json, Encoding::Cdr] {
+            let back: NodeStatus = enc
+                .decode_valid(&enc.encode(s).expect("encodes"))
+                .expect("decodes");
+            assert_eq!(&back, s, "{enc:?}");
+        }
+    }
+    let bad = |s: NodeStatus, field: &str| {
+        let e = s.validate().expect_err(field).to_string();
+        assert!(e.starts_with(field), "{field}: {e}");
+    };
+    bad(
+        NodeStatus {
+            field_radius_m: Some(-1.0),
+            ..base.clone()
+        },
+        "field_radius_m",
+    );
+    bad(
+        NodeStatus {
+            field_radius_m: Some(10.0),
+            ..polygon.clone()
+        },
+        "field_polygon_east_m",
+    );
+    bad(
+        NodeStatus {
+            field_polygon_north_m: vec![1.0, 2.0],
+            ..polygon.clone()
+        },
+        "field_polygon_north_m",
+    );
+    bad(
+        NodeStatus {
+            field_polygon_east_m: vec![1.0, 2.0],
+            field_polygon_north_m: vec![1.0, 2.0],
+            ..base.clone()
+        },
+        "field_polygon_east_m",
+    );
+    bad(
+        NodeStatus {
+            field_polygon_east_m: vec![1.0, f64::NAN, 3.0],
+            ..polygon.clone()
+        },
+        "field_polygon_east_m",
+    );
+    bad(
+        NodeStatus {
+            site_wind_limit_mps: Some(0.0),
+            ..base.clone()
+        },
+        "site_wind_limit_mps",
+    );
+}
+
 #[test]
 fn wind_sources_bounded_and_origins_checked() {
     let src = |origin: &str| WindSourceStatus {

@@ -783,6 +783,7 @@ impl Advisor {
             field_radius_m: field.and_then(|f| f.radius_m),
             field_polygon_east_m: polygon.iter().map(|p| p[0]).collect(),
             field_polygon_north_m: polygon.iter().map(|p| p[1]).collect(),
+            site_wind_limit_mps: Some(self.settings.limits.site_wind_limit_mps),
         }
     }
 

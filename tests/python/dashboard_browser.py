@@ -40,6 +40,7 @@ import sys
 import tempfile
 import threading
 import time
+import urllib.request
 
 import zenoh
 from selenium import webdriver
@@ -85,8 +86,9 @@ class Wind(threading.Thread):
     """Publishes wind at 5 Hz on each key of `keys` (name -> key expression); `gust[name]` can
     be changed while it runs."""
 
-    def __init__(self, session, keys):
+    def __init__(self, session, keys, from_deg):
         super().__init__(daemon=True)
+        self.from_deg = from_deg
         self.pubs = {
             name: session.declare_publisher(key, encoding=zenoh.Encoding.APPLICATION_JSON)
             for name, key in keys.items()
@@ -103,7 +105,7 @@ class Wind(threading.Thread):
                 gust = self.gust[name] + 0.3 * ((int(t * 5) * 7919) % 11) / 10
                 sample = {
                     "speed_mps": 2.0,
-                    "direction_from_deg": 250.0,
+                    "direction_from_deg": self.from_deg[name],
                     "gust_mps": gust,
                     "source": f"browser-test-{name}",
                 }
@@ -207,7 +209,9 @@ def main():
         preview_sub = session.declare_subscriber(f"tipoff/{SITE}/*/preview", on_preview)
         # pad1 has an anemometer of its own (its gust is raised below); pad2 takes the site's,
         # the README's one anemometer for every pad on tipoff/<site>/wind.
-        wind = Wind(session, {"pad1": f"tipoff/{SITE}/pad1/wind", "site": f"tipoff/{SITE}/wind"})
+        # The site's wind blows from due west: the compass's "W" must stay readable beside it.
+        wind = Wind(session, {"pad1": f"tipoff/{SITE}/pad1/wind", "site": f"tipoff/{SITE}/wind"},
+                    {"pad1": 250.0, "site": 270.0})
         wind.start()
 
         opts = webdriver.ChromeOptions()
@@ -356,6 +360,39 @@ def main():
         assert "inside the field" not in text and "OUTSIDE" not in text, text
         assert "has no field" in text, text
         checks.append(f"pad2's page: the site's wind ({row}); no field, no verdict ({text})")
+
+        # 4c. What pad2's page says is true (issue 23, item 12): the chart's title names the span
+        # its time axis covers, its axis tops every value drawn (the bins, the advice's gust),
+        # the gauge draws the site limit the node applies (the dashboard has no --config), and
+        # the wind arrow from due west leaves the compass's "W" clear.
+        got = driver.execute_script(
+            "const c = document.querySelector('#chart');"
+            "const labels = [...c.querySelectorAll('text')].map((t) => t.textContent);"
+            "const box = (e) => { const b = e.getBBox(); return [b.x, b.y, b.x + b.width, b.y + b.height]; };"
+            "const w = document.querySelector(\"#compass text[data-point='W']\");"
+            "return [document.querySelector('#chart-title').textContent, labels, c.dataset.ymaxMps,"
+            " [...document.querySelectorAll('#gauge text')].map((t) => t.textContent),"
+            " w ? box(w) : null, box(document.querySelector('#wind-arrow'))];"
+        )
+        title, labels, ymax, gauge, w_box, arrow_box = got
+        with urllib.request.urlopen(f"{base}/api/pads/pad2", timeout=5) as r:
+            d2 = json.loads(r.read())
+        m = re.fullmatch(r"Wind, last (\d+) (s|minutes)", title)
+        assert m, title
+        span_s = int(m.group(1)) * (60 if m.group(2) == "minutes" else 1)
+        left = f"-{span_s} s" if span_s <= 180 else f"-{span_s // 60} min"
+        assert left in labels, (title, labels)
+        tops = [b["gust_mps"] for b in d2["history"]] + [d2["gust_mps"]]
+        assert float(ymax) >= max(tops), (ymax, max(tops))
+        limit = d2["site_limit_mps"]
+        assert limit and any(t == f"site limit {limit:.1f}" for t in gauge), (limit, gauge)
+        assert w_box, "no W on the compass"
+        clear = (w_box[2] < arrow_box[0] or arrow_box[2] < w_box[0]
+                 or w_box[3] < arrow_box[1] or arrow_box[3] < w_box[1])
+        assert clear, ("the wind arrow covers the W", w_box, arrow_box)
+        checks.append(f"pad2's page: chart '{title}' over {left}..now, its axis to {ymax} m/s"
+                      f" >= every gust drawn ({max(tops):.2f}); gauge 'site limit {limit:.1f}'"
+                      f" (the node's); the wind arrow from 270 clear of the W")
 
         # 5. GO -> NO-GO on a gust above the critical wind.
         driver.set_window_size(412, 915)

@@ -31,6 +31,8 @@
   function drawCompass(p, j) {
     const g = document.getElementById("compass");
     T.clear(g);
+    // The rose inside R; the wind arrow outside it (pointing in at the rim), the lean inside
+    // the cardinal letters' ring, so neither hides a letter; the letters drawn last, on top.
     const R = 100;
     g.appendChild(S("circle", { cx: 0, cy: 0, r: R, class: "ring" }));
     for (let d = 0; d < 360; d += 10) {
@@ -39,13 +41,9 @@
       const [x2, y2] = polar(R - (long ? 14 : 7), d);
       g.appendChild(S("line", { x1, y1, x2, y2, class: "tick" }));
     }
-    for (const [d, name] of [[0, "N"], [90, "E"], [180, "S"], [270, "W"]]) {
-      const [x, y] = polar(R - 30, d);
-      g.appendChild(S("text", { x, y: y + 7, "text-anchor": "middle", class: "cardinal" }, name));
-    }
-    // Tilt rings: 2.5, 5, 7.5 and 10 degrees of lean (a lean past 10 degrees reaches the rim).
+    // Tilt rings: 2.5, 5, 7.5 and 10 degrees of lean (a lean past 10 degrees ends at the last).
     const maxTilt = 10;
-    const rMax = R - 40;
+    const rMax = R - 48;
     for (const t of [2.5, 5, 7.5, 10]) {
       const r = (t / maxTilt) * rMax;
       g.appendChild(S("circle", { cx: 0, cy: 0, r, class: "grid-line" }));
@@ -53,15 +51,18 @@
       g.appendChild(S("text", { x: tx, y: ty + 9, class: "small" }, t + "°"));
     }
     if (T.num(p.wind_from_deg)) {
-      // Wind: an arrow from outside the rim toward the centre, from where it blows.
+      // Wind: an arrow from outside the rim toward the centre, from where it blows; its tip
+      // just inside the rim, among the ticks.
       const from = p.wind_from_deg;
-      const [x1, y1] = polar(R + 16, from);
-      const [x2, y2] = polar(R - 22, from);
-      g.appendChild(S("line", { x1, y1, x2, y2, class: "wind-arrow", id: "wind-arrow" }));
-      const [hx, hy] = polar(R - 40, from);
-      const [lx, ly] = polar(R - 18, from - 10);
-      const [rx, ry] = polar(R - 18, from + 10);
-      g.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "wind-arrow" }));
+      const wind = S("g", { id: "wind-arrow", class: "wind-arrow" });
+      const [x1, y1] = polar(R + 28, from);
+      const [x2, y2] = polar(R + 10, from);
+      wind.appendChild(S("line", { x1, y1, x2, y2, class: "wind-arrow" }));
+      const [hx, hy] = polar(R - 4, from);
+      const [lx, ly] = polar(R + 12, from - 7);
+      const [rx, ry] = polar(R + 12, from + 7);
+      wind.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "wind-arrow" }));
+      g.appendChild(wind);
     }
     if (T.num(p.tilt_deg) && T.num(p.tilt_azimuth_deg)) {
       // The launcher's lean: from the pad toward the azimuth, its length the tilt.
@@ -75,6 +76,10 @@
       g.appendChild(S("polygon", { points: `${hx},${hy} ${lx},${ly} ${rx},${ry}`, class: "lean-head" }));
     }
     g.appendChild(S("circle", { cx: 0, cy: 0, r: 5, fill: "#000" }));
+    for (const [d, name] of [[0, "N"], [90, "E"], [180, "S"], [270, "W"]]) {
+      const [x, y] = polar(R - 28, d);
+      g.appendChild(S("text", { x, y: y + 7, "text-anchor": "middle", class: "cardinal", "data-point": name }, name));
+    }
     document.getElementById("wind-from").textContent = T.bearing(p.wind_from_deg);
     document.getElementById("lean-to").textContent = T.bearing(p.tilt_azimuth_deg);
     document.getElementById("tilt").textContent = T.fmt(p.tilt_deg, 1, "°");
@@ -134,15 +139,24 @@
     const g = document.getElementById("chart");
     T.clear(g);
     const hist = Array.isArray(d.history) ? d.history : [];
-    let ymax = 1;
-    for (const b of hist) ymax = Math.max(ymax, b.gust_mps, b.speed_mps);
-    if (T.num(d.critical_wind_mps)) ymax = Math.max(ymax, d.critical_wind_mps);
-    if (T.num(d.site_limit_mps)) ymax = Math.max(ymax, d.site_limit_mps);
-    ymax = Math.ceil(ymax * 1.1);
     // The last 10 minutes at most; a shorter history fills the width (whole minutes).
     let oldest = 60;
     for (const b of hist) oldest = Math.max(oldest, b.ago_s);
     const spanS = Math.min(600, Math.ceil(oldest / 60) * 60);
+    // The axis covers every value drawn: the bins shown, the advice's gust and wind, the
+    // newest sample, the critical wind and the site limit.
+    let ymax = 1;
+    for (const b of hist) if (b.ago_s <= spanS) ymax = Math.max(ymax, b.gust_mps, b.speed_mps);
+    const w = d.wind || {};
+    for (const v of [d.gust_mps, d.wind_speed_mps, w.gust_mps, w.speed_mps, d.critical_wind_mps, d.site_limit_mps]) {
+      if (T.num(v)) ymax = Math.max(ymax, v);
+    }
+    ymax = Math.ceil(ymax * 1.1);
+    g.dataset.ymaxMps = String(ymax);
+    g.dataset.spanS = String(spanS);
+    // The title says the span drawn.
+    document.getElementById("chart-title").textContent = "Wind, last " +
+      (spanS < 120 ? spanS + " s" : spanS / 60 + " minutes");
     const xr = [-spanS, 0];
     xr.step = spanS <= 60 ? 10 : spanS <= 180 ? 30 : 60;
     xr.fmt = (v) => (v === 0 ? "now" : spanS <= 180 ? v.toFixed(0) + " s" : (v / 60).toFixed(0) + " min");

@@ -42,8 +42,9 @@ pub struct DashboardArgs {
     /// at least 1.5].
     #[arg(long, value_name = "SECONDS")]
     pub lost_after_s: Option<f64>,
-    /// The site wind limit drawn on the gauges (m/s) [default: the config's
-    /// `limits.site_wind_limit_mps`, else none].
+    /// The dashboard's own site wind limit (m/s) [default: the config's
+    /// `limits.site_wind_limit_mps`, else none]: a GO past it is shown NO-GO. The gauges draw
+    /// the limit each node says it applies (its status), this one only for a node that does not.
     #[arg(long, value_name = "MPS")]
     pub site_limit_mps: Option<f64>,
     /// Serve HTTPS, with the certificate and key of --tls-cert and --tls-key (the dashboard's

@@ -1,5 +1,5 @@
 # Health of a tipoff node: state, the last bad input or failure, counters, the wind sources it hears,
-# and the pad's recovery field (what its landing verdict is judged against).
+# and the pad's recovery field and site wind limit (what its verdict is judged against).
 
 builtin_interfaces/Time stamp
 string site
@@ -23,3 +23,4 @@ WindSourceStatus[<=16] wind_sources  # each wind source heard (pad and site), th
 float64[<=1] field_radius_m     # the pad's recovery field as a circle of this radius about the pad (m); empty: not a circle
 float64[<=256] field_polygon_east_m   # or as a polygon: its points east of the pad (m), in order around it
 float64[<=256] field_polygon_north_m  # the same points north of the pad (m); both empty and no radius: the pad has no field
+float64[<=1] site_wind_limit_mps  # the site wind limit the node's verdict applies (m/s); empty: not told
