@@ -1,7 +1,8 @@
 //! The same topics over the Foxglove WebSocket protocol, with Foxglove's own SDK.
 //!
 //! Every accepted message of a pad goes out on a channel named as its ROS 2 topic,
-//! `/tipoff/<pad>/{advice,status,preview,wind}` ([`tipoff_msgs::ros2::topic`]), JSON-encoded,
+//! `/tipoff/<pad>/{advice,status,preview,wind}` ([`tipoff_msgs::ros2::topic`]), and the site's
+//! wind on [`ros2::SITE_WIND_TOPIC`] (`/tipoff/wind`), JSON-encoded,
 //! with a JSON schema built from the message's `.msg` fields ([`Message::FIELDS`]). The field
 //! names are the ROS 2 ones, so a Foxglove layout made here also reads a ROS 2 source through
 //! `foxglove_bridge` (`launch-scripts/tipoff.foxglove.json`). The SDK queues a bounded backlog
@@ -139,12 +140,15 @@ impl FoxgloveServer {
         }
     }
 
-    fn channel(&self, pad: &str, topic: Topic) -> Option<Arc<RawChannel>> {
+    /// The channel of `topic` of `pad`; `pad` `None`: the site's wind.
+    fn channel(&self, pad: Option<&str>, topic: Topic) -> Option<Arc<RawChannel>> {
         let mut channels = self.channels.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(c) = channels.get(&(pad.to_string(), topic)) {
+        // The site's channel is keyed by the empty name, which no pad has.
+        let key = (pad.unwrap_or_default().to_string(), topic);
+        if let Some(c) = channels.get(&key) {
             return Some(Arc::clone(c));
         }
-        if channels.len() >= 4 * MAX_PADS {
+        if channels.len() > 4 * MAX_PADS {
             return None;
         }
         let schema = match topic {
@@ -156,13 +160,16 @@ impl FoxgloveServer {
         };
         let built = self
             .ctx
-            .channel_builder(ros2::topic(pad, topic))
+            .channel_builder(match pad {
+                Some(pad) => ros2::topic(pad, topic),
+                None => ros2::SITE_WIND_TOPIC.to_string(),
+            })
             .message_encoding(MESSAGE_ENCODING)
             .schema(schema)
             .build_raw();
         match built {
             Ok(c) => {
-                channels.insert((pad.to_string(), topic), Arc::clone(&c));
+                channels.insert(key, Arc::clone(&c));
                 Some(c)
             }
             Err(e) => {
@@ -182,7 +189,16 @@ impl Sink for FoxgloveServer {
             Event::Wind(w) => (Topic::Wind, serde_json::to_vec(w)),
         };
         let Ok(bytes) = bytes else { return };
-        if let Some(c) = self.channel(pad, topic) {
+        if let Some(c) = self.channel(Some(pad), topic) {
+            c.log(&bytes);
+        }
+    }
+
+    fn log_site_wind(&self, wind: &WindSample) {
+        let Ok(bytes) = serde_json::to_vec(wind) else {
+            return;
+        };
+        if let Some(c) = self.channel(None, Topic::Wind) {
             c.log(&bytes);
         }
     }

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use tipoff_msgs::{Encoding, Topic, keys};
+use tipoff_msgs::{Encoding, Topic, WindSample, keys};
 use tokio::sync::watch;
 use tokio::task::JoinHandle;
 use zenoh::Session;
@@ -22,6 +22,8 @@ pub const TOPICS: [Topic; 4] = [Topic::Advice, Topic::Status, Topic::Preview, To
 pub trait Sink: Send + Sync + 'static {
     /// Called for each accepted message of `pad`, in arrival order.
     fn log(&self, pad: &str, event: &Event);
+    /// Called for each accepted sample of the site's wind (`tipoff/<site>/wind`).
+    fn log_site_wind(&self, _wind: &WindSample) {}
 }
 
 /// The tipoff encoding a Zenoh encoding names; JSON when it names none (`zenoh/bytes`, the
@@ -49,7 +51,7 @@ fn on_sample(hub: &Hub, sinks: &[Arc<dyn Sink>], sample: &Sample) {
     }
 }
 
-fn on_site_sample(hub: &Hub, sample: &Sample) {
+fn on_site_sample(hub: &Hub, sinks: &[Arc<dyn Sink>], sample: &Sample) {
     let decoded = payload_encoding(sample.encoding()).and_then(|enc| {
         hub.decode_site_wind(
             sample.key_expr().as_str(),
@@ -58,7 +60,12 @@ fn on_site_sample(hub: &Hub, sample: &Sample) {
         )
     });
     match decoded {
-        Ok(w) => hub.apply_site_wind(w, Instant::now()),
+        Ok(w) => {
+            for s in sinks {
+                s.log_site_wind(&w);
+            }
+            hub.apply_site_wind(w, Instant::now());
+        }
         Err(e) => hub.refuse(&e),
     }
 }
@@ -104,10 +111,10 @@ pub async fn spawn(
     }
     // The site's wind (the field's one anemometer for every pad), `tipoff/<site>/wind`.
     let key = keys::site_wind(hub.site());
-    let site_hub = Arc::clone(&hub);
+    let (site_hub, site_sinks) = (Arc::clone(&hub), Arc::clone(&sinks));
     let sub = session
         .declare_subscriber(key.clone())
-        .callback(move |sample| on_site_sample(&site_hub, &sample))
+        .callback(move |sample| on_site_sample(&site_hub, &site_sinks, &sample))
         .await
         .map_err(|e| declare_error(&key, e))?;
     inline.push(sub);

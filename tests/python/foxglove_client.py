@@ -4,7 +4,8 @@ against `tipoff dashboard --foxglove`.
 
 Starts `tipoff run` and `tipoff dashboard --foxglove 127.0.0.1:PORT`, publishes wind over Zenoh
 (eclipse-zenoh), then speaks the Foxglove WebSocket protocol (subprotocol `foxglove.sdk.v1`):
-  1. the server advertises /tipoff/<pad>/{advice,status,preview,wind}, JSON with JSON schemas;
+  1. the server advertises /tipoff/<pad>/{advice,status,preview,wind} and the site's wind
+     /tipoff/wind, JSON with JSON schemas;
   2. it subscribes to the advice and decodes the binary messageData frames (opcode 1,
      subscription id, receive time, payload);
   3. every advice decoded validates against the advertised schema (types, required fields),
@@ -95,6 +96,7 @@ async def client(port, publish_wind, layout):
         channels = {}
         deadline = time.monotonic() + WAIT_S
         wanted = {f"/tipoff/{PAD}/{t}" for t in ("advice", "status", "preview", "wind")}
+        wanted.add("/tipoff/wind")
         while not wanted <= set(channels):
             if time.monotonic() > deadline:
                 raise AssertionError(f"advertised only {sorted(channels)}")
@@ -199,6 +201,8 @@ def main():
             stdout=logs["dashboard"], stderr=subprocess.STDOUT, env=env)
         pub = session.declare_publisher(f"tipoff/{SITE}/{PAD}/wind",
                                         encoding=zenoh.Encoding.APPLICATION_JSON)
+        site_pub = session.declare_publisher(f"tipoff/{SITE}/wind",
+                                             encoding=zenoh.Encoding.APPLICATION_JSON)
         last = [0.0]
 
         def publish_wind():
@@ -206,6 +210,8 @@ def main():
                 last[0] = time.monotonic()
                 pub.put(json.dumps({"speed_mps": 2.0, "direction_from_deg": 0.0, "gust_mps": 2.5,
                                     "source": "foxglove-test"}))
+                site_pub.put(json.dumps({"speed_mps": 1.5, "direction_from_deg": 10.0,
+                                         "source": "foxglove-test-site"}))
 
         deadline = time.monotonic() + WAIT_S
         while True:
