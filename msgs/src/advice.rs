@@ -29,6 +29,11 @@ pub struct LaunchAdvice {
     pub motor: String,
     /// Motor manufacturer.
     pub motor_manufacturer: String,
+    /// The motor's ejection delay as the card or selection named it: seconds after burnout
+    /// (`5` of `C6-5`), `P` (plugged: no ejection charge), or empty when none was named and the
+    /// rocket file gives none. Shown after the motor: `C6-5`. Empty in messages from before it.
+    #[serde(default)]
+    pub motor_delay: String,
     /// Launcher length (m).
     pub launcher_m: f64,
     /// Mean wind speed over the window (m/s).

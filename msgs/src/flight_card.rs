@@ -23,6 +23,8 @@ pub const MAX_FILE_NAME_LEN: usize = 255;
 pub const MAX_NAME_LEN: usize = crate::motor::MAX_NAME_LEN;
 /// Longest `source`, as for wind and motor selections (bytes).
 pub const MAX_SOURCE_LEN: usize = crate::wind::MAX_SOURCE_LEN;
+/// Longest `card_id` (bytes).
+pub const MAX_CARD_ID_LEN: usize = 64;
 
 /// A flight card. Field order as in `FlightCard.msg`.
 ///
@@ -53,6 +55,12 @@ pub struct FlightCard {
     /// card only from one of those.
     #[serde(default)]
     pub source: String,
+    /// Chosen by the sender (`tipoff pub rocket` makes one per card), at most
+    /// [`MAX_CARD_ID_LEN`] bytes without control characters: the node's status names it with its
+    /// verdict (`card_id`, `card_verdict`, `card_error`), so the sender can tell the fate of its
+    /// own card. Empty: none.
+    #[serde(default)]
+    pub card_id: String,
 }
 
 /// Refuses a text with control characters (a name shown on the range's screens and logs).
@@ -112,6 +120,14 @@ impl FlightCard {
         }
     }
 
+    /// The same card, named `card_id` for its verdict.
+    pub fn with_card_id(self, card_id: impl Into<String>) -> Self {
+        Self {
+            card_id: card_id.into(),
+            ..self
+        }
+    }
+
     /// Checks every field; the error names the first bad one (texts are shown escaped).
     pub fn validate(&self) -> Result<()> {
         self.stamp.validate("stamp")?;
@@ -139,7 +155,9 @@ impl FlightCard {
             check_printable("motor_manufacturer", m)?;
         }
         check_len("source", &self.source, MAX_SOURCE_LEN)?;
-        check_printable("source", &self.source)
+        check_printable("source", &self.source)?;
+        check_len("card_id", &self.card_id, MAX_CARD_ID_LEN)?;
+        check_printable("card_id", &self.card_id)
     }
 }
 
@@ -219,6 +237,17 @@ mod tests {
                     ..card()
                 },
                 "source must be at most 128 bytes long, got 129 bytes",
+            ),
+            (
+                FlightCard {
+                    card_id: "c".repeat(65),
+                    ..card()
+                },
+                "card_id must be at most 64 bytes long, got 65 bytes",
+            ),
+            (
+                card().with_card_id("id\r"),
+                "card_id must not hold control characters, got \"id\\r\" (has '\\r')",
             ),
         ];
         for (c, msg) in cases {

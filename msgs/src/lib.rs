@@ -123,6 +123,7 @@ message!(
         ("motor", "string"),
         ("motor_manufacturer", "string[<=1]"),
         ("source", "string"),
+        ("card_id", "string"),
     ],
     |s| s.validate()
 );
@@ -139,6 +140,7 @@ message!(
         ("rocket", "string"),
         ("motor", "string"),
         ("motor_manufacturer", "string"),
+        ("motor_delay", "string"),
         ("launcher_m", "float64"),
         ("wind_speed_mps", "float64"),
         ("wind_from_deg", "float64"),
@@ -301,6 +303,11 @@ message!(
         ("field_polygon_east_m", "float64[<=256]"),
         ("field_polygon_north_m", "float64[<=256]"),
         ("site_wind_limit_mps", "float64[<=1]"),
+        ("rocket", "string"),
+        ("card_id", "string"),
+        ("card_verdict", "string"),
+        ("card_error", "string"),
+        ("card_warning", "string"),
     ],
     |s| s.validate()
 );

@@ -123,10 +123,32 @@ pub struct NodeStatus {
     /// None when not told (a sender from before it).
     #[serde(default, with = "crate::optional")]
     pub site_wind_limit_mps: Option<f64>,
+    /// The rocket in force: the config's, or the last accepted flight card's (empty in messages
+    /// from before it).
+    #[serde(default)]
+    pub rocket: String,
+    /// `card_id` of the last flight card judged, as its sender set it (empty: none yet, or a
+    /// card without one, or one that could not be decoded).
+    #[serde(default)]
+    pub card_id: String,
+    /// That card's verdict: `accepted` or `refused` ([`CARD_VERDICTS`]); empty: no card yet.
+    #[serde(default)]
+    pub card_verdict: String,
+    /// Why the last card was refused (naming the field and value); kept until a card is
+    /// accepted, so a screen shows the refusal until then. Empty otherwise.
+    #[serde(default)]
+    pub card_error: String,
+    /// What the card in force was accepted despite (a delay its motor's data does not list);
+    /// empty: nothing.
+    #[serde(default)]
+    pub card_warning: String,
 }
 
 /// Most points of a field polygon a status carries (`float64[<=256]`), as the node's `[field]`.
 pub const MAX_FIELD_POINTS: usize = 256;
+
+/// The verdicts on a flight card a [`NodeStatus`] gives (`card_verdict`).
+pub const CARD_VERDICTS: [&str; 2] = ["accepted", "refused"];
 
 /// Most wind sources a status lists (`WindSourceStatus[<=16]`); a node hearing more drops the
 /// one silent longest.
@@ -213,6 +235,18 @@ impl NodeStatus {
             if !v.is_finite() {
                 return Err(Error::invalid(field, "must be finite", v));
             }
+        }
+        check_len(
+            "card_id",
+            &self.card_id,
+            crate::flight_card::MAX_CARD_ID_LEN,
+        )?;
+        if !(self.card_verdict.is_empty() || CARD_VERDICTS.contains(&self.card_verdict.as_str())) {
+            return Err(Error::invalid(
+                "card_verdict",
+                "must be \"accepted\", \"refused\" or empty",
+                format!("{:?}", self.card_verdict),
+            ));
         }
         if self.wind_sources.len() > MAX_WIND_SOURCES {
             return Err(Error::invalid(

@@ -198,6 +198,17 @@ fn msg_files_fields_and_serde_order_agree() {
     check(&NodeStatus {
         site: "field".into(),
         pad: "pad1".into(),
+        rocket: "Estes Alpha III".into(),
+        card_id: "pub-1-2".into(),
+        card_verdict: "refused".into(),
+        card_error: "motor: D12 is 24 mm".into(),
+        card_warning: "w".into(),
+        ..Default::default()
+    });
+    check(&FlightCard::new("F", "r.toml", b"x".to_vec()).with_card_id("pub-1-2"));
+    check(&NodeStatus {
+        site: "field".into(),
+        pad: "pad1".into(),
         wind_sources: vec![
             WindSourceStatus {
                 source: "mast".into(),
@@ -629,4 +640,31 @@ fn time_seconds_since_extremes_no_overflow() {
     };
     assert_eq!(a.seconds_since(b), 4_294_967_295.0);
     assert_eq!(b.seconds_since(a), -4_294_967_295.0);
+}
+
+#[test]
+fn status_card_verdict_is_accepted_refused_or_empty() {
+    let s = |v: &str| NodeStatus {
+        site: "f".into(),
+        pad: "p".into(),
+        card_verdict: v.into(),
+        ..Default::default()
+    };
+    for ok in ["", "accepted", "refused"] {
+        assert!(s(ok).validate().is_ok(), "{ok}");
+    }
+    assert_eq!(
+        s("maybe").validate().expect_err("maybe").to_string(),
+        "card_verdict must be \"accepted\", \"refused\" or empty, got \"maybe\""
+    );
+    // A status from before the card fields decodes, with them empty.
+    let old = r#"{"stamp":{"sec":0,"nanosec":0},"site":"f","pad":"p","state":"ok","last_error":"",
+        "last_error_stamp":{"sec":0,"nanosec":0},"uptime_s":1.0,"advice_age_s":-1.0,
+        "wind_age_s":-1.0,"motor":"C6","wind_received":0,"motor_received":0,"bad_inputs":0,
+        "estimate_errors":0,"advice_published":0,"preview_published":0,"heap_live_bytes":0,
+        "rss_bytes":0}"#;
+    let st: NodeStatus = Encoding::Json
+        .decode_valid(old.as_bytes())
+        .expect("old status");
+    assert_eq!((st.card_id.as_str(), st.card_verdict.as_str()), ("", ""));
 }

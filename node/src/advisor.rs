@@ -19,7 +19,11 @@
 //! - **Flight cards** ([`Advisor::on_flight_card`]): a card brings the next flight's rocket file
 //!   (TOML or .ork), its motor and delay, and the flyer's name. It is accepted only from
 //!   `allowed_card_sources` (when any are named), and only whole: the file must load, the motor
-//!   must be in the catalog and fit the rocket; else a named error and nothing changes.
+//!   must be in the catalog and fit the rocket, a delay it names must be one a motor can have
+//!   (0 to [`MAX_DELAY_S`] s, or `P`); else a named error and nothing changes. A delay the
+//!   motor's data does not list is accepted with a warning naming the listed ones (a flyer
+//!   drills or adjusts a reload's delay). The status names the verdict on each card (its
+//!   `card_id`, `card_verdict`) and keeps a refusal in `card_error` until a card is accepted.
 //! - **Preview.** After each recompute that changed the advice, [`Update::preview`] carries what a
 //!   3DOF needs; the transport runs it off this thread at a bounded rate (see `crate::preview`).
 
@@ -29,7 +33,7 @@ use tipoff_estimator::advice::{Estimate, Limits, PadModel};
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::conditions::Conditions;
 use tipoff_estimator::landing::TiltPolicy;
-use tipoff_estimator::motor::{Catalog, Motor, ejection_delay_from_name};
+use tipoff_estimator::motor::{Catalog, ListedDelay, Motor, ejection_delay_from_name};
 use tipoff_estimator::rocket::Rocket;
 use tipoff_estimator::sim::dispersion::{
     DispersionConfig, EllipseShape, LandingEllipse, MIN_LANDED,
@@ -189,6 +193,122 @@ struct ActiveMotor {
     selected_at: Option<Time>,
     /// Ejection delay (s) from the motor's name, if it carries one.
     delay_s: Option<f64>,
+    /// The delay as named, for the advice's `motor_delay` (`5`, `P`; empty: none named).
+    delay_label: String,
+}
+
+/// Longest ejection delay a motor's name may carry (s); past it the name is refused (the
+/// longest delays sold are some 20 s; `H669N-99` is a typo or a plugged motor meant as `-P`).
+pub const MAX_DELAY_S: f64 = 60.0;
+
+/// A delay as a motor's name carries it, after its last `-` (`C6-5`, `H669N-P`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NamedDelay {
+    /// No delay named (`C6`, or the designation itself, `G80-SK`, `B6-0`).
+    None,
+    /// Seconds after burnout.
+    Seconds(f64),
+    /// Plugged (`P`): no ejection charge.
+    Plugged,
+}
+
+impl NamedDelay {
+    /// The delay `name` carries for `motor` (which the catalog resolved `name` to), or why it is
+    /// not one a motor can have (the error names the motor as given and the value).
+    pub fn of(name: &str, motor: &Motor) -> Result<NamedDelay, String> {
+        let name = name.trim();
+        if name.eq_ignore_ascii_case(&motor.designation)
+            || name.eq_ignore_ascii_case(&motor.common_name)
+        {
+            return Ok(NamedDelay::None);
+        }
+        let Some((_, suffix)) = name.rsplit_once('-') else {
+            return Ok(NamedDelay::None);
+        };
+        if suffix.eq_ignore_ascii_case("p") {
+            return Ok(NamedDelay::Plugged);
+        }
+        let digits: String = suffix
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || *c == '.')
+            .collect();
+        if digits.is_empty() {
+            // Letters: part of the designation (`G80-SK`), not a delay.
+            return Ok(NamedDelay::None);
+        }
+        match digits.parse::<f64>() {
+            Ok(d) if d.is_finite() && (0.0..=MAX_DELAY_S).contains(&d) => {
+                Ok(NamedDelay::Seconds(d))
+            }
+            _ => Err(format!(
+                "motor {name:?}: a delay of {digits} s is not one a motor has (0 to {MAX_DELAY_S} \
+                 s after burnout, or P for plugged; {} lists {})",
+                motor.designation,
+                listed_text(motor)
+            )),
+        }
+    }
+
+    /// The advice's `motor_delay`: `5`, `P`, or empty.
+    pub fn label(self) -> String {
+        match self {
+            NamedDelay::None => String::new(),
+            NamedDelay::Seconds(d) => ListedDelay::Seconds(d).to_string(),
+            NamedDelay::Plugged => "P".into(),
+        }
+    }
+
+    /// A warning when `motor`'s data does not list this delay (none when it does, or none was
+    /// named).
+    pub fn warning(self, motor: &Motor) -> Option<String> {
+        let listed = motor.listed_delays();
+        let found = match self {
+            NamedDelay::None => return None,
+            NamedDelay::Seconds(d) => listed
+                .iter()
+                .any(|l| matches!(l, ListedDelay::Seconds(x) if (x - d).abs() < 1e-6)),
+            NamedDelay::Plugged => listed.contains(&ListedDelay::Plugged),
+        };
+        (!found).then(|| {
+            let what = match self {
+                NamedDelay::Plugged => "plugged (P)".to_string(),
+                _ => format!("a delay of {} s", self.label()),
+            };
+            format!(
+                "motor {}: {what} is not among the delays its data lists ({}); accepted, as a \
+                 flyer may drill or adjust a delay",
+                motor.designation,
+                listed_text(motor)
+            )
+        })
+    }
+}
+
+/// The delays `motor`'s data lists, `0-3-5-7`, or `none`.
+fn listed_text(motor: &Motor) -> String {
+    let listed = motor.listed_delays();
+    if listed.is_empty() {
+        "none".into()
+    } else {
+        listed
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("-")
+    }
+}
+
+/// The verdict on the last flight card judged, as the status shows it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CardVerdict {
+    /// The card's `card_id` (empty when it had none or could not be decoded).
+    pub card_id: String,
+    /// `accepted` or `refused`; empty before the first card.
+    pub verdict: &'static str,
+    /// Why the last card was refused; cleared by an accepted card.
+    pub error: String,
+    /// What the card in force was accepted despite.
+    pub warning: String,
 }
 
 /// The recovery policy's latest choice (from a preview).
@@ -234,6 +354,7 @@ pub struct Advisor {
     catalog: Catalog,
     motor: Option<ActiveMotor>,
     card: Option<CardInForce>,
+    verdict: CardVerdict,
     wind: WindWindow<Received>,
     current: Option<Current>,
     seq: u64,
@@ -272,6 +393,7 @@ impl Advisor {
             catalog,
             motor: None,
             card: None,
+            verdict: CardVerdict::default(),
             wind,
             current: None,
             seq: 0,
@@ -287,7 +409,10 @@ impl Advisor {
         };
         if let Some(m) = motor {
             let delay = advisor.settings.landing.default_delay_s;
-            advisor.motor = Some(advisor.activate(&advisor.rocket, m, None, delay)?);
+            let label = delay
+                .map(|d| NamedDelay::Seconds(d).label())
+                .unwrap_or_default();
+            advisor.motor = Some(advisor.activate(&advisor.rocket, m, None, delay, label)?);
         }
         Ok(advisor)
     }
@@ -311,6 +436,7 @@ impl Advisor {
         motor: Motor,
         selected_at: Option<Time>,
         delay_s: Option<f64>,
+        delay_label: String,
     ) -> tipoff_estimator::Result<ActiveMotor> {
         let cond = self.calm_conditions();
         let limits = self.settings.limits;
@@ -328,6 +454,7 @@ impl Advisor {
             model: Arc::new(model),
             selected_at,
             delay_s,
+            delay_label,
         })
     }
 
@@ -354,6 +481,11 @@ impl Advisor {
     /// The flight card in force (none before the first accepted card).
     pub fn flight_card(&self) -> Option<&CardInForce> {
         self.card.as_ref()
+    }
+
+    /// The verdict on the last flight card judged.
+    pub fn card_verdict(&self) -> &CardVerdict {
+        &self.verdict
     }
 
     /// The counters.
@@ -485,16 +617,11 @@ impl Advisor {
             .catalog
             .find(&selection.motor, selection.manufacturer.as_deref())
             .cloned();
-        let active = found.and_then(|motor| {
+        let active = found.map_err(|e| e.to_string()).and_then(|motor| {
             let name = motor.designation.clone();
-            let delay = ejection_delay_from_name(&selection.motor);
-            self.activate(&self.rocket, motor, Some(now), delay)
-                .map_err(|e| {
-                    tipoff_estimator::Error::invalid(
-                        "motor",
-                        format!("{name} does not fit this rocket: {e}"),
-                    )
-                })
+            let (delay, named) = delay_of(&selection.motor, &motor)?;
+            self.activate(&self.rocket, motor, Some(now), delay, named.label())
+                .map_err(|e| format!("motor: {name} does not fit this rocket: {e}"))
         });
         match active {
             Ok(active) => {
@@ -506,7 +633,7 @@ impl Advisor {
                 self.input_bad = false;
                 self.recompute(now)
             }
-            Err(e) => self.bad_input(now, Topic::Motor, &e.to_string()),
+            Err(e) => self.bad_input(now, Topic::Motor, &e),
         }
     }
 
@@ -514,8 +641,16 @@ impl Advisor {
     /// whole or not at all: a refused card leaves rocket, motor and advice as they were.
     pub fn on_flight_card(&mut self, now: Time, card: FlightCard) -> Update {
         self.counters.card_received += 1;
+        // The id as sent, when it is one the status may carry (else the card is refused below).
+        let card_id = if card.card_id.len() <= tipoff_msgs::flight_card::MAX_CARD_ID_LEN
+            && !card.card_id.chars().any(char::is_control)
+        {
+            card.card_id.clone()
+        } else {
+            String::new()
+        };
         match self.load_card(now, &card) {
-            Ok((rocket, active)) => {
+            Ok((rocket, active, warnings)) => {
                 self.rocket = Arc::new(rocket);
                 self.motor = Some(active);
                 // As for a new motor: the ellipse and the recovery tilt of the old flight no
@@ -525,21 +660,56 @@ impl Advisor {
                 self.recovery = None;
                 self.motor_seq = self.seq;
                 self.card = Some(CardInForce {
-                    flyer: card.flyer,
-                    rocket_file: card.rocket_file,
-                    source: card.source,
+                    flyer: card.flyer.clone(),
+                    rocket_file: card.rocket_file.clone(),
+                    source: card.source.clone(),
                     accepted_at: now,
                 });
+                self.verdict = CardVerdict {
+                    card_id,
+                    verdict: "accepted",
+                    error: String::new(),
+                    warning: warnings.join("; "),
+                };
+                // A card's refusal is no longer the news once a card is accepted.
+                if self
+                    .last_error
+                    .as_ref()
+                    .is_some_and(|(_, e)| e.starts_with(&format!("{}: ", Topic::Rocket)))
+                {
+                    self.last_error = None;
+                }
                 self.input_bad = false;
-                self.recompute(now)
+                let mut update = self.recompute(now);
+                // The verdict at once, for the sender waiting on it.
+                if update.status.is_none() {
+                    update.status = Some(self.status(now));
+                }
+                update
             }
-            Err(e) => self.bad_input(now, Topic::Rocket, &e),
+            Err(e) => self.refuse_card(now, card_id, &e),
         }
+    }
+
+    /// A card refused with `error`: the status names it (until a card is accepted).
+    fn refuse_card(&mut self, now: Time, card_id: String, error: &str) -> Update {
+        self.verdict = CardVerdict {
+            card_id,
+            verdict: "refused",
+            error: error.to_string(),
+            // The warning of the card in force stays with it.
+            warning: std::mem::take(&mut self.verdict.warning),
+        };
+        self.bad_input(now, Topic::Rocket, error)
     }
 
     /// The rocket and the active motor of a card, or what is wrong with it (texts from the card
     /// escaped with `{:?}`).
-    fn load_card(&self, now: Time, card: &FlightCard) -> Result<(Rocket, ActiveMotor), String> {
+    fn load_card(
+        &self,
+        now: Time,
+        card: &FlightCard,
+    ) -> Result<(Rocket, ActiveMotor, Vec<String>), String> {
         card.validate().map_err(|e| e.to_string())?;
         let allowed = &self.settings.allowed_card_sources;
         if !allowed.is_empty() && !allowed.contains(&card.source) {
@@ -568,7 +738,7 @@ impl Advisor {
                 card.rocket_file, rocket.name
             ));
         }
-        let (motor, delay) = if card.motor.trim().is_empty() {
+        let (motor, delay, named) = if card.motor.trim().is_empty() {
             let own = rocket
                 .reference_motor(&self.catalog)
                 .map_err(|e| format!("motor: the rocket file's motor: {e}"))?
@@ -578,20 +748,27 @@ impl Advisor {
                         card.rocket_file
                     )
                 })?;
-            (own, rocket.reference_delay_s())
+            let delay = rocket.reference_delay_s();
+            (
+                own,
+                delay,
+                delay.map_or(NamedDelay::None, NamedDelay::Seconds),
+            )
         } else {
             let found = self
                 .catalog
                 .find(&card.motor, card.motor_manufacturer.as_deref())
                 .map_err(|e| format!("motor: {e}"))?
                 .clone();
-            (found, ejection_delay_from_name(&card.motor))
+            let (delay, named) = delay_of(&card.motor, &found)?;
+            (found, delay, named)
         };
+        let warnings: Vec<String> = named.warning(&motor).into_iter().collect();
         let name = motor.designation.clone();
         let active = self
-            .activate(&rocket, motor, Some(now), delay)
+            .activate(&rocket, motor, Some(now), delay, named.label())
             .map_err(|e| format!("motor: {name} does not fit rocket {:?}: {e}", rocket.name))?;
-        Ok((rocket, active))
+        Ok((rocket, active, warnings))
     }
 
     /// A payload on `topic` could not be decoded.
@@ -599,7 +776,10 @@ impl Advisor {
         match topic {
             Topic::Wind => self.counters.wind_received += 1,
             Topic::Motor => self.counters.motor_received += 1,
-            Topic::Rocket => self.counters.card_received += 1,
+            Topic::Rocket => {
+                self.counters.card_received += 1;
+                return self.refuse_card(now, String::new(), error);
+            }
             _ => {}
         }
         self.bad_input(now, topic, error)
@@ -784,6 +964,11 @@ impl Advisor {
             field_polygon_east_m: polygon.iter().map(|p| p[0]).collect(),
             field_polygon_north_m: polygon.iter().map(|p| p[1]).collect(),
             site_wind_limit_mps: Some(self.settings.limits.site_wind_limit_mps),
+            rocket: self.rocket.name.clone(),
+            card_id: self.verdict.card_id.clone(),
+            card_verdict: self.verdict.verdict.to_string(),
+            card_error: self.verdict.error.clone(),
+            card_warning: self.verdict.warning.clone(),
         }
     }
 
@@ -1020,6 +1205,7 @@ impl Advisor {
             rocket: self.rocket.name.clone(),
             motor: active.motor.designation.clone(),
             motor_manufacturer: active.motor.manufacturer.clone(),
+            motor_delay: active.delay_label.clone(),
             launcher_m: e.launcher_m,
             wind_speed_mps: e.wind_speed_mps,
             wind_from_deg: e.wind_from_deg,
@@ -1076,6 +1262,18 @@ impl Advisor {
             reasons: e.reasons.clone(),
         }
     }
+}
+
+/// The ejection delay (s, for the flight to the ground) and its label that `name` carries for
+/// `motor`, or why it is not a delay (prefixed `motor: `). A name that is the designation itself
+/// (`B6-0`) keeps the delay its digits give, as before, with no label.
+fn delay_of(name: &str, motor: &Motor) -> Result<(Option<f64>, NamedDelay), String> {
+    let named = NamedDelay::of(name, motor).map_err(|e| format!("motor: {e}"))?;
+    Ok(match named {
+        NamedDelay::None => (ejection_delay_from_name(name), named),
+        NamedDelay::Seconds(d) => (Some(d), named),
+        NamedDelay::Plugged => (None, named),
+    })
 }
 
 /// Equal advice, ignoring stamp, seq and ages.

@@ -2,6 +2,11 @@
 //! `tipoff get advice|preview`. Each opens its own Zenoh session (peer, connecting to
 //! `tcp/127.0.0.1:7447` unless told, multicast scouting off) and closes it when done;
 //! `tipoff pub rocket --transport ros2` publishes on the pad's ROS 2 topic instead.
+//!
+//! `tipoff pub rocket` then waits for the node's verdict on its card: the node's status names
+//! the card by the `card_id` this command set, with `card_verdict` (`accepted`, `refused`) and
+//! `card_error`. A refusal, or no verdict within `--verdict-timeout-s`, exits non-zero with the
+//! node's error.
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -60,6 +65,14 @@ pub struct PubRocketArgs {
     /// How long to wait for the node's subscriber (s).
     #[arg(long, default_value_t = 5.0)]
     pub wait_s: f64,
+    /// How long to wait, after sending, for the node's verdict on the card (s): accepted, or the
+    /// error it refused it with. No verdict in that time exits non-zero.
+    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    pub verdict_timeout_s: f64,
+    /// The card's id, which the node's status names with its verdict (default: one made of
+    /// this process's id and the time).
+    #[arg(long, value_name = "ID")]
+    pub card_id: Option<String>,
     /// Where to publish: zenoh (key `tipoff/<site>/<pad>/rocket`), or ros2 (DDS, topic
     /// `/tipoff/<pad>/rocket`; `--encoding` and the Zenoh flags but `--pad` then do not apply).
     #[arg(long, default_value = "zenoh", value_parser = parse_transport)]
@@ -91,20 +104,46 @@ async fn publish_ros2_card(a: &PubRocketArgs, card: FlightCard) -> anyhow::Resul
     let mut node = ros2::new_node(&context, "/", "tipoff_pub_rocket")?;
     let publisher =
         ros2::tipoff_publisher::<FlightCard>(&mut node, &settings, &pad, Topic::Rocket)?;
+    let status = ros2::tipoff_subscription::<NodeStatus>(
+        &mut node,
+        &settings,
+        &pad,
+        Topic::Status,
+        ros2::reader_qos(Topic::Status),
+    )?;
     let spinner = ros2::spawn_spinner(&mut node)?;
+    let card_id = card.card_id.clone();
     let matched = tokio::time::timeout(wait, publisher.wait_for_subscription(&node))
         .await
         .is_ok();
     let result = if matched {
         match publisher.async_publish(card).await {
             Ok(()) => {
-                tokio::time::sleep(ROS2_LINGER).await;
                 eprintln!(
                     "published 1 {} on ROS 2 topic {topic} (domain {})",
                     FlightCard::NAME,
                     settings.domain_id()?
                 );
-                Ok(())
+                let status_topic = tipoff_msgs::ros2::topic(&pad, Topic::Status);
+                // The writer stays while the verdict is awaited (a lost fragment is resent),
+                // at least ROS2_LINGER.
+                let linger = tokio::time::sleep(ROS2_LINGER);
+                let verdict = await_verdict(&card_id, &status_topic, a.verdict_timeout_s, || {
+                    let status = &status;
+                    let status_topic = &status_topic;
+                    async move {
+                        match status.async_take().await {
+                            Ok((s, _)) => Some(s),
+                            Err(e) => {
+                                eprintln!("undecodable status on {status_topic}: {e:?}");
+                                None
+                            }
+                        }
+                    }
+                })
+                .await;
+                linger.await;
+                verdict
             }
             Err(e) => Err(anyhow::anyhow!("publishing on ROS 2 topic {topic}: {e:?}")),
         }
@@ -115,7 +154,7 @@ async fn publish_ros2_card(a: &PubRocketArgs, card: FlightCard) -> anyhow::Resul
             a.wait_s
         ))
     };
-    drop(publisher);
+    drop((publisher, status));
     drop(node);
     let _ = tokio::time::timeout(ros2::SPINNER_STOP_TIMEOUT, spinner).await;
     drop(context);
@@ -148,6 +187,7 @@ pub fn flight_card(a: &PubRocketArgs) -> anyhow::Result<FlightCard> {
         motor: a.motor.clone().unwrap_or_default(),
         motor_manufacturer: a.manufacturer.clone(),
         source: a.source.clone(),
+        card_id: a.card_id.clone().unwrap_or_else(new_card_id),
     };
     card.validate()?;
     eprintln!(
@@ -167,6 +207,117 @@ pub fn flight_card(a: &PubRocketArgs) -> anyhow::Result<FlightCard> {
         }
     );
     Ok(card)
+}
+
+/// A card id no other sender is likely to pick: this process's id and the time (ns).
+fn new_card_id() -> String {
+    let t = zt::now();
+    format!("pub-{}-{}{:09}", std::process::id(), t.sec, t.nanosec)
+}
+
+/// Waits up to `timeout_s` for a status naming `card_id` with a verdict, taking statuses from
+/// `next` (none: an undecodable one, skipped). Accepted: Ok, printed with what the node now
+/// flies; refused: the node's error; no verdict: an error naming the wait and any card error
+/// the node's status showed meanwhile.
+async fn await_verdict<F, Fut>(
+    card_id: &str,
+    status_key: &str,
+    timeout_s: f64,
+    mut next: F,
+) -> anyhow::Result<()>
+where
+    F: FnMut() -> Fut,
+    Fut: std::future::Future<Output = Option<NodeStatus>>,
+{
+    let wait = seconds("--verdict-timeout-s", timeout_s)?;
+    let deadline = tokio::time::Instant::now() + wait;
+    let mut heard: Option<NodeStatus> = None;
+    loop {
+        let s = match tokio::time::timeout_at(deadline, next()).await {
+            Ok(Some(s)) => s,
+            Ok(None) => continue,
+            Err(_) => break,
+        };
+        if s.validate().is_err() {
+            continue;
+        }
+        if s.card_id == card_id && !s.card_verdict.is_empty() {
+            if s.card_verdict == "accepted" {
+                eprintln!(
+                    "card {card_id} accepted by {}/{}: rocket {:?}, motor {}",
+                    s.site, s.pad, s.rocket, s.motor
+                );
+                if !s.card_warning.is_empty() {
+                    eprintln!("warning: {}", s.card_warning);
+                }
+                return Ok(());
+            }
+            anyhow::bail!(
+                "the node {}/{} refused card {card_id}: {}",
+                s.site,
+                s.pad,
+                s.card_error
+            );
+        }
+        heard = Some(s);
+    }
+    let seen = match &heard {
+        None => format!("no status at all on {status_key}"),
+        Some(s) if !s.card_error.is_empty() => format!(
+            "its status names card {:?} ({}): {}",
+            s.card_id, s.card_verdict, s.card_error
+        ),
+        Some(s) if s.card_verdict.is_empty() => {
+            "its status shows no card verdict (a node from before verdicts?)".to_string()
+        }
+        Some(s) => format!("its status names card {:?} ({})", s.card_id, s.card_verdict),
+    };
+    anyhow::bail!("no verdict on card {card_id} within {timeout_s} s: {seen}")
+}
+
+/// Publishes `card` on the pad's Zenoh key and waits for the node's verdict on it.
+async fn publish_zenoh_card(a: &PubRocketArgs, card: FlightCard) -> anyhow::Result<()> {
+    let status_key = keys::key(&a.zenoh.site()?, &a.zenoh.pad()?, Topic::Status);
+    let session = open_client(&a.zenoh).await?;
+    // Declared before the card goes out, so the verdict cannot pass unseen.
+    let status = session
+        .declare_subscriber(status_key.clone())
+        .await
+        .map_err(|e| anyhow::anyhow!("subscribing to {status_key}: {e}"))?;
+    let card_id = card.card_id.clone();
+    let sent = publish_on(
+        &session,
+        &a.zenoh,
+        Topic::Rocket,
+        a.encoding,
+        a.wait_s,
+        vec![card],
+        Duration::ZERO,
+    )
+    .await;
+    let result = match sent {
+        Ok(()) => {
+            await_verdict(&card_id, &status_key, a.verdict_timeout_s, || {
+                let status = &status;
+                let status_key = &status_key;
+                async move {
+                    let sample = status.recv_async().await.ok()?;
+                    match zt::decode_valid_sample::<NodeStatus>(&sample, Encoding::Json) {
+                        Ok(s) => Some(s),
+                        Err(e) => {
+                            eprintln!("undecodable status on {status_key}: {e}");
+                            None
+                        }
+                    }
+                }
+            })
+            .await
+        }
+        Err(e) => Err(e),
+    };
+    drop(status);
+    close(session).await?;
+    result
 }
 
 /// Arguments of `tipoff pub wind`.
@@ -317,13 +468,26 @@ async fn publish<T: Message>(
     msgs: Vec<T>,
     period: Duration,
 ) -> anyhow::Result<()> {
+    let session = open_client(z).await?;
+    let sent = publish_on(&session, z, topic, encoding, wait_s, msgs, period).await;
+    close(session).await?;
+    sent
+}
+
+/// [`publish`] on an open session.
+async fn publish_on<T: Message>(
+    session: &Session,
+    z: &ZenohArgs,
+    topic: Topic,
+    encoding: Encoding,
+    wait_s: f64,
+    msgs: Vec<T>,
+    period: Duration,
+) -> anyhow::Result<()> {
     let key = keys::key(&z.site()?, &z.pad()?, topic);
     let wait = seconds("--wait-s", wait_s)?;
-    let session = open_client(z).await?;
-    let publisher = zt::declare_publisher::<T>(&session, key.clone(), encoding).await?;
+    let publisher = zt::declare_publisher::<T>(session, key.clone(), encoding).await?;
     if !zt::wait_for_subscriber(&publisher, wait).await {
-        drop(publisher);
-        close(session).await?;
         anyhow::bail!(
             "no subscriber on {key} within {wait_s} s: is a node running, and reachable with --connect?"
         );
@@ -340,8 +504,7 @@ async fn publish<T: Message>(
         }
     }
     eprintln!("published {n} {} on {key} as {encoding}", T::NAME);
-    drop(publisher);
-    close(session).await
+    Ok(())
 }
 
 /// Runs `tipoff pub …`.
@@ -367,15 +530,7 @@ pub fn run_pub(cmd: PubCommand) -> anyhow::Result<ExitCode> {
                 if a.transport == Transport::Ros2 {
                     return publish_ros2_card(&a, card).await;
                 }
-                publish(
-                    &a.zenoh,
-                    Topic::Rocket,
-                    a.encoding,
-                    a.wait_s,
-                    vec![card],
-                    Duration::ZERO,
-                )
-                .await
+                publish_zenoh_card(&a, card).await
             }
             PubCommand::Motor(a) => {
                 let m = MotorSelection {
@@ -416,7 +571,7 @@ pub fn advice_line(a: &LaunchAdvice) -> String {
         a.wind_samples,
         a.wind_age_s,
         a.critical_wind_mps,
-        a.motor,
+        motor_with_delay(a),
         a.age_s,
         if a.reasons.is_empty() {
             String::new()
@@ -433,6 +588,15 @@ fn age_words(age_s: f64, what: &str) -> String {
         format!("{what} age {age_s:.1} s")
     } else {
         format!("no {what} yet")
+    }
+}
+
+/// The advice's motor as a flyer names it, with its delay: `C6-5`, `H669N-P`, `C6`.
+pub fn motor_with_delay(a: &LaunchAdvice) -> String {
+    if a.motor_delay.is_empty() {
+        a.motor.clone()
+    } else {
+        format!("{}-{}", a.motor, a.motor_delay)
     }
 }
 
@@ -459,7 +623,23 @@ pub fn status_line(s: &NodeStatus) -> String {
         } else {
             format!(" | last error: {}", s.last_error)
         }
-    )
+    ) + &card_verdict_text(s)
+}
+
+/// The status's verdict on the last flight card, ` | card ID accepted` or ` | card ID refused:
+/// ERROR`; empty before the first card.
+fn card_verdict_text(s: &NodeStatus) -> String {
+    if s.card_verdict.is_empty() {
+        return String::new();
+    }
+    let mut t = format!(" | card {:?} {}", s.card_id, s.card_verdict);
+    if !s.card_error.is_empty() {
+        t += &format!(": {}", s.card_error);
+    }
+    if !s.card_warning.is_empty() {
+        t += &format!(" (warning: {})", s.card_warning);
+    }
+    t
 }
 
 /// A one-line summary of a preview.

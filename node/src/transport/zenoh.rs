@@ -1040,8 +1040,13 @@ impl Input for FlightCard {
                 motor = ?advisor.motor().map(|m| m.designation.as_str()),
                 card_motor = ?motor,
                 source = ?source,
+                card_id = ?advisor.card_verdict().card_id,
                 "flight card accepted"
             );
+            let warning = &advisor.card_verdict().warning;
+            if !warning.is_empty() {
+                warn!(card_id = ?advisor.card_verdict().card_id, %warning, "flight card accepted with a warning");
+            }
         }
         update
     }

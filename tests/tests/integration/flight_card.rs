@@ -134,12 +134,13 @@ fn start_node(dir: &Path) -> RunningNode {
         ),
     )
     .expect("write config");
-    let child = Command::new(tipoff_bin())
-        .arg("run")
+    let mut cmd = Command::new(tipoff_bin());
+    cmd.arg("run")
         .arg("--config")
         .arg(&cfg)
         .arg("--record-dir")
-        .arg(&records)
+        .arg(&records);
+    let child = cmd
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -231,6 +232,13 @@ async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() 
         ],
     );
     assert_ok(&out, "pub rocket sport.ork");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains(&format!(
+            "accepted by {SITE}/{PAD}: rocket \"Tipoff Sport\""
+        )),
+        "the sender hears the node accept its card: {said}"
+    );
     let sport = next::<LaunchAdvice>(&advice, "the .ork card's advice", |a| {
         a.rocket == "Tipoff Sport"
     })
@@ -277,9 +285,17 @@ async fn flight_cards_two_in_a_row_each_advised_bad_and_foreign_cards_refused() 
             "intruder",
         ],
     );
-    assert_ok(
-        &out,
-        "pub rocket from an intruder (sent; the node refuses it)",
+    // The sender hears the node's verdict: a refusal exits non-zero with the node's error.
+    assert!(
+        !out.status.success(),
+        "pub rocket of a refused card must fail: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("refused card")
+            && err.contains("source \"intruder\" may not send a flight card"),
+        "{err}"
     );
     let (s, after) = refused(
         &advice,
@@ -421,4 +437,164 @@ fn motors_list_their_delays_and_pub_help_names_the_flight_card() {
         help.contains("rocket") && help.contains("flight card"),
         "{help}"
     );
+}
+
+/// A client of `node` with its advice and status subscribers, and a steady 3 m/s west wind
+/// every 0.25 s until the returned task is aborted.
+async fn attach(node: &RunningNode) -> (Session, Sub, Sub, tokio::task::JoinHandle<()>) {
+    let session = client(&node.endpoint).await;
+    let key = |t| keys::key(SITE, PAD, t);
+    let advice: Sub = session
+        .declare_subscriber(key(Topic::Advice))
+        .await
+        .expect("advice sub");
+    let status: Sub = session
+        .declare_subscriber(key(Topic::Status))
+        .await
+        .expect("status sub");
+    let wind = zt::declare_publisher::<WindSample>(&session, key(Topic::Wind), Encoding::Json)
+        .await
+        .expect("wind pub");
+    assert!(
+        zt::wait_for_subscriber(&wind, Duration::from_secs(30)).await,
+        "the node subscribes to wind"
+    );
+    let wind_task = tokio::spawn(async move {
+        loop {
+            let w = WindSample {
+                stamp: zt::now(),
+                gust_mps: Some(4.0),
+                ..WindSample::new(3.0, 270.0)
+            };
+            let _ = wind.put(Encoding::Json.encode(&w).expect("encodes")).await;
+            tokio::time::sleep(Duration::from_millis(250)).await;
+        }
+    });
+    (session, advice, status, wind_task)
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Issue 23 item 4: the card's fate where people look. `tipoff pub rocket` waits for the node's
+/// verdict and exits non-zero with the node's error on a refusal; the status names the card
+/// (`card_id`) and keeps the refusal until a card is accepted; a delay past what a motor can
+/// have is refused naming the motor, one the data does not list is accepted with a warning
+/// naming the listed ones; the advice carries the delay.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn flight_card_verdict_reaches_the_sender_and_stays_on_the_status() {
+    let dir = scratch("verdict");
+    let alpha = repo().join("config/rockets/estes-alpha-iii.toml");
+    let alpha = alpha.to_str().expect("utf-8 path");
+    let node = start_node(&dir);
+    let (session, advice, status, wind_task) = attach(&node).await;
+    next::<LaunchAdvice>(&advice, "the configured rocket's advice", |_| true).await;
+    let send = |motor: &str, id: &str| {
+        pub_rocket(
+            &node.endpoint,
+            &[
+                alpha,
+                "--motor",
+                motor,
+                "--source",
+                ALLOWED,
+                "--card-id",
+                id,
+                "--verdict-timeout-s",
+                "10",
+            ],
+        )
+    };
+
+    // Accepted, on a delay the C6's data lists: the advice shows C6 with its delay 5.
+    let out = send("C6-5", "card-1");
+    assert_ok(&out, "C6-5 accepted");
+    assert!(
+        stderr_of(&out).contains("card card-1 accepted"),
+        "{}",
+        stderr_of(&out)
+    );
+    let a = next::<LaunchAdvice>(&advice, "the Alpha III on a C6-5", |a| {
+        a.rocket == "Estes Alpha III"
+    })
+    .await;
+    assert_eq!(
+        (a.motor.as_str(), a.motor_delay.as_str()),
+        ("C6", "5"),
+        "{a:?}"
+    );
+
+    // A motor not in the catalog: refused, the node's error printed, non-zero exit.
+    let out = send("Z99-5", "card-2");
+    assert!(!out.status.success(), "{}", stderr_of(&out));
+    let err = stderr_of(&out);
+    assert!(
+        err.contains(&format!(
+            "the node {SITE}/{PAD} refused card card-2: motor: "
+        )),
+        "{err}"
+    );
+    // A delay no motor has: refused naming the motor as sent and the delay.
+    let out = send("C6-99", "card-3");
+    assert!(!out.status.success(), "{}", stderr_of(&out));
+    let err = stderr_of(&out);
+    assert!(
+        err.contains(
+            "refused card card-3: motor: motor \"C6-99\": a delay of 99 s is not one a motor has"
+        ) && err.contains("C6 lists 0-3-5-7"),
+        "{err}"
+    );
+    // The refusal stays on the status, heartbeat after heartbeat (0.2 s), naming the card.
+    let first =
+        next::<NodeStatus>(&status, "the refusal of card-3", |s| s.card_id == "card-3").await;
+    tokio::time::sleep(Duration::from_millis(1000)).await;
+    while status.try_recv().ok().flatten().is_some() {}
+    let later = next::<NodeStatus>(&status, "a later status", |s| s.stamp > first.stamp).await;
+    assert_eq!(
+        (later.card_id.as_str(), later.card_verdict.as_str()),
+        ("card-3", "refused"),
+        "{later:?}"
+    );
+    assert!(later.card_error.contains("a delay of 99 s"), "{later:?}");
+    assert_eq!(
+        later.rocket, "Estes Alpha III",
+        "the card in force stays: {later:?}"
+    );
+
+    // A delay the data does not list (C6: 0-3-5-7): accepted with a warning naming them.
+    let out = send("C6-4", "card-4");
+    assert_ok(&out, "C6-4 accepted with a warning");
+    let said = stderr_of(&out);
+    assert!(
+        said.contains(
+            "warning: motor C6: a delay of 4 s is not among the delays its data lists (0-3-5-7)"
+        ),
+        "{said}"
+    );
+    let s = next::<NodeStatus>(&status, "card-4's verdict", |s| s.card_id == "card-4").await;
+    assert_eq!(s.card_verdict, "accepted", "{s:?}");
+    assert_eq!(
+        s.card_error, "",
+        "an accepted card clears the refusal: {s:?}"
+    );
+    assert!(!s.last_error.starts_with("rocket:"), "{s:?}");
+    assert!(s.card_warning.contains("a delay of 4 s"), "{s:?}");
+    let a = next::<LaunchAdvice>(&advice, "the C6-4's advice", |a| a.motor_delay == "4").await;
+    assert_eq!(a.motor, "C6");
+    // Plugged: P, which the C6's data does not list either.
+    let out = send("C6-P", "card-5");
+    assert_ok(&out, "C6-P accepted with a warning");
+    assert!(
+        stderr_of(&out).contains("plugged (P) is not among"),
+        "{}",
+        stderr_of(&out)
+    );
+    next::<LaunchAdvice>(&advice, "the C6-P's advice", |a| a.motor_delay == "P").await;
+
+    wind_task.abort();
+    drop((advice, status));
+    bounded("close", session.close()).await.expect("close");
+    let (exit, stderr) = node.stop();
+    assert!(exit.success(), "the node exits cleanly: {stderr}");
 }

@@ -9,3 +9,4 @@ uint8[<=2097152] rocket         # the rocket file's bytes: our TOML, or an .ork 
 string motor                    # catalog name with its ejection delay, e.g. "C6-5"; empty: the rocket file's own motor and delay
 string[<=1] motor_manufacturer  # optional manufacturer to disambiguate, e.g. "Estes"
 string source                   # who sent it, e.g. "range-safety" (checked against the node's allowed_sources)
+string card_id                  # chosen by the sender, at most 64 bytes: the node's status names it with its verdict (accepted or refused); empty: none

@@ -13,6 +13,7 @@ float64 age_s                   # age of this advice when sent (s): 0 when fresh
 string rocket                   # rocket name from the rocket file
 string motor                    # motor common name
 string motor_manufacturer
+string motor_delay              # ejection delay as named: seconds ("5" of C6-5), "P" plugged, empty: none named
 float64 launcher_m              # launch rail/rod length (m)
 float64 wind_speed_mps          # mean over the wind window (m/s)
 float64 wind_from_deg           # mean direction over the window, FROM, deg clockwise from north

@@ -24,3 +24,8 @@ float64[<=1] field_radius_m     # the pad's recovery field as a circle of this r
 float64[<=256] field_polygon_east_m   # or as a polygon: its points east of the pad (m), in order around it
 float64[<=256] field_polygon_north_m  # the same points north of the pad (m); both empty and no radius: the pad has no field
 float64[<=1] site_wind_limit_mps  # the site wind limit the node's verdict applies (m/s); empty: not told
+string rocket                   # rocket in force: the config's, or the last accepted card's
+string card_id                  # card_id of the last flight card judged (empty: none yet, or a card without one)
+string card_verdict             # "accepted" or "refused" (that card); empty: no card yet
+string card_error               # why the last card was refused, naming the field and value; kept until a card is accepted
+string card_warning             # what the card in force was accepted despite (a delay its data does not list); empty: none
