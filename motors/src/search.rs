@@ -67,3 +67,57 @@ pub fn search<'a>(catalog: &'a Catalog, filter: &Filter) -> Vec<&'a Motor> {
         .filter(|m| filter.matches(m))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_criterion_narrows_the_bundled_catalog() {
+        let c = Catalog::bundled();
+        let names = |f: Filter| -> Vec<String> {
+            search(&c, &f)
+                .iter()
+                .map(|m| format!("{} {}", m.manufacturer, m.designation))
+                .collect()
+        };
+        let g80 = names(Filter {
+            text: Some("g80".into()),
+            ..Filter::default()
+        });
+        // The G80NBT and G80-SK by designation, the G78 file by its OpenRocket name G80T.
+        assert_eq!(
+            g80,
+            [
+                "AeroTech G80NBT",
+                "Cesaroni Technology G80-SK",
+                "AeroTech G78"
+            ]
+        );
+        let cti = names(Filter {
+            text: Some("G80".into()),
+            manufacturer: Some("CTI".into()),
+            ..Filter::default()
+        });
+        assert_eq!(cti, ["Cesaroni Technology G80-SK"]);
+        // The bundled H motors: H128W 29 mm, H242T, H669N, H999N 38 mm (their headers).
+        let h = names(Filter {
+            class: Some("h".into()),
+            diameter_mm: Some(38.0),
+            ..Filter::default()
+        });
+        assert_eq!(h, ["AeroTech H242T", "AeroTech H669N", "AeroTech H999N"]);
+        let half_a = names(Filter {
+            class: Some("1/2A".into()),
+            ..Filter::default()
+        });
+        assert_eq!(half_a, ["Estes Industries 1/2A3T"]);
+        assert!(
+            names(Filter {
+                diameter_mm: Some(98.0),
+                ..Filter::default()
+            })
+            .is_empty()
+        );
+    }
+}

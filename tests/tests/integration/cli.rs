@@ -275,6 +275,107 @@ fn motors_json_lists_the_catalog() {
     }
 }
 
+#[test]
+fn motors_search_and_show_with_a_plot() {
+    let folder = "../shared/motors/thrustcurve.org";
+    // --search K8 --class K --diameter 54 --manufacturer AT: the motors thrustcurve.org's own
+    // metadata gives for those criteria (designation or common name holding "k8", class K,
+    // 54 mm, AeroTech, with a data file), read here from the JSON, not from tipoff.
+    let meta: Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join(folder).join("motors_metadata.json"))
+            .expect("metadata"),
+    )
+    .expect("json");
+    let mut expected: Vec<String> = meta["motors"]
+        .as_object()
+        .expect("motors")
+        .iter()
+        .filter(|(_, m)| {
+            let holds = |k: &str| m[k].as_str().unwrap_or("").to_lowercase().contains("k8");
+            (holds("designation") || holds("commonName"))
+                && m["impulseClass"] == "K"
+                && m["diameter"].as_f64() == Some(54.0)
+                && m["manufacturer"] == "AeroTech"
+                && m["dataFiles"].as_u64().unwrap_or(0) > 0
+        })
+        .map(|(id, _)| id.clone())
+        .collect();
+    expected.sort();
+    assert!(expected.len() >= 3, "{expected:?}");
+    let found = json(&[
+        "motors",
+        "--motor-dir",
+        folder,
+        "--search",
+        "K8",
+        "--class",
+        "K",
+        "--diameter",
+        "54",
+        "--manufacturer",
+        "AT",
+        "--json",
+    ]);
+    let mut ids: Vec<String> = found
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|m| m["motor_id"].as_str().expect("motor_id").to_string())
+        .collect();
+    ids.sort();
+    assert_eq!(ids, expected);
+    let err = fails(&["motors", "--diameter=-3"]);
+    assert!(err.contains("--diameter") && err.contains("-3"), "{err}");
+
+    // motor show: delays, case, propellant, source, the other files, and a plot.
+    let dir = scratch("cli", "motor-show");
+    let svg = dir.join("k828.svg");
+    let out = tipoff_ok(&[
+        "motor",
+        "show",
+        "AeroTech K828FJ-6",
+        "--motor-dir",
+        folder,
+        "--plot",
+        svg.to_str().expect("utf-8"),
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in [
+        "case: RMS-54/2560",
+        "propellant: Black Max",
+        "type: reload",
+        "data: certification",
+        "other file: ",
+        "K828_5f4294d20002e9000000042a",
+    ] {
+        assert!(text.contains(needle), "{needle} missing in {text}");
+    }
+    let drawn = std::fs::read_to_string(&svg).expect("the plot");
+    assert!(
+        drawn.starts_with("<svg") || drawn.contains("<svg"),
+        "an SVG"
+    );
+    assert!(drawn.contains("K828FJ"), "titled with the motor");
+    let shown = json(&["motor", "show", "K828FJ", "--motor-dir", folder, "--json"]);
+    assert_eq!(shown["other_files"].as_array().expect("others").len(), 2);
+    // A file not chosen is shown by its simfile id.
+    let other = json(&[
+        "motor",
+        "show",
+        "5f4294d20002e90000000442",
+        "--motor-dir",
+        folder,
+        "--json",
+    ]);
+    assert!(
+        other["source"]
+            .as_str()
+            .expect("source")
+            .ends_with("K828_5f4294d20002e90000000442.rse"),
+        "{other}"
+    );
+}
+
 /// `tipoff run --pads`: a bad list is refused before any session opens, naming the pad.
 #[test]
 fn run_pads_bad_lists_refused_naming_the_pad() {
