@@ -342,6 +342,9 @@ pub struct PadView {
     pub motor: String,
     /// Motor manufacturer (text).
     pub motor_manufacturer: String,
+    /// The motor's ejection delay as the advice names it (`5` of `C6-5`, `P` plugged; empty:
+    /// none named; text).
+    pub motor_delay: String,
     /// Age of the advice now (s): its age when sent plus the time since it arrived.
     pub age_s: Option<f64>,
     /// Seconds since the node was last heard from (advice or status).
@@ -372,6 +375,13 @@ pub struct PadView {
     pub node_state: Option<&'static str>,
     /// The node's last error (text).
     pub last_error: String,
+    /// The verdict on the last flight card the node judged: `accepted`, `refused`, empty for
+    /// none yet (its status).
+    pub card_verdict: String,
+    /// Why the last card was refused, kept by the node until a card is accepted (text).
+    pub card_error: String,
+    /// What the card in force was accepted despite (text).
+    pub card_warning: String,
     /// The newest wind sample of the key the node's advice used (its `wind_origin`: the pad's
     /// own or the site's); before the node says, the pad's own while fresh, else the site's.
     pub wind: Option<WindView>,
@@ -642,6 +652,7 @@ impl PadState {
             rocket: a.map(|a| a.rocket.clone()).unwrap_or_default(),
             motor: a.map(|a| a.motor.clone()).unwrap_or_default(),
             motor_manufacturer: a.map(|a| a.motor_manufacturer.clone()).unwrap_or_default(),
+            motor_delay: a.map(|a| a.motor_delay.clone()).unwrap_or_default(),
             age_s,
             received_age_s,
             reasons,
@@ -657,6 +668,9 @@ impl PadState {
             wind_origin: a.map(|a| a.wind_origin.clone()).unwrap_or_default(),
             node_state: status.map(|s| s.state.as_str()),
             last_error: status.map(|s| s.last_error.clone()).unwrap_or_default(),
+            card_verdict: status.map(|s| s.card_verdict.clone()).unwrap_or_default(),
+            card_error: status.map(|s| s.card_error.clone()).unwrap_or_default(),
+            card_warning: status.map(|s| s.card_warning.clone()).unwrap_or_default(),
             wind: {
                 let (track, key) = self.shown_wind(now, ctx);
                 track.view(now, key)

@@ -14,7 +14,8 @@ dashboard are its clients, as in the README's field). Checks:
      --config) and the landing point of the node's preview, with the node's inside/outside
      verdict for that seq; pad2's page (wind from the site's key `tipoff/<site>/wind`, the
      README's one anemometer; no field) shows that wind, its chart, and no field or verdict;
-  5. a gust above the critical wind turns pad1's tile GO -> NO-GO;
+  5. a refused flight card shows on pad2's tile until an accepted one; a gust above the
+     critical wind turns pad1's tile GO -> NO-GO;
   6. pad1's node killed (SIGKILL) -> its tile shows NO DATA within 2 s;
   7. the router stopped -> within 2 s the badge says "dashboard lost its router" and every tile
      NO DATA naming it, none blaming its node;
@@ -398,6 +399,31 @@ def main():
         driver.set_window_size(412, 915)
         driver.get(base + "/")
         wait_for("pad1 GO again", lambda: tile_state(driver, "pad1") == "go")
+
+        # 4d. A refused flight card on pad2 shows on its tile (the node's reason, as text) until
+        # an accepted card clears it.
+        card_pub = session.declare_publisher(f"tipoff/{SITE}/pad2/rocket",
+                                             encoding=zenoh.Encoding.APPLICATION_JSON)
+        card_bytes = list(open(xss_rocket, "rb").read())
+
+        def card_note():
+            return driver.execute_script(
+                "const n = document.querySelector(\"article.tile[data-pad='pad2'] .card-note\");"
+                "return n && !n.hidden ? n.textContent : '';"
+            )
+
+        def send_card(motor):
+            card_pub.put(json.dumps({"flyer": "B. Flyer", "rocket_file": "xss.toml",
+                                     "rocket": card_bytes, "motor": motor}))
+
+        refused = wait_for("the refused card on pad2's tile",
+                           lambda: send_card("Z9-99") or (card_note() if "Z9-99" in card_note() else None),
+                           period=0.5)
+        assert refused.startswith("Card refused: "), refused
+        assert driver.find_elements(By.TAG_NAME, "img") == [], "an <img> element was created"
+        wait_for("the accepted card clears it", lambda: send_card("") or card_note() == "",
+                 period=0.5)
+        checks.append(f"pad2's tile: '{refused}' until an accepted card cleared it")
         wind.gust["pad1"] = critical + 1.0
         t0 = time.monotonic()
         wait_for("pad1 NO-GO after the gust", lambda: tile_state(driver, "pad1") == "no-go")

@@ -91,6 +91,19 @@ const TIPOFF = (() => {
 
   const LABEL = { "go": "GO", "no-go": "NO-GO", "no-data": "NO DATA" };
 
+  // The motor as flyers name it: manufacturer, designation and delay ("Estes C6-5").
+  function motorName(p) {
+    if (!p.motor) return "—";
+    return (p.motor_manufacturer ? p.motor_manufacturer + " " : "") + p.motor + (p.motor_delay ? "-" + p.motor_delay : "");
+  }
+
+  // The flight card's fate: the refusal while the node keeps it, else what it was accepted despite.
+  function cardNote(p) {
+    if (p.card_error) return { cls: "card-refused", text: "Card refused: " + p.card_error };
+    if (p.card_warning) return { cls: "card-warning", text: "Card accepted despite: " + p.card_warning };
+    return null;
+  }
+
   function setReasons(ul, reasons) {
     clear(ul);
     for (const r of reasons) ul.appendChild(el("li", null, String(r)));
@@ -107,5 +120,5 @@ const TIPOFF = (() => {
     node.dataset.state = cls;
   }
 
-  return { LINK_LOST_S, PAD_RE, el, svg, clear, num, fmt, cardinal, bearing, connect, judge, LABEL, setReasons, setConn };
+  return { LINK_LOST_S, PAD_RE, el, svg, clear, num, fmt, cardinal, bearing, connect, judge, LABEL, setReasons, setConn, motorName, cardNote };
 })();

@@ -275,10 +275,12 @@
     row("Advice", d.seq === null ? "none received" : "#" + d.seq + ", " + (j.age === null ? "" : j.age.toFixed(1) + " s old") + ", node says " + (d.advice_go ? "GO" : "NO-GO"));
     row("Advice's wind", T.fmt(d.wind_speed_mps, 1, " m/s") + " from " + T.bearing(d.wind_from_deg) + ", gust " + T.fmt(d.gust_mps, 1, " m/s") + ", " + (d.wind_samples ?? "—") + " samples, newest " + T.fmt(d.wind_age_s, 1, " s") + " old at compute" + (d.wind_source || d.wind_origin ? ", from " + (d.wind_source || "an unnamed source") + " (" + (d.wind_origin || "?") + ")" : ""));
     row("Rocket", (d.rocket || "—") + ", launcher " + T.fmt(d.launcher_m, 2, " m") + ", margin " + T.fmt(d.static_margin_cal, 2, " cal") + ", apogee tilted " + T.fmt(d.ymax_tilted_m, 0, " m"));
-    row("Motor", (d.motor ? (d.motor_manufacturer ? d.motor_manufacturer + " " : "") + d.motor : "—") + (T.num(d.motor_age_s) ? (d.motor_age_s < 0 ? " (configured default)" : ", selected " + d.motor_age_s.toFixed(0) + " s before the advice") : ""));
+    row("Motor", T.motorName(d) + (T.num(d.motor_age_s) ? (d.motor_age_s < 0 ? " (configured default)" : ", selected " + d.motor_age_s.toFixed(0) + " s before the advice") : ""));
     const s = d.status;
     row("Node", s ? s.state + ", up " + T.fmt(s.uptime_s, 0, " s") + ", " + s.wind_received + " wind samples, " + s.bad_inputs + " bad, status " + T.fmt(s.received_age_s, 1, " s") + " ago" : "no status received");
     row("Last error", (s && s.last_error) || "none");
+    const note = T.cardNote(d);
+    row("Flight card", (d.card_verdict || "none received yet") + (note ? "; " + note.text : ""));
     // Each source the node hears: text only (the node escaped the names; textContent shows them).
     for (const w of (s && s.wind_sources) || []) {
       row("Wind source " + (w.source || "(unnamed)") + " (" + w.origin + ")",

@@ -41,9 +41,12 @@
     root.appendChild(verdict);
     const reasons = T.el("ul", "reasons");
     root.appendChild(reasons);
+    const card = T.el("p", "card-note");
+    card.hidden = true;
+    root.appendChild(card);
     const dl = T.el("dl", "facts");
     const parts = {
-      root, age, verdict, reasons,
+      root, age, verdict, reasons, card,
       tilt: fact(dl, "Tilt", "tilt"),
       azimuth: fact(dl, "Toward", "azimuth"),
       gust: fact(dl, "Gust / critical", "gust"),
@@ -78,7 +81,11 @@
     const wind = T.num(p.wind_speed_mps) ? T.fmt(p.wind_speed_mps, 1, " m/s") + " from " + T.bearing(p.wind_from_deg) : "—";
     parts.wind.textContent = wind;
     parts.rocket.textContent = p.rocket || "—";
-    parts.motor.textContent = p.motor ? (p.motor_manufacturer ? p.motor_manufacturer + " " : "") + p.motor : "—";
+    parts.motor.textContent = T.motorName(p);
+    const note = T.cardNote(p);
+    parts.card.hidden = !note;
+    parts.card.className = "card-note" + (note ? " " + note.cls : "");
+    parts.card.textContent = note ? note.text : "";
     const top = Math.max(p.critical_wind_mps || 0, p.site_limit_mps || 0, p.gust_mps || 0) * 1.25 || 1;
     parts.fill.style.width = (100 * Math.min(1, (p.gust_mps || 0) / top)).toFixed(1) + "%";
     parts.mark.style.left = "calc(" + (100 * Math.min(1, (p.critical_wind_mps || 0) / top)).toFixed(1) + "% - 2px)";

@@ -674,3 +674,48 @@ async fn dashboard_tells_its_lost_router_from_a_silent_node() {
         let _ = n.stop().await;
     }
 }
+
+/// A refused flight card is shown where people look (issue 23, item 4's tile): the pad's tile
+/// carries the node's card_error (as text) with card_verdict "refused", and a later accepted
+/// card clears it.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dashboard_tile_shows_a_refused_card_until_one_is_accepted() {
+    use tipoff_msgs::FlightCard;
+    let c = config("pad1");
+    let text = std::fs::read(&c.rocket).expect("rocket file");
+    let rig = rig(&c).await;
+    let addr = rig.dash.http_addr();
+    let cards = zt::declare_publisher::<FlightCard>(
+        &rig.anemometer,
+        keys::key(SITE, "pad1", Topic::Rocket),
+        Encoding::Json,
+    )
+    .await
+    .expect("card publisher");
+    assert!(zt::wait_for_subscriber(&cards, Duration::from_secs(10)).await);
+    let put = |card: FlightCard| {
+        let bytes = Encoding::Json.encode(&card).expect("encodes");
+        let p = &cards;
+        async move { p.put(bytes).await.expect("put card") }
+    };
+    rig.send(2.0, 270.0, 2.5).await;
+    until(addr, "pad1", "an advice", |p| p["seq"].is_u64()).await;
+    put(FlightCard::new("A. Flyer", "r.toml", text.clone()).with_motor("Z9-99")).await;
+    let p = until(addr, "pad1", "the refusal on the tile", |p| {
+        p["card_verdict"] == "refused"
+    })
+    .await;
+    let error = p["card_error"].as_str().expect("a string");
+    assert!(
+        error.contains("Z9-99"),
+        "the refusal names the motor: {error}"
+    );
+    put(FlightCard::new("A. Flyer", "r.toml", text)).await;
+    let p = until(addr, "pad1", "the accepted card", |p| {
+        p["card_verdict"] == "accepted"
+    })
+    .await;
+    assert_eq!(p["card_error"], "", "cleared by the accepted card: {p}");
+    drop(cards);
+    rig.close().await;
+}
