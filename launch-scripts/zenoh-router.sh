@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Starts the launch field's Zenoh router: a tipoff pad node in Zenoh router mode, which the other
-# pads' nodes (peers or clients) and the dashboards connect to.
+# Starts the launch field's Zenoh router, which the pads' nodes (peers or clients), the
+# anemometers and the dashboards connect to: `tipoff run --mode router`, a router only (no pad,
+# no advisor) unless `--pad NAME` makes it that pad's node as well.
 #
 #   launch-scripts/zenoh-router.sh                       # listens on tcp/127.0.0.1:7447
 #   TIPOFF_ROUTER_LISTEN=tcp/192.168.1.10:7447 launch-scripts/zenoh-router.sh --pad pad1

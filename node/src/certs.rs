@@ -181,6 +181,36 @@ impl Ca {
         &self.name
     }
 
+    /// The CA that `tipoff certs` wrote before: its certificate `cert_pem` and private key
+    /// `key_pem`, checked to belong together and to be a CA's, with its lifetime (device
+    /// certificates it signs must not outlive it). `what` names the files in errors.
+    pub fn load(cert_pem: &str, key_pem: &str, what: &str) -> Result<(Self, Validity)> {
+        let key = KeyPair::from_pem(key_pem)
+            .map_err(|e| Error::Certs(format!("{what}: the CA key does not parse: {e}")))?;
+        let info = CertInfo::from_pem(cert_pem, what)?;
+        if !info.is_ca {
+            return Err(Error::Certs(format!(
+                "{what}: {:?} is not a CA certificate",
+                info.common_name
+            )));
+        }
+        if info.public_key_raw.as_slice() != key.public_key_raw() {
+            return Err(Error::Certs(format!(
+                "{what}: the CA key is not the key of the CA certificate {:?}",
+                info.common_name
+            )));
+        }
+        let issuer = Issuer::from_ca_cert_pem(cert_pem, key)
+            .map_err(|e| Error::Certs(format!("{what}: reading the CA certificate: {e}")))?;
+        let ca = Ca {
+            issuer,
+            cert_pem: cert_pem.to_string(),
+            key_pem: key_pem.to_string(),
+            name: info.common_name.clone(),
+        };
+        Ok((ca, info.validity))
+    }
+
     /// A certificate for the device `name` (its common name) carrying `sans` (host names, or
     /// IP addresses), valid for `validity`, with a new key.
     pub fn issue(&self, name: &str, sans: &[String], validity: Validity) -> Result<Issued> {
@@ -205,6 +235,59 @@ impl Ca {
             cert_pem: cert.pem(),
             key_pem: key.serialize_pem(),
         })
+    }
+}
+
+/// What a certificate says about itself (read with x509-parser).
+#[derive(Clone, Debug)]
+pub struct CertInfo {
+    /// The subject's common name (a device's name; empty when it has none).
+    pub common_name: String,
+    /// When it is valid.
+    pub validity: Validity,
+    /// Whether it is a CA's (basic constraints CA).
+    pub is_ca: bool,
+    /// Its public key (the subject public key bit string).
+    pub public_key_raw: Vec<u8>,
+}
+
+impl CertInfo {
+    /// The first certificate of the PEM text `pem`; `what` names it in errors.
+    pub fn from_pem(pem: &str, what: &str) -> Result<Self> {
+        let bad = |e: String| Error::Certs(format!("{what}: not a PEM certificate: {e}"));
+        let (_, pem) =
+            x509_parser::pem::parse_x509_pem(pem.as_bytes()).map_err(|e| bad(e.to_string()))?;
+        let cert = pem.parse_x509().map_err(|e| bad(e.to_string()))?;
+        let common_name = cert
+            .subject()
+            .iter_common_name()
+            .next()
+            .and_then(|cn| cn.as_str().ok())
+            .unwrap_or_default()
+            .to_string();
+        let is_ca = cert
+            .basic_constraints()
+            .ok()
+            .flatten()
+            .is_some_and(|b| b.value.ca);
+        Ok(CertInfo {
+            common_name,
+            validity: Validity {
+                not_before: cert.validity().not_before.to_datetime(),
+                not_after: cert.validity().not_after.to_datetime(),
+            },
+            is_ca,
+            public_key_raw: cert.public_key().subject_public_key.data.to_vec(),
+        })
+    }
+
+    /// [`CertInfo::from_pem`] of the file `path`.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::from_pem(&text, &path.display().to_string())
     }
 }
 
@@ -273,23 +356,8 @@ pub fn write_field(
     ca_validity: Validity,
     device_validity: Validity,
 ) -> Result<Written> {
-    if devices.is_empty() {
-        return Err(Error::Certs("give at least one --device NAME".into()));
-    }
-    for (i, d) in devices.iter().enumerate() {
-        validate_name("device", d)?;
-        if devices[..i].contains(d) {
-            return Err(Error::Certs(format!("device {d:?} given twice")));
-        }
-    }
-    if device_validity.not_after > ca_validity.not_after {
-        return Err(Error::Certs(format!(
-            "device certificates would outlive the CA ({} > {}): shorten --days or lengthen \
-             --ca-days",
-            rfc3339(device_validity.not_after),
-            rfc3339(ca_validity.not_after)
-        )));
-    }
+    check_devices(devices)?;
+    check_lifetimes(ca_validity, device_validity)?;
     std::fs::create_dir_all(out).map_err(|e| Error::Io {
         path: out.to_path_buf(),
         message: e.to_string(),
@@ -304,17 +372,118 @@ pub fn write_field(
     if let Some(existing) = targets.iter().find(|p| p.exists()) {
         return Err(Error::Certs(format!(
             "{} exists: not overwritten (a new CA orphans every certificate the old one \
-             signed); choose another --out, or remove the folder to reissue the whole field",
-            existing.display()
+             signed); to add a device under the existing CA: tipoff certs --out {} --add NAME; \
+             to reissue the whole field, choose another --out",
+            existing.display(),
+            out.display()
         )));
     }
+    // A bad --san is refused before anything is written.
+    CertificateParams::new(sans.to_vec())
+        .map_err(|e| Error::Certs(format!("--san {sans:?}: {e}")))?;
     let ca = Ca::new(ca_name, ca_validity)?;
-    let issued = devices
-        .iter()
-        .map(|d| ca.issue(d, sans, device_validity))
-        .collect::<Result<Vec<_>>>()?;
     write_new(&ca_cert, ca.cert_pem(), 0o644)?;
     write_new(&ca_key, ca.key_pem(), 0o600)?;
+    let written = issue_devices(out, &ca, devices, sans, device_validity)?;
+    Ok(Written {
+        ca_cert,
+        ca_key,
+        devices: written,
+        sans: sans.to_vec(),
+        ca_not_after: rfc3339(ca_validity.not_after),
+        device_not_after: rfc3339(device_validity.not_after),
+    })
+}
+
+/// Adds a certificate per device in `out` under the CA already there (`ca.pem`, `ca.key`, as
+/// [`write_field`] wrote them): a fifth anemometer without reissuing the field. Refuses a device
+/// whose files exist (nothing is overwritten, nothing written then), and device certificates
+/// that would outlive the CA.
+pub fn add_devices(
+    out: &Path,
+    devices: &[String],
+    sans: &[String],
+    device_validity: Validity,
+) -> Result<Written> {
+    check_devices(devices)?;
+    let ca_cert = out.join(CA_CERT_FILE);
+    let ca_key = out.join(CA_KEY_FILE);
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| {
+            Error::Certs(format!(
+                "{}: {e} (--add signs with the CA `tipoff certs --out {}` wrote there)",
+                p.display(),
+                out.display()
+            ))
+        })
+    };
+    let (ca, ca_validity) = Ca::load(
+        &read(&ca_cert)?,
+        &read(&ca_key)?,
+        &format!("{} and {}", ca_cert.display(), ca_key.display()),
+    )?;
+    check_lifetimes(ca_validity, device_validity)?;
+    let existing: Vec<String> = devices
+        .iter()
+        .flat_map(|d| [out.join(format!("{d}.pem")), out.join(format!("{d}.key"))])
+        .filter(|p| p.exists())
+        .map(|p| p.display().to_string())
+        .collect();
+    if !existing.is_empty() {
+        return Err(Error::Certs(format!(
+            "{} exist{}: not overwritten (nothing written); remove a device's files to reissue it",
+            existing.join(", "),
+            if existing.len() == 1 { "s" } else { "" }
+        )));
+    }
+    let written = issue_devices(out, &ca, devices, sans, device_validity)?;
+    Ok(Written {
+        ca_cert,
+        ca_key,
+        devices: written,
+        sans: sans.to_vec(),
+        ca_not_after: rfc3339(ca_validity.not_after),
+        device_not_after: rfc3339(device_validity.not_after),
+    })
+}
+
+fn check_devices(devices: &[String]) -> Result<()> {
+    if devices.is_empty() {
+        return Err(Error::Certs("give at least one --device NAME".into()));
+    }
+    for (i, d) in devices.iter().enumerate() {
+        validate_name("device", d)?;
+        if devices[..i].contains(d) {
+            return Err(Error::Certs(format!("device {d:?} given twice")));
+        }
+    }
+    Ok(())
+}
+
+fn check_lifetimes(ca_validity: Validity, device_validity: Validity) -> Result<()> {
+    if device_validity.not_after > ca_validity.not_after {
+        return Err(Error::Certs(format!(
+            "device certificates would outlive the CA ({} > {}): shorten --days or lengthen \
+             --ca-days",
+            rfc3339(device_validity.not_after),
+            rfc3339(ca_validity.not_after)
+        )));
+    }
+    Ok(())
+}
+
+/// Issues every device's certificate, then writes them all (`<name>.pem`, `<name>.key` 0600).
+fn issue_devices(
+    out: &Path,
+    ca: &Ca,
+    devices: &[String],
+    sans: &[String],
+    validity: Validity,
+) -> Result<Vec<WrittenDevice>> {
+    let issued = devices
+        .iter()
+        .map(|d| ca.issue(d, sans, validity))
+        .collect::<Result<Vec<_>>>()?;
     let mut written = Vec::new();
     for (d, i) in devices.iter().zip(issued) {
         let cert = out.join(format!("{d}.pem"));
@@ -327,14 +496,7 @@ pub fn write_field(
             key,
         });
     }
-    Ok(Written {
-        ca_cert,
-        ca_key,
-        devices: written,
-        sans: sans.to_vec(),
-        ca_not_after: rfc3339(ca_validity.not_after),
-        device_not_after: rfc3339(device_validity.not_after),
-    })
+    Ok(written)
 }
 
 #[cfg(test)]
@@ -408,6 +570,108 @@ mod tests {
         .expect_err("ca.pem exists")
         .to_string();
         assert!(again.contains("ca.pem exists"), "{again}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn added_devices_are_signed_by_the_existing_ca_and_nothing_is_overwritten() {
+        let dir = std::env::temp_dir().join(format!("tipoff-certs-add-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let sans: Vec<String> = DEFAULT_SANS.iter().map(|s| s.to_string()).collect();
+        let first = write_field(
+            &dir,
+            "myclub-field-ca",
+            &["anemometer-1".into()],
+            &sans,
+            Validity::days_from_now(DEFAULT_CA_DAYS),
+            Validity::days_from_now(DEFAULT_DEVICE_DAYS),
+        )
+        .expect("the field");
+        let ca_before = std::fs::read(&first.ca_cert).expect("ca.pem");
+        let anem1_before = std::fs::read(&first.devices[0].cert).expect("anemometer-1.pem");
+        let added = add_devices(
+            &dir,
+            &["anemometer-5".into()],
+            &sans,
+            Validity::days_from_now(DEFAULT_DEVICE_DAYS),
+        )
+        .expect("added");
+        assert_eq!(added.devices.len(), 1);
+        // X.509 keeps whole seconds.
+        assert_eq!(added.ca_not_after[..19], first.ca_not_after[..19]);
+        // The CA and the first device are as they were; the new one is the CA's.
+        assert_eq!(std::fs::read(&first.ca_cert).expect("ca.pem"), ca_before);
+        assert_eq!(
+            std::fs::read(&first.devices[0].cert).expect("pem"),
+            anem1_before
+        );
+        let ca_pem = String::from_utf8(ca_before).expect("utf-8");
+        let ca_der = x509_parser::pem::parse_x509_pem(ca_pem.as_bytes())
+            .expect("pem")
+            .1;
+        let ca_cert = ca_der.parse_x509().expect("ca");
+        let text = std::fs::read_to_string(&added.devices[0].cert).expect("new pem");
+        let new_der = x509_parser::pem::parse_x509_pem(text.as_bytes())
+            .expect("pem")
+            .1;
+        let new_cert = new_der.parse_x509().expect("cert");
+        new_cert
+            .verify_signature(Some(ca_cert.public_key()))
+            .expect("the existing CA signed anemometer-5");
+        let info = CertInfo::from_pem(&text, "anemometer-5.pem").expect("info");
+        assert_eq!(info.common_name, "anemometer-5");
+        assert!(!info.is_ca);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&added.devices[0].key)
+                .expect("key")
+                .permissions()
+                .mode()
+                & 0o777;
+            assert_eq!(mode, 0o600);
+        }
+        // Adding an existing name again writes nothing and names the file.
+        let e = add_devices(
+            &dir,
+            &["anemometer-6".into(), "anemometer-1".into()],
+            &sans,
+            Validity::days_from_now(DEFAULT_DEVICE_DAYS),
+        )
+        .expect_err("anemometer-1 exists")
+        .to_string();
+        assert!(
+            e.contains("anemometer-1.pem") && e.contains("not overwritten"),
+            "{e}"
+        );
+        assert!(
+            !dir.join("anemometer-6.pem").exists(),
+            "written before the refusal"
+        );
+        // Longer than the CA: refused.
+        let e = add_devices(
+            &dir,
+            &["anemometer-7".into()],
+            &sans,
+            Validity::days_from_now(DEFAULT_CA_DAYS + 10),
+        )
+        .expect_err("outlives")
+        .to_string();
+        assert!(e.contains("outlive the CA"), "{e}");
+        // A folder without a CA: named.
+        let empty = dir.join("empty");
+        std::fs::create_dir_all(&empty).expect("dir");
+        let e = add_devices(&empty, &["x".into()], &sans, Validity::days_from_now(1))
+            .expect_err("no CA")
+            .to_string();
+        assert!(e.contains("ca.pem"), "{e}");
+        // A key that is not the CA's: refused.
+        std::fs::copy(&first.ca_cert, empty.join(CA_CERT_FILE)).expect("copy");
+        std::fs::copy(&first.devices[0].key, empty.join(CA_KEY_FILE)).expect("copy");
+        let e = add_devices(&empty, &["x".into()], &sans, Validity::days_from_now(1))
+            .expect_err("a wrong key")
+            .to_string();
+        assert!(e.contains("not the key of the CA"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

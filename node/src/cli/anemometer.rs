@@ -216,7 +216,7 @@ pub fn run(args: AnemometerArgs) -> anyhow::Result<ExitCode> {
     super::runtime()?.block_on(async move {
         let out = match args.transport {
             Transport::Zenoh => {
-                let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
+                let session = zt::open_retrying(&args.zenoh.settings(), Role::Client).await?;
                 let publisher =
                     zt::declare_publisher::<WindSample>(&session, key.clone(), args.encoding)
                         .await?;

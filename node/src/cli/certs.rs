@@ -14,12 +14,27 @@ pub struct CertsArgs {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// The CA's name (its certificate's common name), e.g. "myclub-field-ca".
-    #[arg(long, value_name = "NAME")]
-    pub ca: String,
+    #[arg(long, value_name = "NAME", required_unless_present = "add")]
+    pub ca: Option<String>,
     /// A device (its certificate's common name, the name the ACL knows), e.g. anemometer-1,
     /// range-safety, node-pad1, router, dashboard (repeatable, or several after one flag).
-    #[arg(long = "device", value_name = "NAME", num_args = 1.., required = true)]
+    #[arg(
+        long = "device",
+        value_name = "NAME",
+        num_args = 1..,
+        required_unless_present = "add",
+        conflicts_with = "add"
+    )]
     pub devices: Vec<String>,
+    /// Add these devices under the CA already in --out (its ca.pem and ca.key), writing only
+    /// their files: a new anemometer without reissuing the field.
+    #[arg(
+        long = "add",
+        value_name = "NAME",
+        num_args = 1..,
+        conflicts_with_all = ["ca", "ca_days"]
+    )]
+    pub add: Vec<String>,
     /// Host name or IP address a device is reached at, put in every device certificate
     /// (repeatable) [default: localhost and 127.0.0.1].
     #[arg(long = "san", value_name = "HOST")]
@@ -63,19 +78,26 @@ pub fn run(a: &CertsArgs) -> anyhow::Result<()> {
     } else {
         a.sans.clone()
     };
-    let w = certs::write_field(
-        &a.out,
-        &a.ca,
-        &a.devices,
-        &sans,
-        ca_validity,
-        device_validity,
-    )?;
+    let w = match &a.ca {
+        _ if !a.add.is_empty() => certs::add_devices(&a.out, &a.add, &sans, device_validity)?,
+        Some(ca) => {
+            certs::write_field(&a.out, ca, &a.devices, &sans, ca_validity, device_validity)?
+        }
+        None => anyhow::bail!("--ca NAME is required (or --add NAME to add a device)"),
+    };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&w)?);
         return Ok(());
     }
-    println!("CA {:?} until {}:", a.ca, w.ca_not_after);
+    if !a.add.is_empty() {
+        println!("under the existing CA (until {}):", w.ca_not_after);
+    } else {
+        println!(
+            "CA {:?} until {}:",
+            a.ca.as_deref().unwrap_or(""),
+            w.ca_not_after
+        );
+    }
     println!("  {}  (every device: --tls-ca)", w.ca_cert.display());
     println!(
         "  {}  (0600; signs certificates for any name: keep it OFF the field network)",

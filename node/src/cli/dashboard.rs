@@ -121,7 +121,7 @@ pub fn run(args: DashboardArgs) -> anyhow::Result<ExitCode> {
         None
     };
     super::runtime()?.block_on(async move {
-        let session = zt::open(&args.zenoh.settings(), Role::Client).await?;
+        let session = zt::open_retrying(&args.zenoh.settings(), Role::Client).await?;
         let foxglove = match args.foxglove {
             Some(addr) => Some(FoxgloveServer::start(addr).await?),
             None => None,

@@ -42,6 +42,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the pad node: wind, motor and flight cards in, launch advice out, over Zenoh.
     Run(run::RunArgs),
+    /// Run the field's Zenoh router only (no pad, no advisor): TLS, access control by name.
+    Router(run::RouterArgs),
     /// Read a field anemometer (NMEA, Gill, Tempest, Ecowitt) and publish its wind.
     Anemometer(anemometer::AnemometerArgs),
     /// Publish to a node: a wind sample, a motor selection, or a flight card (`pub rocket FILE`).
@@ -98,6 +100,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
     crate::logging::init();
     match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Router(args) => run::router(args),
         Command::Dashboard(args) => dashboard::run(args),
         Command::Anemometer(args) => anemometer::run(args),
         Command::Pub(cmd) => harness::run_pub(cmd),

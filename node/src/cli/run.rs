@@ -1,4 +1,6 @@
 //! `tipoff run`: the pad node, until SIGINT or SIGTERM; `--demo` adds a synthetic anemometer.
+//! `tipoff router` (and `run --mode router` without `--pad`/`--pads`): the field's router only,
+//! serving no pad.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,9 +24,10 @@ pub const DEMO_WIND_PERIOD_S: f64 = 0.5;
 /// Arguments of `tipoff run`.
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// Node config file (TOML); every key is documented in config/node.toml.
-    #[arg(long, value_name = "FILE", default_value = DEFAULT_CONFIG_PATH)]
-    pub config: PathBuf,
+    /// Node config file (TOML); every key is documented in config/node.toml
+    /// [default: config/node.toml].
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
     /// Also run a synthetic gusty anemometer over Zenoh in this process, and print the advice
     /// live as a table.
     #[arg(long)]
@@ -58,10 +61,108 @@ pub struct RunArgs {
     pub ros_args: Option<Vec<String>>,
 }
 
+/// Arguments of `tipoff router`.
+#[derive(Args, Debug)]
+pub struct RouterArgs {
+    /// Stop after this many seconds (default: run until SIGINT or SIGTERM).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration_s: Option<f64>,
+    /// Zenoh flags (`--mode` may only be router; `--site` and `--pad` are not used).
+    #[command(flatten)]
+    pub zenoh: ZenohArgs,
+}
+
+/// Runs `tipoff router`: a Zenoh router (with the `--zenoh-config` file's access control, the
+/// TLS flags' certificates) and nothing else — no advisor, no pad — until SIGINT or SIGTERM.
+pub fn router(args: RouterArgs) -> anyhow::Result<ExitCode> {
+    if let Some(m) = args.zenoh.mode
+        && m != ZenohMode::Router
+    {
+        anyhow::bail!("tipoff router: --mode must be router, got {}", m.as_str());
+    }
+    if args.zenoh.pad.is_some() {
+        anyhow::bail!("tipoff router serves no pad: run `tipoff run --pad NAME` for a pad node");
+    }
+    let mut settings = args.zenoh.settings();
+    settings.mode = Some(ZenohMode::Router);
+    serve_router(settings, duration(args.duration_s)?)
+}
+
+fn duration(d: Option<f64>) -> anyhow::Result<Option<Duration>> {
+    match d {
+        Some(d) if d.is_finite() && d > 0.0 => Ok(Some(Duration::from_secs_f64(d))),
+        Some(d) => anyhow::bail!("--duration-s must be > 0 s, got {d}"),
+        None => Ok(None),
+    }
+}
+
+/// The router of `settings` until the shutdown signal.
+fn serve_router(
+    mut settings: ZenohSettings,
+    duration: Option<Duration>,
+) -> anyhow::Result<ExitCode> {
+    if settings.listen.is_empty() && settings.config_file.is_none() {
+        settings.listen = vec![zt::default_endpoint(&settings).to_string()];
+    }
+    settings.listen = zt::resolve_ephemeral_ports(&settings.listen)?;
+    super::runtime()?.block_on(async move {
+        let session = zt::open(&settings, Role::Node).await?;
+        let listen = match settings.listen.as_slice() {
+            [] => "the --zenoh-config file's endpoints".to_string(),
+            l => l.join(", "),
+        };
+        tracing::info!(
+            zid = %session.zid(),
+            tls = settings.tls_on(),
+            "router listening on {listen}, serving no pad"
+        );
+        shutdown_signal(duration).await;
+        session
+            .close()
+            .await
+            .map_err(|e| anyhow::anyhow!("closing the router session: {e}"))
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Runs `tipoff run`.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let mut config = NodeConfig::from_file(&args.config)
-        .with_context(|| format!("reading the node config {}", args.config.display()))?;
+    let router_only = args.zenoh.mode == Some(ZenohMode::Router)
+        && args.zenoh.pad.is_none()
+        && args.pads.is_empty()
+        && !args.demo;
+    let config_path = args
+        .config
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_CONFIG_PATH));
+    if router_only {
+        // A router that is only a router (issue 23): no advisor, no pad, no tile. The config
+        // is read for its [zenoh] only, and only when given or present.
+        let mut settings = if args.config.is_some() || config_path.exists() {
+            NodeConfig::from_file(&config_path)
+                .with_context(|| format!("reading the node config {}", config_path.display()))?
+                .zenoh
+        } else {
+            ZenohSettings::default()
+        };
+        settings.apply(&args.zenoh.settings());
+        tracing::info!(
+            "--mode router without --pad or --pads: a router only, serving no pad \
+             (`tipoff router` is the same; give --pad NAME to serve a pad as well)"
+        );
+        return serve_router(settings, duration(args.duration_s)?);
+    }
+    let mut config = NodeConfig::from_file(&config_path).with_context(|| {
+        format!(
+            "reading the node config {}{}",
+            config_path.display(),
+            if args.config.is_none() {
+                " (the default: run from the repo's folder, or give --config FILE)"
+            } else {
+                ""
+            }
+        )
+    })?;
     if args.zenoh.site.is_some() {
         config.site = args.zenoh.site()?;
     }
@@ -82,18 +183,13 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     config
         .check_pads()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.config.display()))?;
+        .map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if args.demo && args.zenoh.listen.is_empty() && config.zenoh.config_file.is_none() {
         // The demo must not collide with a node already on the default port.
         let proto = if config.zenoh.tls_on() { "tls" } else { "tcp" };
         config.zenoh.listen = vec![format!("{proto}/127.0.0.1:0")];
     }
-    if let Some(d) = args.duration_s
-        && !(d.is_finite() && d > 0.0)
-    {
-        anyhow::bail!("--duration-s must be > 0 s, got {d}");
-    }
-    let duration = args.duration_s.map(Duration::from_secs_f64);
+    let duration = duration(args.duration_s)?;
     super::runtime()?.block_on(async move {
         if args.demo {
             demo(config, args.dashboard_http, shutdown_signal(duration)).await

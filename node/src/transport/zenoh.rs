@@ -87,10 +87,14 @@ pub fn zenoh_config(settings: &ZenohSettings, role: Role) -> Result<zenoh::Confi
         c.insert_json5("mode", &format!("\"{}\"", m.as_str()))
             .map_err(cfg_err)?;
     }
-    if !settings.listen.is_empty() {
+    if mode == Some(ZenohMode::Client) {
+        // A client listens nowhere: the config's `listen` (config/node.toml's tcp/ one) is for
+        // peer and router mode, and must not stop a TLS client (issue 23).
+        c.insert_json5("listen/endpoints", "[]").map_err(cfg_err)?;
+    } else if !settings.listen.is_empty() {
         c.insert_json5("listen/endpoints", &json_list(&settings.listen))
             .map_err(cfg_err)?;
-    } else if !file && mode != Some(ZenohMode::Client) {
+    } else if !file {
         let default = match role {
             Role::Node => vec![default_ep.clone()],
             Role::Client => vec![],
@@ -174,6 +178,9 @@ fn refuse_plain_tcp_listen(c: &zenoh::Config) -> Result<()> {
     let listen = c.get_json("listen/endpoints").unwrap_or_default();
     let mode = c.get_json("mode").unwrap_or_default();
     let mode = serde_json::from_str::<String>(&mode).unwrap_or_else(|_| "peer".into());
+    if mode == "client" {
+        return Ok(());
+    }
     let endpoints: Vec<serde_json::Value> = match serde_json::from_str(&listen) {
         // A list, or one list per mode ({"router": [...], "peer": [...], "client": [...]}).
         Ok(serde_json::Value::Array(a)) => a,
@@ -201,7 +208,78 @@ pub async fn open(settings: &ZenohSettings, role: Role) -> Result<Session> {
     let config = zenoh_config(settings, role)?;
     zenoh::open(config)
         .await
-        .map_err(|e| Error::zenoh("opening the session", e))
+        .map_err(|e| Error::zenoh("opening the session", without_source_paths(&e.to_string())))
+}
+
+/// First wait between two attempts of [`open_retrying`] (s).
+pub const RETRY_FIRST_S: f64 = 0.5;
+/// Longest wait between two attempts of [`open_retrying`] (s).
+pub const RETRY_MAX_S: f64 = 5.0;
+
+/// Opens a session, and in client mode keeps trying until the router answers: a field's boot
+/// order is not guaranteed, and zenoh gives up on a client's first failed connection. Each
+/// failure is one log line, "router tls/… not reachable yet, retrying in 0.5 s", the wait
+/// doubling up to [`RETRY_MAX_S`]. A bad config (a missing certificate file, a tcp/ listener
+/// beside TLS) fails at once; in peer and router mode zenoh itself retries its connects in the
+/// background, so this is [`open`] there.
+pub async fn open_retrying(settings: &ZenohSettings, role: Role) -> Result<Session> {
+    let config = zenoh_config(settings, role)?;
+    let mode = config.get_json("mode").unwrap_or_default();
+    if serde_json::from_str::<String>(&mode).ok().as_deref() != Some("client") {
+        return zenoh::open(config).await.map_err(|e| {
+            Error::zenoh("opening the session", without_source_paths(&e.to_string()))
+        });
+    }
+    let connect = config.get_json("connect/endpoints").unwrap_or_default();
+    let routers = serde_json::from_str::<Vec<String>>(&connect)
+        .map(|v| v.join(", "))
+        .unwrap_or(connect);
+    let mut wait = Duration::from_secs_f64(RETRY_FIRST_S);
+    let mut attempts = 0u32;
+    loop {
+        match zenoh::open(config.clone()).await {
+            Ok(s) => {
+                if attempts > 0 {
+                    info!(router = %routers, attempts = attempts + 1, "router reached");
+                }
+                return Ok(s);
+            }
+            Err(e) => {
+                attempts += 1;
+                warn!(
+                    "router {routers} not reachable yet, retrying in {:.1} s ({})",
+                    wait.as_secs_f64(),
+                    without_source_paths(&e.to_string())
+                );
+                tokio::time::sleep(wait).await;
+                wait = (wait * 2).min(Duration::from_secs_f64(RETRY_MAX_S));
+            }
+        }
+    }
+}
+
+/// A zenoh error's text without the source locations it carries (" at /…/orchestrator.rs:412."):
+/// a log line for the range, not for zenoh's developers.
+pub fn without_source_paths(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(" at ") {
+        let tail = &rest[i + 4..];
+        let end = tail.find(char::is_whitespace).unwrap_or(tail.len());
+        let word = tail[..end].trim_end_matches('.');
+        let is_location = word
+            .rsplit_once(':')
+            .is_some_and(|(file, line)| file.ends_with(".rs") && line.parse::<u32>().is_ok());
+        if is_location {
+            out.push_str(&rest[..i]);
+            rest = &tail[end..];
+        } else {
+            out.push_str(&rest[..i + 4]);
+            rest = tail;
+        }
+    }
+    out.push_str(rest);
+    out.trim_end().to_string()
 }
 
 /// Settings for an in-process peer listening on `tcp/127.0.0.1:0` and connecting to `connect`.
@@ -452,6 +530,9 @@ pub async fn start_node_pads(
         });
     }
     let mut settings = config.zenoh.clone();
+    if settings.mode == Some(ZenohMode::Client) {
+        settings.listen.clear();
+    }
     if settings.listen.is_empty()
         && settings.config_file.is_none()
         && settings.mode != Some(ZenohMode::Client)
@@ -459,7 +540,7 @@ pub async fn start_node_pads(
         settings.listen = vec![default_endpoint(&settings).to_string()];
     }
     settings.listen = resolve_ephemeral_ports(&settings.listen)?;
-    let session = open(&settings, Role::Node).await?;
+    let session = open_retrying(&settings, Role::Node).await?;
     let (stop_tx, stop_rx) = watch::channel(false);
     let mut tasks = Vec::new();
     // The node's own drivers' counters, read into every pad's status with its heartbeat.
@@ -516,6 +597,14 @@ pub async fn start_node_pads(
             return Err(e);
         }
     };
+    if client_mode(&settings) {
+        tasks.push(tokio::spawn(check_echo(
+            settings.clone(),
+            config.site.clone(),
+            config.served_pads(),
+            stop_rx.clone(),
+        )));
+    }
     let locators = settings.listen.clone();
     info!(
         site = %config.site,
@@ -532,6 +621,98 @@ pub async fn start_node_pads(
         pads,
         anemometers,
     })
+}
+
+/// How long a client-mode node waits for each pad's status to come back through the router
+/// ([`check_echo`]) (s): five heartbeats at the default 1 s.
+pub const ECHO_CHECK_S: f64 = 5.0;
+
+/// Whether `settings` (or its json5 file) make a client session.
+fn client_mode(settings: &ZenohSettings) -> bool {
+    match settings.mode {
+        Some(m) => m == ZenohMode::Client,
+        None => zenoh_config(settings, Role::Node)
+            .ok()
+            .and_then(|c| c.get_json("mode").ok())
+            .and_then(|m| serde_json::from_str::<String>(&m).ok())
+            .is_some_and(|m| m == "client"),
+    }
+}
+
+/// A client-mode node's check that the router passes its puts on: Zenoh does not tell a
+/// publisher that a router's access control dropped its puts (a node serving `--pads pad1,pad2`
+/// with `node-pad1`'s certificate loses pad2's advice silently), so a second session with the
+/// same settings listens for every served pad's status coming back through the router. A pad
+/// not heard back within [`ECHO_CHECK_S`] is a warning naming the pad and the certificate.
+async fn check_echo(
+    settings: ZenohSettings,
+    site: String,
+    pads: Vec<String>,
+    mut stop: watch::Receiver<bool>,
+) {
+    let cert = settings.tls_cert.as_ref().map(|p| {
+        crate::certs::CertInfo::from_file(p)
+            .map(|i| format!("certificate {:?}", i.common_name))
+            .unwrap_or_else(|_| format!("certificate {}", p.display()))
+    });
+    let session = match open(&settings, Role::Node).await {
+        Ok(s) => s,
+        Err(e) => {
+            warn!(error = %e, "the router check could not open its session");
+            return;
+        }
+    };
+    let sub = match session
+        .declare_subscriber(format!("{}/{site}/*/status", keys::ROOT))
+        .await
+    {
+        Ok(s) => s,
+        Err(e) => {
+            warn!(error = %e, "the router check could not subscribe");
+            let _ = session.close().await;
+            return;
+        }
+    };
+    let mut heard: Vec<String> = Vec::new();
+    let deadline = tokio::time::sleep(Duration::from_secs_f64(ECHO_CHECK_S));
+    tokio::pin!(deadline);
+    let stopped = loop {
+        if pads.iter().all(|p| heard.contains(p)) {
+            break false;
+        }
+        tokio::select! {
+            _ = &mut deadline => break false,
+            _ = stop.changed() => break true,
+            s = sub.recv_async() => match s {
+                Ok(s) => {
+                    if let Some(pad) = s.key_expr().as_str().split('/').nth(2)
+                        && pads.iter().any(|p| p == pad)
+                        && !heard.iter().any(|p| p == pad)
+                    {
+                        heard.push(pad.to_string());
+                    }
+                }
+                Err(_) => break true,
+            },
+        }
+    };
+    if !stopped {
+        let who = cert.as_deref().unwrap_or("this node");
+        for pad in pads.iter().filter(|p| !heard.contains(p)) {
+            warn!(
+                pad = %pad,
+                "{pad}: its status did not come back through the router within {ECHO_CHECK_S} s: \
+                 the router's access control may refuse {who} for {pad} (with \
+                 config/zenoh/field-acl.json5, a node serving several pads needs a name allowed \
+                 every pad, such as node-range)"
+            );
+        }
+        if !heard.is_empty() {
+            info!(pads = ?heard, "status comes back through the router");
+        }
+    }
+    drop(sub);
+    let _ = session.close().await;
 }
 
 /// Declares one pad's subscriptions, publishers and queryables on `session` and spawns its

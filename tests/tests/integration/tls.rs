@@ -18,7 +18,7 @@ use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
-use crate::common::{bounded, repo};
+use crate::common::{bounded, bounded_by, repo};
 
 const WAIT: Duration = Duration::from_secs(10);
 const SITE: &str = "field";
@@ -245,6 +245,115 @@ async fn field_ca_anemometer_moves_the_advice_intruder_cannot() {
         bounded("close", s.close()).await.expect("close");
     }
     bounded("node stops", node.stop()).await.expect("stop");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The field's router: a router-mode session with the shipped field ACL, showing `router`'s
+/// certificate, on a free `tls/` port.
+async fn tls_router(field: &Field) -> (Session, String) {
+    let ep = free("tls");
+    let (cert, key) = field.device("router");
+    let router = open(&ZenohSettings {
+        mode: Some(ZenohMode::Router),
+        listen: vec![ep.clone()],
+        config_file: Some(repo().join("config/zenoh/field-acl.json5")),
+        tls_ca: Some(field.ca_pem.clone()),
+        tls_cert: Some(cert),
+        tls_key: Some(key),
+        ..ZenohSettings::default()
+    })
+    .await;
+    (router, ep)
+}
+
+/// Issue 23 item 1: the README's field — a TLS router with the shipped ACL, a pad node and the
+/// anemometer its clients — carries the anemometer's wind on the SITE key
+/// (`tipoff/<site>/wind`, where `tipoff anemometer` publishes) to the pad; an intruder's on the
+/// same key is dropped.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn site_wind_reaches_a_pad_through_the_field_router() {
+    let dir = scratch("site-wind");
+    let field = Field::new(&dir, "field-ca");
+    let (router, ep) = tls_router(&field).await;
+    let connect = vec![ep];
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = PAD.into();
+    c.publish.heartbeat_s = 0.2;
+    c.zenoh = field.settings(
+        ZenohMode::Client,
+        field.device("node-pad1"),
+        &connect,
+        &field.ca_pem,
+    );
+    let node = bounded("the pad node", daemon::start(&c, NodeOptions::default()))
+        .await
+        .expect("the pad node starts as the router's client");
+    let client = |name: &str| {
+        field.settings(
+            ZenohMode::Client,
+            field.device(name),
+            &connect,
+            &field.ca_pem,
+        )
+    };
+    let anemometer = open(&client("anemometer-1")).await;
+    let intruder = open(&client("intruder")).await;
+    let dashboard = open(&client("dashboard")).await;
+    let advice = dashboard
+        .declare_subscriber(keys::key(SITE, PAD, Topic::Advice))
+        .await
+        .expect("subscriber");
+    let put_site = |session: &Session, wind: WindSample| {
+        let session = session.clone();
+        async move {
+            session
+                .put(
+                    keys::site_wind(SITE),
+                    Encoding::Json.encode(&wind).expect("encodes"),
+                )
+                .encoding(zt::zenoh_encoding::<WindSample>(Encoding::Json))
+                .congestion_control(zenoh::qos::CongestionControl::Block)
+                .await
+                .expect("put");
+        }
+    };
+    let wind = WindSample {
+        source: "anemometer-1".into(),
+        ..WindSample::new(3.25, 250.0)
+    };
+    let moved = bounded("the site wind at the pad, through the router", async {
+        loop {
+            put_site(&anemometer, wind.clone()).await;
+            if let Ok(a) = tokio::time::timeout(
+                Duration::from_millis(300),
+                next_advice(&advice, |a| a.wind_speed_mps == 3.25),
+            )
+            .await
+            {
+                break a;
+            }
+        }
+    })
+    .await;
+    assert_eq!(moved.wind_source, "anemometer-1", "{moved:?}");
+    let before = node.advisor().lock().expect("advisor").counters();
+    for _ in 0..10 {
+        put_site(&intruder, WindSample::new(9.5, 0.0)).await;
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let after = node.advisor().lock().expect("advisor").counters();
+    assert_eq!(
+        after.wind_received, before.wind_received,
+        "the intruder's site wind reached the advisor"
+    );
+    drop(advice);
+    for s in [anemometer, intruder, dashboard] {
+        bounded("close", s.close()).await.expect("close");
+    }
+    bounded("node stops", node.stop()).await.expect("stop");
+    bounded("router closes", router.close())
+        .await
+        .expect("close");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -540,5 +649,359 @@ async fn dashboard_over_https_with_the_field_certificates() {
 
     bounded("dashboard stops", dash.stop()).await;
     bounded("close", session.close()).await.expect("close");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A `tipoff` process, its stderr in a file; killed when dropped.
+struct Proc {
+    child: std::process::Child,
+    log: PathBuf,
+}
+
+impl Proc {
+    fn spawn(dir: &Path, name: &str, cwd: &Path, args: &[&str]) -> Proc {
+        let log = dir.join(format!("{name}.log"));
+        let child = std::process::Command::new(crate::common::tipoff_bin())
+            .args(args)
+            .current_dir(cwd)
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::fs::File::create(&log).expect("log file"))
+            .spawn()
+            .unwrap_or_else(|e| panic!("tipoff {args:?}: {e}"));
+        Proc { child, log }
+    }
+
+    fn log(&self) -> String {
+        std::fs::read_to_string(&self.log).unwrap_or_default()
+    }
+
+    /// Still running (else a panic with its log).
+    fn running(&mut self, what: &str) {
+        if let Some(status) = self.child.try_wait().expect("try_wait") {
+            panic!("{what} exited ({status}):\n{}", self.log());
+        }
+    }
+
+    /// Waits (bounded) until its log holds `text`.
+    async fn logged(&mut self, what: &str, text: &str) -> String {
+        bounded(what, async {
+            loop {
+                let log = self.log();
+                if log.contains(text) {
+                    return log;
+                }
+                self.running(what);
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+        })
+        .await
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The key of every sample on `sub` within `span`.
+async fn heard(sub: &Sub, span: Duration) -> Vec<String> {
+    let mut out = Vec::new();
+    let _ = tokio::time::timeout(span, async {
+        while let Ok(s) = sub.recv_async().await {
+            out.push(s.key_expr().as_str().to_string());
+        }
+    })
+    .await;
+    out
+}
+
+/// Issue 23 item 2: `tipoff router`, and `tipoff run --mode router` without `--pad`/`--pads`
+/// run from a folder with no config/node.toml, are routers only: a client subscribed to
+/// everything hears nothing from them (a pad advisor's heartbeat would come every second),
+/// while a pad node's advice passes through them.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_router_is_only_a_router() {
+    let dir = scratch("router-only");
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).expect("dir");
+    for (name, args) in [
+        ("tipoff router", vec!["router"]),
+        ("tipoff run --mode router", vec!["run", "--mode", "router"]),
+    ] {
+        let ep = free("tcp");
+        let mut args: Vec<&str> = args;
+        args.extend(["--listen", &ep]);
+        let mut router = Proc::spawn(&dir, &name.replace(' ', "-"), &elsewhere, &args);
+        let log = router.logged(name, "serving no pad").await;
+        assert!(
+            !log.contains("advisor loaded"),
+            "{name} loaded an advisor:\n{log}"
+        );
+        let client = ZenohSettings {
+            mode: Some(ZenohMode::Client),
+            connect: vec![ep.clone()],
+            ..ZenohSettings::default()
+        };
+        let reader = open(&client).await;
+        let everything = reader
+            .declare_subscriber("tipoff/**")
+            .await
+            .expect("subscriber");
+        let got = heard(&everything, Duration::from_secs(3)).await;
+        assert!(got.is_empty(), "{name} published {got:?}");
+        // It routes: a pad node, its client, reaches the reader through it.
+        let mut c =
+            NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+        c.pad = "rpad".into();
+        c.publish.heartbeat_s = 0.2;
+        c.zenoh = client.clone();
+        let node = bounded("the pad node", daemon::start(&c, NodeOptions::default()))
+            .await
+            .expect("node starts");
+        let got = heard(&everything, Duration::from_secs(2)).await;
+        assert!(
+            got.iter().any(|k| k == "tipoff/field/rpad/status"),
+            "{name}: the pad node's status did not pass: {got:?}"
+        );
+        assert!(
+            got.iter().all(|k| k.starts_with("tipoff/field/rpad/")),
+            "{name}: {got:?}"
+        );
+        router.running(name);
+        drop(everything);
+        bounded("node stops", node.stop()).await.expect("stop");
+        bounded("close", reader.close()).await.expect("close");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 23 item 11: a client-mode pad node and `tipoff anemometer` started before the router
+/// neither exit nor print raw zenoh errors: they log "router … not reachable yet, retrying" and,
+/// the router up 2 s later, the anemometer's wind reaches the pad's advice.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn clients_started_before_the_router_wait_for_it() {
+    let dir = scratch("boot-order");
+    let ep = free("tcp");
+    let udp = crate::common::free_port(true);
+    let nmea_in = format!("udp:127.0.0.1:{udp}");
+    let mut anemometer = Proc::spawn(
+        &dir,
+        "anemometer",
+        &repo(),
+        &[
+            "anemometer",
+            "--nmea",
+            &nmea_in,
+            "--site",
+            SITE,
+            "--source",
+            "mast",
+            "--mode",
+            "client",
+            "--connect",
+            &ep,
+        ],
+    );
+    let client = ZenohSettings {
+        mode: Some(ZenohMode::Client),
+        connect: vec![ep.clone()],
+        ..ZenohSettings::default()
+    };
+    let mut c = NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    c.pad = "bpad".into();
+    c.publish.heartbeat_s = 0.2;
+    c.zenoh = client.clone();
+    let node = tokio::spawn(async move { daemon::start(&c, NodeOptions::default()).await });
+    let log = anemometer
+        .logged("the anemometer's retry line", "not reachable yet, retrying")
+        .await;
+    let ours = log
+        .lines()
+        .find(|l| l.contains("not reachable yet"))
+        .expect("the retry line");
+    assert!(
+        ours.contains(&format!("router {ep} not reachable yet")),
+        "{ours}"
+    );
+    assert!(
+        !ours.contains(".rs:"),
+        "a source path in the retry line: {ours}"
+    );
+    tokio::time::sleep(Duration::from_secs(2)).await;
+    anemometer.running("the anemometer, 2 s without a router");
+    assert!(
+        !node.is_finished(),
+        "the node gave up before the router was up"
+    );
+    let router = open(&ZenohSettings {
+        mode: Some(ZenohMode::Router),
+        listen: vec![ep.clone()],
+        ..ZenohSettings::default()
+    })
+    .await;
+    let node = bounded_by(
+        Duration::from_secs(20),
+        "the node, once the router is up (its retry waits up to 5 s)",
+        node,
+    )
+    .await
+    .expect("the start task")
+    .expect("node starts");
+    anemometer
+        .logged("the anemometer reaching the router", "router reached")
+        .await;
+    let reader = open(&client).await;
+    let advice = reader
+        .declare_subscriber(keys::key(SITE, "bpad", Topic::Advice))
+        .await
+        .expect("subscriber");
+    let sock = std::net::UdpSocket::bind("127.0.0.1:0").expect("udp");
+    let line = {
+        let body = "WIMWV,123.0,T,2.7,M,A";
+        let sum = body.bytes().fold(0u8, |a, b| a ^ b);
+        format!("${body}*{sum:02X}\r\n")
+    };
+    let got = bounded("the anemometer's wind in the advice", async {
+        loop {
+            sock.send_to(line.as_bytes(), ("127.0.0.1", udp))
+                .expect("send");
+            if let Ok(a) = tokio::time::timeout(
+                Duration::from_millis(250),
+                next_advice(&advice, |a| a.wind_source == "mast"),
+            )
+            .await
+            {
+                break a;
+            }
+        }
+    })
+    .await;
+    assert!((got.wind_speed_mps - 2.7).abs() < 1e-9, "{got:?}");
+    drop(advice);
+    bounded("close", reader.close()).await.expect("close");
+    bounded("node stops", node.stop()).await.expect("stop");
+    drop(anemometer);
+    bounded("router closes", router.close())
+        .await
+        .expect("close");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 23 item 7: the README's pad node command over TLS on the shipped config/node.toml (whose
+/// `listen` is tcp/) is accepted in client mode; a node serving `--pads pad1,pad2` through the
+/// field router with `node-pad1`'s certificate loses pad2's status and advice to the ACL and
+/// says so in its log; with the `node-range` certificate the shipped ACL names, both pads pass.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_multi_pad_node_needs_a_name_allowed_every_pad() {
+    let dir = scratch("multi-pad");
+    let field = Field::new(&dir, "field-ca");
+    let shipped =
+        NodeConfig::from_file(&repo().join("config/node.toml")).expect("config/node.toml");
+    let (cert, key) = field.device("node-pad1");
+    let mut readme = shipped.zenoh.clone();
+    readme.apply(&field.settings(
+        ZenohMode::Client,
+        (cert, key),
+        &["tls/127.0.0.1:7447".to_string()],
+        &field.ca_pem,
+    ));
+    assert!(
+        readme.listen.iter().any(|l| l.starts_with("tcp/")),
+        "the shipped config no longer listens on tcp/: {:?}",
+        readme.listen
+    );
+    zt::zenoh_config(&readme, Role::Node).expect("a TLS client beside the config's tcp/ listen");
+
+    let (router, ep) = tls_router(&field).await;
+    let reader = open(&field.settings(
+        ZenohMode::Client,
+        field.device("dashboard"),
+        std::slice::from_ref(&ep),
+        &field.ca_pem,
+    ))
+    .await;
+    let status = reader
+        .declare_subscriber(format!("tipoff/{SITE}/*/status"))
+        .await
+        .expect("subscriber");
+    for (name, pad2_passes) in [("node-pad1", false), ("node-range", true)] {
+        let (cert, key) = field.device(name);
+        let (cert, key) = (cert.display().to_string(), key.display().to_string());
+        let mut node = Proc::spawn(
+            &dir,
+            name,
+            &repo(),
+            &[
+                "run",
+                "--pads",
+                "pad1,pad2",
+                "--mode",
+                "client",
+                "--connect",
+                &ep,
+                "--tls-ca",
+                &field.ca_pem.display().to_string(),
+                "--tls-cert",
+                &cert,
+                "--tls-key",
+                &key,
+            ],
+        );
+        node.logged(name, "node running").await;
+        while status.try_recv().ok().flatten().is_some() {}
+        let mut got = bounded("pad1's status through the router", async {
+            loop {
+                let s = status.recv_async().await.expect("subscriber open");
+                let k = s.key_expr().as_str().to_string();
+                if k.ends_with("/pad1/status") {
+                    break vec![k];
+                }
+            }
+        })
+        .await;
+        // Three heartbeats more: pad2's status (the same ACL rule as its advice), if passed.
+        got.extend(heard(&status, Duration::from_secs(3)).await);
+        assert_eq!(
+            got.iter().any(|k| k.ends_with("/pad2/status")),
+            pad2_passes,
+            "{name}: pad2's status {got:?}"
+        );
+        let log = if pad2_passes {
+            node.logged(name, "status comes back through the router")
+                .await
+        } else {
+            node.logged(
+                name,
+                "pad2: its status did not come back through the router",
+            )
+            .await
+        };
+        let line = log
+            .lines()
+            .find(|l| l.contains("status comes back") || l.contains("did not come back"))
+            .expect("the check's line");
+        if pad2_passes {
+            assert!(line.contains("pad1") && line.contains("pad2"), "{line}");
+            assert!(!log.contains("did not come back"), "{name}:\n{log}");
+        } else {
+            assert!(
+                line.contains("\"node-pad1\""),
+                "the certificate unnamed: {line}"
+            );
+            assert!(
+                !log.contains("pad1: its status did not come back"),
+                "{name}:\n{log}"
+            );
+        }
+        node.running(name);
+    }
+    drop(status);
+    bounded("close", reader.close()).await.expect("close");
+    bounded("router closes", router.close())
+        .await
+        .expect("close");
     let _ = std::fs::remove_dir_all(&dir);
 }
