@@ -232,3 +232,28 @@ fn the_motors_of_the_issue_resolve_by_the_names_flyers_use() {
     let c6 = catalog.find("C6", Some("Estes")).expect("C6");
     assert_eq!(file_name(&c6.source), "C6_69eb2379c7d63000021d8c29.eng");
 }
+
+#[test]
+fn our_curves_against_thrustcurve_orgs_own_figures() {
+    // For every motor (its chosen file), our total impulse and burn time against the metadata's
+    // totImpulseNs and burnTimeS, within 2 %. The counts were found first by a script reading
+    // the files and the JSON apart from tipoff (same choice of file: certification first, public
+    // domain first, the bundled files first, then the folder in name order): 866 and 501 of
+    // 1 070, the same file chosen for every motor. The metadata's figures are the
+    // motor's (certification or catalogue) and its burn time is thrustcurve.org's own
+    // definition, not the time of a file's last point: docs/validation.md.
+    let Loaded { catalog, .. } = loaded();
+    let within = |ours: f64, theirs: f64| (ours - theirs).abs() <= 0.02 * theirs;
+    let (mut impulse, mut burn, mut both) = (0, 0, 0);
+    for m in catalog.motors() {
+        let tc_i = m.info.tc_total_impulse_ns.expect("impulse in the metadata");
+        let tc_t = m.info.tc_burn_time_s.expect("burn time in the metadata");
+        let i = within(m.total_impulse_ns(), tc_i);
+        let t = within(m.burn_time_s(), tc_t);
+        impulse += usize::from(i);
+        burn += usize::from(t);
+        both += usize::from(i && t);
+    }
+    assert_eq!(catalog.len(), 1070);
+    assert_eq!((impulse, burn), (866, 501), "both {both}");
+}

@@ -406,6 +406,17 @@ pub struct MotorSelectionSection {
     pub allowed_sources: Vec<String>,
 }
 
+/// The `[motors]` section: the motor folders a flyer brings.
+#[derive(Deserialize, Clone, Debug, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotorsSection {
+    /// Folders of thrust-curve files (`.eng`, `.rasp`, `.rse`), read recursively once at start,
+    /// relative to the config file's folder; with thrustcurve.org's metadata where a folder has
+    /// it. A file that cannot be used is skipped and named in the log; it never stops the node.
+    #[serde(default)]
+    pub dirs: Vec<PathBuf>,
+}
+
 /// The `[flight_card]` section: who may send the next flight's rocket and motor.
 #[derive(Deserialize, Clone, Debug, Default, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -591,9 +602,13 @@ pub struct RawConfig {
     /// Manufacturer of the default motor.
     #[serde(default)]
     pub motor_manufacturer: Option<String>,
-    /// Extra thrust curves (`.eng`, `.rse`), relative to the config file's folder.
+    /// Extra thrust curves (`.eng`, `.rse`), relative to the config file's folder (one folder;
+    /// `[motors] dirs` takes several).
     #[serde(default)]
     pub motors_dir: Option<PathBuf>,
+    /// Motor folders.
+    #[serde(default)]
+    pub motors: MotorsSection,
     /// Launcher and misalignments.
     #[serde(default)]
     pub launch: LaunchSection,
@@ -668,8 +683,11 @@ pub struct NodeConfig {
     pub motor: Option<String>,
     /// Manufacturer of the default motor.
     pub motor_manufacturer: Option<String>,
-    /// Extra thrust curves.
+    /// Extra thrust curves (the `motors_dir` key; the record keeps its files).
     pub motors_dir: Option<PathBuf>,
+    /// Every motor folder the node reads, resolved: `motors_dir`, then `[motors] dirs`, then
+    /// `tipoff run --motor-dir`.
+    pub motor_dirs: Vec<PathBuf>,
     /// Launcher and misalignments.
     pub launch: LaunchSection,
     /// Pad atmosphere.
@@ -821,6 +839,11 @@ impl NodeConfig {
         {
             errors.push("motor must not be empty when given".into());
         }
+        for (i, d) in raw.motors.dirs.iter().enumerate() {
+            if d.as_os_str().is_empty() {
+                errors.push(format!("motors.dirs[{i}] must not be empty"));
+            }
+        }
         raw.ros2.validate(&mut errors);
         if let Err(e) = raw.zenoh.tls_files() {
             errors.push(format!("zenoh: {e}"));
@@ -875,6 +898,13 @@ impl NodeConfig {
             rocket: resolve(raw.rocket),
             motor: raw.motor,
             motor_manufacturer: raw.motor_manufacturer,
+            motor_dirs: raw
+                .motors_dir
+                .iter()
+                .cloned()
+                .chain(raw.motors.dirs)
+                .map(resolve)
+                .collect(),
             motors_dir: raw.motors_dir.map(resolve),
             launch: raw.launch,
             atmosphere: raw.atmosphere,
@@ -968,6 +998,7 @@ impl NodeConfig {
             motor: None,
             motor_manufacturer: None,
             motors_dir: None,
+            motor_dirs: Vec::new(),
             launch: LaunchSection::default(),
             atmosphere: Site::default(),
             limits: Limits::default(),

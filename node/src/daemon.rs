@@ -2,7 +2,7 @@
 //! runs it over Zenoh until a shutdown future resolves (mini-redis's `run(config, shutdown)`).
 
 use std::future::Future;
-use std::path::Path;
+use std::path::PathBuf;
 
 use tipoff_estimator::motor::{Catalog, Motor};
 use tipoff_estimator::rocket::Rocket;
@@ -15,12 +15,11 @@ use crate::error::{Error, Result};
 use crate::preview::default_previewer;
 use crate::transport::zenoh::{self as zt, NodeHandle, NodeOptions};
 
-/// The bundled catalog and every motor file under `dir`, if given (`tipoff_motors::load`), read
-/// once at start: each file skipped is one warning in the log (file, line, why), then one summary
-/// line. Only a folder that cannot be read at all fails.
-pub fn load_catalog(dir: Option<&Path>) -> Result<Catalog> {
-    let dirs: Vec<_> = dir.map(Path::to_path_buf).into_iter().collect();
-    let loaded = tipoff_motors::load(&dirs).map_err(|e| Error::Io {
+/// The bundled catalog and every motor file under `dirs` (`tipoff_motors::load`), read once at
+/// start: each file skipped is one warning in the log (file, line, why), then one summary line.
+/// Only a folder that cannot be read at all fails.
+pub fn load_catalog(dirs: &[PathBuf]) -> Result<Catalog> {
+    let loaded = tipoff_motors::load(dirs).map_err(|e| Error::Io {
         path: e.path.into(),
         message: e.message,
     })?;
@@ -79,7 +78,7 @@ struct Loaded {
 impl Loaded {
     fn read(config: &NodeConfig) -> Result<Self> {
         let rocket = crate::rocket_file::load(&config.rocket)?.rocket;
-        let catalog = load_catalog(config.motors_dir.as_deref())?;
+        let catalog = load_catalog(&config.motor_dirs)?;
         let motor = default_motor(
             &rocket,
             &catalog,

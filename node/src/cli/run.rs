@@ -52,6 +52,10 @@ pub struct RunArgs {
     /// `[record] dir`); `tipoff replay FILE` re-runs the advisor over it.
     #[arg(long, value_name = "DIR")]
     pub record_dir: Option<PathBuf>,
+    /// A folder of motor files (.eng, .rasp, .rse), read recursively at start, beside the
+    /// config's `[motors] dirs` (repeatable).
+    #[arg(long = "motor-dir", value_name = "DIR")]
+    pub motor_dirs: Vec<PathBuf>,
     /// Zenoh flags.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -178,6 +182,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(dir) = &args.record_dir {
         config.record.dir = Some(dir.clone());
     }
+    config.motor_dirs.extend(args.motor_dirs.iter().cloned());
     if let Some(ros_args) = &args.ros_args {
         config.ros2.apply_ros_args(ros_args, &config.pad)?;
     }

@@ -13,6 +13,9 @@ pub(crate) mod harness;
 #[path = "../../../fuzz/record_harness.rs"]
 pub(crate) mod record_harness;
 
+#[path = "../../../fuzz/motors_harness.rs"]
+pub(crate) mod motors_harness;
+
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
@@ -195,5 +198,64 @@ proptest! {
     #[test]
     fn nmea_decoder_nmeaish_text_no_panic(bytes in nmeaish()) {
         sensors_harness::check_nmea(&bytes);
+    }
+}
+
+/// RASP- and RockSim-looking text: headers, points (repeated, backward, zero, negative, huge),
+/// tags and attributes, CR and LF, comments, garbage (the `motor_files` target's inputs).
+fn motor_text() -> impl Strategy<Value = Vec<u8>> {
+    let token = prop_oneof![
+        Just("K9Z 54 400 6-10-P 1.0 2.0 AT\n".to_string()),
+        Just("X 13 45 0 0.002 0.0066 E\r\n".to_string()),
+        Just("; comment\n".to_string()),
+        Just("0 0\n".to_string()),
+        Just("\n".to_string()),
+        Just("\r\n".to_string()),
+        Just(" ".to_string()),
+        (0u8..30, 0u16..2000).prop_map(|(t, f)| format!("{} {}\n", f64::from(t) / 10.0, f)),
+        Just("1e400 5\n".to_string()),
+        Just("NaN 1\n".to_string()),
+        Just("0.5 -3\n".to_string()),
+        Just("<engine code=\"G9X\" mfg=\"CTI\" dia=\"29\" len=\"124\" initWt=\"121\" propWt=\"36\" delays=\"5,8\">".to_string()),
+        Just("</engine>".to_string()),
+        Just("<data>".to_string()),
+        Just("<!-- c -->".to_string()),
+        (0u8..30, 0u16..2000)
+            .prop_map(|(t, f)| format!("<eng-data t=\"{}\" f=\"{}\"/>", f64::from(t) / 10.0, f)),
+        Just("<eng-data t='x' f='1'/>".to_string()),
+        Just("<".to_string()),
+        Just("\"".to_string()),
+        "[ -~]{0,8}".prop_map(|s| s),
+    ];
+    prop::collection::vec(token, 0..60).prop_map(|t| t.concat().into_bytes())
+}
+
+proptest! {
+    #![proptest_config(config(600))]
+
+    #[test]
+    fn motor_readers_random_bytes_named_errors_no_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        motors_harness::check_motor_bytes(&bytes);
+    }
+
+    #[test]
+    fn motor_readers_motorish_text_valid_curves_or_named_errors(bytes in motor_text()) {
+        motors_harness::check_motor_bytes(&bytes);
+    }
+}
+
+#[test]
+fn motor_readers_seeds_read() {
+    // The fuzz target's seeds (fuzz/motors/seeds/motor_files/) are files the readers take, with
+    // repairs (two points at t = 0, a backward point, a zero at burnout).
+    for seed in ["repaired.eng", "two.rse"] {
+        let path = crate::common::repo()
+            .join("fuzz/motors/seeds/motor_files")
+            .join(seed);
+        let text = std::fs::read_to_string(&path).expect("seed");
+        let parsed = tipoff_estimator::motor::read_file(&text, seed)
+            .unwrap_or_else(|e| panic!("{seed}: {e}"));
+        assert!(!parsed.repairs.is_empty(), "{seed}");
+        motors_harness::check_motor_bytes(text.as_bytes());
     }
 }

@@ -789,3 +789,53 @@ async fn one_node_serves_three_pads_each_on_its_own_keys() {
         );
     }
 }
+
+/// A node given the whole thrustcurve.org folder (issue 24), read once at start: a selection of
+/// a motor only the folder has, by the name a flyer uses, is advised; a flight card naming a
+/// motor the folder does not have either is a status error naming the motor and the closest
+/// names, and the advice is unchanged.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_card_naming_a_motor_not_in_the_folder_names_the_closest() {
+    let mut c = config("pad1");
+    c.motor_dirs = vec![repo().join("../shared/motors/thrustcurve.org")];
+    // The debug build reads the 2 981 files in some 6 s on a busy machine.
+    let node = crate::common::bounded_by(
+        Duration::from_secs(120),
+        "the node to read the folder and start",
+        daemon::start(&c, NodeOptions::default()),
+    )
+    .await
+    .expect("node starts");
+    let pad = PadClient::new(ZenohMode::Peer, node.locators(), "pad1", Encoding::Json).await;
+    pad.send_wind(&WindSample::new(2.0, 90.0)).await;
+    // The Estes 1/4A3T is in the folder only (the bundled 13 mm motor is the 1/2A3T).
+    pad.send_motor(&MotorSelection::new("Estes 1/4A3-3T")).await;
+    let good = pad.next_advice(|a| a.motor.contains("1/4A3")).await;
+    let rocket =
+        std::fs::read(repo().join("config/rockets/report-validation.toml")).expect("rocket");
+    let card = tipoff_msgs::FlightCard::new("Ada", "report-validation.toml", rocket)
+        .with_motor("K829FJ-6");
+    pad.send_raw(
+        Topic::Rocket,
+        Encoding::Json.encode(&card).expect("encodes"),
+        ZEncoding::APPLICATION_JSON,
+    )
+    .await;
+    let s = pad.next_status(|s| s.last_error.contains("K829FJ")).await;
+    assert_eq!(s.state, NodeState::Error, "{s:?}");
+    assert!(
+        s.last_error.contains("closest: K828FJ (AeroTech"),
+        "{}",
+        s.last_error
+    );
+    let kept =
+        get_all::<LaunchAdvice>(&pad.session, &keys::key(SITE, "pad1", Topic::Advice), 1).await;
+    let kept = kept[0].clone().expect("advice kept");
+    assert_eq!(
+        (kept.motor.as_str(), kept.rocket.as_str(), kept.apogee_m),
+        (good.motor.as_str(), good.rocket.as_str(), good.apogee_m),
+        "advice unchanged"
+    );
+    pad.close().await;
+    stop(node).await;
+}
