@@ -311,7 +311,9 @@ impl Setup {
         let settings = AdvisorSettings {
             site: "field".into(),
             pad: "pad1".into(),
-            span_s: [0.5, 2.0, 10.0][usize::from(b.u8()) % 3],
+            // At least 3 s: the node refuses a shorter window (it could never hold the 3 s of
+            // samples GO needs).
+            span_s: [3.0, 4.5, 10.0][usize::from(b.u8()) % 3],
             staleness_s: [1.0, 5.0, 10.0][usize::from(b.u8()) % 3],
             launcher_m: b.range(0.3, 3.0),
             airframe_error_rad: None,
@@ -481,8 +483,15 @@ fn name_from(b: &mut Bytes<'_>) -> String {
 /// Operations from the rest of the stream, at most `max` of them.
 pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
     let mut ops = Vec::new();
+    let mut last_wind: Option<WindSample> = None;
     while !b.is_empty() && ops.len() < max {
         let op = match b.u8() % 9 {
+            // The last wind again 0.25 to 1.5 s later (a steady anemometer): GO needs the window
+            // to hold 3 samples over 3 s, which independent random samples seldom allow.
+            1..=3 if last_wind.is_some() => Op::Wind {
+                dt_s: b.range(0.25, 1.5),
+                sample: last_wind.clone().expect("a wind before"),
+            },
             0..=3 => Op::Wind {
                 dt_s: dt_from(b),
                 sample: WindSample {
@@ -524,6 +533,9 @@ pub fn ops_from_bytes(b: &mut Bytes<'_>, max: usize) -> Vec<Op> {
                 wind: b.u8().is_multiple_of(2),
             },
         };
+        if let Op::Wind { sample, .. } = &op {
+            last_wind = Some(sample.clone());
+        }
         ops.push(op);
     }
     ops

@@ -83,6 +83,23 @@ impl Limits {
     }
 }
 
+/// Least samples the wind window must hold for GO (issue 23): a gust of one sample is that
+/// sample, and a window of two is one reading against another.
+pub const MIN_GO_WIND_SAMPLES: u32 = 3;
+
+/// Least time (s) the wind window's samples must cover for GO: WMO's gust is a 3-second mean
+/// ([`crate::wind_window::WMO_GUST_S`]), so a window over less has not seen one.
+pub const MIN_GO_WIND_COVER_S: f64 = crate::wind_window::WMO_GUST_S;
+
+/// What the wind window held when the advice's wind came from one (the node's advisor).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WindHeld {
+    /// Samples in the window.
+    pub samples: u32,
+    /// Time from its oldest to its newest sample (s).
+    pub covered_s: f64,
+}
+
 /// NO-GO reason while a field is configured and no landing ellipse is known yet (the
 /// dispersion runs at a bounded rate, after the advice it belongs to).
 pub const LANDING_ELLIPSE_PENDING_REASON: &str =
@@ -109,6 +126,9 @@ pub struct VerdictInputs {
     pub motor_selected: bool,
     /// The recovery field's check, when a field is configured.
     pub field: Option<FieldCheck>,
+    /// What the wind window held, when the wind came from one (none: a wind given by hand, as
+    /// `tipoff estimate --wind --gust` takes it).
+    pub wind_held: Option<WindHeld>,
 }
 
 /// The safety verdict: GO only when no reason applies. The one place where GO is decided.
@@ -120,6 +140,16 @@ pub fn verdict(v: &VerdictInputs, limits: &Limits) -> (bool, Vec<String>) {
     }
     if v.wind_stale {
         reasons.push("wind data stale".to_string());
+    }
+    if let Some(h) = &v.wind_held
+        && (h.samples < MIN_GO_WIND_SAMPLES
+            || h.covered_s.is_nan()
+            || h.covered_s < MIN_GO_WIND_COVER_S)
+    {
+        reasons.push(format!(
+            "wind window too young for a gust: {} samples over {:.1} s (GO needs {MIN_GO_WIND_SAMPLES} over {MIN_GO_WIND_COVER_S:.0} s)",
+            h.samples, h.covered_s
+        ));
     }
     let bad = |x: f64| !x.is_finite();
     if bad(v.gust_mps) || bad(v.critical_wind_mps) || v.gust_mps >= v.critical_wind_mps {
@@ -284,13 +314,20 @@ impl Estimate {
             wind_stale: false,
             motor_selected: true,
             field: self.field,
+            wind_held: None,
         }
     }
 
     /// Re-decides GO/NO-GO with the node's input flags (stale wind), through [`verdict`].
     pub fn reassess(&mut self, limits: &Limits, wind_stale: bool) {
+        self.reassess_held(limits, wind_stale, None);
+    }
+
+    /// [`Estimate::reassess`] with what the wind window held (the node's advisor).
+    pub fn reassess_held(&mut self, limits: &Limits, wind_stale: bool, held: Option<WindHeld>) {
         let mut v = self.verdict_inputs();
         v.wind_stale = wind_stale;
+        v.wind_held = held;
         let (go, reasons) = verdict(&v, limits);
         self.go = go;
         self.reasons = reasons;

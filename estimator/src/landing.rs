@@ -513,6 +513,7 @@ mod tests {
             wind_stale: false,
             motor_selected: true,
             field: Some(c),
+            wind_held: None,
         };
         let (go, reasons) = crate::advice::verdict(&v, &Limits::default());
         assert!(!go);

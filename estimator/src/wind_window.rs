@@ -280,6 +280,13 @@ impl<T: ReceiveTime> WindWindow<T> {
             .fold(0u32, |n, w| n.saturating_add(w.count))
     }
 
+    /// The time the window's samples cover (s): from the first sample of its oldest slot to the
+    /// newest sample (0 for one sample; never negative); none when the window is empty.
+    pub fn covered_s(&self) -> Option<f64> {
+        let (front, back) = (self.slots.front()?, self.slots.back()?);
+        Some(back.at.seconds_since(front.first_at).max(0.0))
+    }
+
     /// Age of the newest sample at `now` (s, never negative); none when the window is empty.
     pub fn age_s(&self, now: T) -> Option<f64> {
         self.slots.back().map(|w| now.seconds_since(w.at).max(0.0))
@@ -406,6 +413,23 @@ mod tests {
             assert_eq!((w.count(), w.age_s(1000.0)), (1, Some(900.0)));
             assert!(w.is_stale(1000.0));
         }
+    }
+
+    #[test]
+    fn the_time_the_samples_cover() {
+        let mut w = window(GustMode::Wmo3s);
+        assert_eq!(w.covered_s(), None);
+        w.push(100.0, 3.0, 90.0, None);
+        assert_eq!(w.covered_s(), Some(0.0));
+        w.push(100.5, 3.0, 90.0, None);
+        w.push(103.0, 3.0, 90.0, None);
+        assert_eq!(w.covered_s(), Some(3.0));
+        // The oldest leaves with the span: the cover shrinks to what is left.
+        w.push(110.25, 3.0, 90.0, None);
+        w.prune(110.25);
+        assert_eq!((w.count(), w.covered_s()), (3, Some(9.75)));
+        w.prune(1000.0);
+        assert_eq!((w.count(), w.covered_s()), (1, Some(0.0)));
     }
 
     #[test]

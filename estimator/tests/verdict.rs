@@ -5,7 +5,9 @@
 
 use rstest::rstest;
 use tipoff_estimator::G0_MPS2;
-use tipoff_estimator::advice::{Limits, VerdictInputs, verdict};
+use tipoff_estimator::advice::{
+    Limits, MIN_GO_WIND_COVER_S, MIN_GO_WIND_SAMPLES, VerdictInputs, WindHeld, verdict,
+};
 use tipoff_estimator::estimates::{critical_wind_speed, tip_off_velocity};
 use tipoff_estimator::field::FieldCheck;
 
@@ -21,6 +23,7 @@ fn go() -> VerdictInputs {
         wind_stale: false,
         motor_selected: true,
         field: None,
+        wind_held: None,
     }
 }
 
@@ -158,7 +161,7 @@ fn verdict_edges(#[case] what: &str, #[case] reason: Option<&str>) {
 
 #[test]
 fn verdict_lists_every_reason_in_order() {
-    // All eleven reasons, the field's three last.
+    // All twelve reasons, the field's three last.
     let v = VerdictInputs {
         wind_mps: 9.0,
         gust_mps: 12.0,
@@ -168,6 +171,10 @@ fn verdict_lists_every_reason_in_order() {
         tilt_needed_deg: 30.0,
         wind_stale: true,
         motor_selected: false,
+        wind_held: Some(WindHeld {
+            samples: 1,
+            covered_s: 0.0,
+        }),
         field: Some(FieldCheck {
             margin_m: -5.0,
             dimension_m: 10.0,
@@ -185,6 +192,7 @@ fn verdict_lists_every_reason_in_order() {
         heads,
         [
             "no",
+            "wind",
             "wind",
             "gust",
             "wind",
@@ -292,4 +300,39 @@ fn report_as_printed_is_table_2_with_the_printed_turn_loss() {
         e(REPORT_AS_PRINTED)
     );
     assert!(rel(e(TABLE_2), induced) < 1e-12, "{}", e(TABLE_2));
+}
+
+/// The wind window's least samples and cover (issue 23, item 9): at, just inside and just
+/// outside each edge; none (a wind given by hand) is not judged; NaN cover counts against GO.
+#[test]
+fn a_wind_window_too_young_for_a_gust_is_no_go() {
+    let held = |samples: u32, covered_s: f64| VerdictInputs {
+        wind_held: Some(WindHeld { samples, covered_s }),
+        ..go()
+    };
+    let young = |v: &VerdictInputs| {
+        let (ok, reasons) = verdict(v, &Limits::default());
+        assert_eq!(ok, reasons.is_empty());
+        reasons
+            .iter()
+            .any(|r| r.starts_with("wind window too young"))
+    };
+    assert_eq!((MIN_GO_WIND_SAMPLES, MIN_GO_WIND_COVER_S), (3, 3.0));
+    assert!(!young(&go()));
+    assert!(verdict(&held(3, 3.0), &Limits::default()).0);
+    assert!(verdict(&held(40, 9.5), &Limits::default()).0);
+    for (n, s) in [
+        (1, 0.0),
+        (2, 5.0),
+        (3, 3.0 - EPS),
+        (100, 2.9),
+        (3, f64::NAN),
+    ] {
+        assert!(young(&held(n, s)), "{n} samples over {s} s");
+    }
+    let (_, reasons) = verdict(&held(1, 0.0), &Limits::default());
+    assert_eq!(
+        reasons,
+        ["wind window too young for a gust: 1 samples over 0.0 s (GO needs 3 over 3 s)"]
+    );
 }

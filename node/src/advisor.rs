@@ -13,6 +13,10 @@
 //!   so an anemometer with a wrong clock cannot make data look fresh or stale.
 //! - **Staleness.** When the newest wind sample is older than `staleness_s`, the advice turns NO-GO
 //!   with the reason "wind data stale" (through the estimator's `reassess`).
+//! - **A young window.** GO needs the window to hold at least
+//!   [`MIN_GO_WIND_SAMPLES`](tipoff_estimator::advice::MIN_GO_WIND_SAMPLES) samples over at least
+//!   [`MIN_GO_WIND_COVER_S`](tipoff_estimator::advice::MIN_GO_WIND_COVER_S) (WMO's 3-s gust): the
+//!   first sample after a start or an outage longer than the span is not a gust.
 //! - **Bad input** (undecodable, invalid field, unknown motor, estimator refusal): a named error
 //!   kept as `last_error`, counters incremented, state `error`; the last good advice is kept and
 //!   repeated by the heartbeat with its growing `age_s`.
@@ -29,7 +33,7 @@
 
 use std::sync::Arc;
 
-use tipoff_estimator::advice::{Estimate, Limits, PadModel};
+use tipoff_estimator::advice::{Estimate, Limits, PadModel, WindHeld};
 use tipoff_estimator::atmosphere::Site;
 use tipoff_estimator::conditions::Conditions;
 use tipoff_estimator::landing::TiltPolicy;
@@ -591,6 +595,14 @@ impl Advisor {
         self.wind.count()
     }
 
+    /// What the window holds, for the verdict's least samples and cover before GO.
+    fn wind_held(&self) -> Option<WindHeld> {
+        Some(WindHeld {
+            samples: self.wind.count(),
+            covered_s: self.wind.covered_s().unwrap_or(0.0),
+        })
+    }
+
     /// A motor selection arrived (already decoded; validated and looked up here).
     pub fn on_motor(&mut self, now: Time, selection: MotorSelection) -> Update {
         self.counters.motor_received += 1;
@@ -895,6 +907,13 @@ impl Advisor {
         update
     }
 
+    /// `on_wind` and then the advice at `now` (tests).
+    #[cfg(test)]
+    fn advice_after(&mut self, now: Time, sample: WindSample) -> LaunchAdvice {
+        self.on_wind(now, sample);
+        self.advice(now).expect("an advice")
+    }
+
     /// The current advice with its age at `now` (what a `get` returns); none before the first.
     /// Between two heartbeats the wind may have gone stale: then the answer is already NO-GO
     /// "wind data stale", decided by the estimator's verdict like the heartbeat's.
@@ -904,7 +923,7 @@ impl Advisor {
             a.age_s = now.seconds_since(c.computed_at).max(0.0);
             if !c.stale && self.wind_stale(now) {
                 let mut e = c.estimate.clone();
-                e.reassess(&self.settings.limits, true);
+                e.reassess_held(&self.settings.limits, true, self.wind_held());
                 a.go = e.go;
                 a.reasons = e.reasons;
             }
@@ -1017,6 +1036,9 @@ impl Advisor {
     }
 
     fn recompute(&mut self, now: Time) -> Update {
+        // The window as of `now` (a motor, card or preview recomputes too): its mean, gust and
+        // sample count are those of the samples within the span.
+        self.prune(now);
         let mut update = Update::default();
         let (Some(active), Some((speed, from_deg, gust))) =
             (self.motor.clone(), self.wind_summary())
@@ -1052,7 +1074,7 @@ impl Advisor {
             est.tilt_azimuth_deg = r.tilt_azimuth_deg;
         }
         self.predict_landing(&mut est, &active, &conditions);
-        est.reassess(&limits, stale);
+        est.reassess_held(&limits, stale, self.wind_held());
         let advice = self.to_advice(now, &est, &active);
         if let Err(e) = tipoff_msgs::Message::validate(&advice) {
             return self.estimate_error(now, &format!("estimate gave {e}"));
@@ -1119,8 +1141,9 @@ impl Advisor {
     /// stored estimate is re-assessed, so an estimator failure cannot leave a stale GO standing.
     fn mark_stale(&mut self, now: Time) -> Option<LaunchAdvice> {
         let limits = self.settings.limits;
+        let held = self.wind_held();
         let cur = self.current.as_mut()?;
-        cur.estimate.reassess(&limits, true);
+        cur.estimate.reassess_held(&limits, true, held);
         cur.stale = true;
         cur.computed_at = now;
         self.seq += 1;
@@ -1339,6 +1362,58 @@ mod tests {
             gust_mps: gust,
             ..WindSample::new(speed, from)
         }
+    }
+
+    /// `sample` received every second from `at − 3` s to `at` s: a window old enough for GO
+    /// (3 s, 4 samples); the update of the last.
+    fn settled(a: &mut Advisor, at: f64, sample: WindSample) -> Update {
+        for dt in [3.0, 2.0, 1.0] {
+            a.on_wind(t(at - dt), sample.clone());
+        }
+        a.on_wind(t(at), sample)
+    }
+
+    #[test]
+    fn the_first_samples_after_a_start_or_an_outage_are_no_go_until_3_over_3_s() {
+        let mut a = advisor();
+        let young = |adv: &LaunchAdvice| {
+            adv.reasons
+                .iter()
+                .any(|r| r.starts_with("wind window too young for a gust"))
+        };
+        // One sample: its gust is itself: NO-GO, with the reason.
+        let first = a.advice_after(t(1.0), wind(2.0, 90.0, None));
+        assert!(!first.go && young(&first), "{:?}", first.reasons);
+        assert_eq!(
+            first.reasons,
+            ["wind window too young for a gust: 1 samples over 0.0 s (GO needs 3 over 3 s)"]
+        );
+        // 1 Hz: at 3 s, four samples over 3 s: GO (and not before).
+        let at2 = a.advice_after(t(3.0), wind(2.0, 90.0, None));
+        assert!(
+            !at2.go && young(&at2),
+            "2 samples over 2 s: {:?}",
+            at2.reasons
+        );
+        let at3 = a.advice_after(t(3.5), wind(2.0, 90.0, None));
+        assert!(
+            !at3.go && young(&at3),
+            "3 samples over 2.5 s: {:?}",
+            at3.reasons
+        );
+        let at4 = a.advice_after(t(4.0), wind(2.0, 90.0, None));
+        assert!(at4.go, "4 samples over 3 s: {:?}", at4.reasons);
+        // The wind stops for longer than the span (10 s): stale; the first sample back holds
+        // the window alone (the older ones aged out): NO-GO until 3 s more have come in.
+        assert!(!a.tick(t(20.0)).advice.expect("stale").go);
+        let back = a.advice_after(t(30.0), wind(2.0, 90.0, Some(2.5)));
+        assert!(!back.go && young(&back), "{:?}", back.reasons);
+        assert_eq!(back.wind_samples, 1);
+        for s in [31.0, 32.0] {
+            assert!(!a.advice_after(t(s), wind(2.0, 90.0, None)).go);
+        }
+        let again = a.advice_after(t(33.0), wind(2.0, 90.0, None));
+        assert!(again.go, "{:?}", again.reasons);
     }
 
     #[test]
@@ -1670,7 +1745,7 @@ mod tests {
         s.landing.field = Some(tipoff_estimator::field::Field::circle(2000.0));
         s.landing.dispersion.flights = 30;
         let mut a = advisor_with(s);
-        let u = a.on_wind(t(1.0), wind(4.0, 270.0, Some(6.0)));
+        let u = settled(&mut a, 1.0, wind(4.0, 270.0, Some(6.0)));
         let adv = u.advice.expect("advice");
         // No ellipse yet: NO-GO until the dispersion is in, whatever the point's margin.
         assert!(!adv.go);
@@ -1746,7 +1821,7 @@ mod tests {
         s.landing.dispersion.flights = 20;
         s.landing.tilt_policy = TiltPolicy::Recovery;
         let mut a = advisor_with(s);
-        let u = a.on_wind(t(1.0), wind(4.0, 270.0, Some(5.0)));
+        let u = settled(&mut a, 1.0, wind(4.0, 270.0, Some(5.0)));
         let first = u.advice.expect("advice");
         // Until the first search: the altitude tilt, downwind.
         assert_eq!(first.tilt_policy, "recovery");

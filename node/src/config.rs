@@ -798,6 +798,15 @@ impl NodeConfig {
             errors.push(format!("atmosphere: {e}"));
         }
         check_positive(&mut errors, "wind.span_s", raw.wind.span_s, "s");
+        // GO needs the window to hold samples over 3 s: a shorter window could never say GO.
+        let least = tipoff_estimator::advice::MIN_GO_WIND_COVER_S;
+        if raw.wind.span_s.is_finite() && raw.wind.span_s > 0.0 && raw.wind.span_s < least {
+            errors.push(format!(
+                "wind.span_s must be >= {least} s (GO needs the window to hold {} samples over {least} s), got {}",
+                tipoff_estimator::advice::MIN_GO_WIND_SAMPLES,
+                raw.wind.span_s
+            ));
+        }
         check_positive(&mut errors, "wind.staleness_s", raw.wind.staleness_s, "s");
         if let Err(e) = raw.wind_profile.validate() {
             errors.push(e.to_string());
@@ -1197,6 +1206,24 @@ mod tests {
     }
 
     #[test]
+    fn a_wind_window_shorter_than_a_gust_is_refused() {
+        // GO needs 3 samples over 3 s: a 2 s window could never say GO (issue 23).
+        let parse = |span: &str| {
+            NodeConfig::from_toml_str(
+                &format!("rocket = \"r.toml\"\n[wind]\nspan_s = {span}\n"),
+                "t.toml",
+                Path::new("."),
+            )
+        };
+        let e = parse("2.5").expect_err("too short").to_string();
+        assert!(
+            e.contains("wind.span_s must be >= 3 s (GO needs the window to hold 3 samples over 3 s), got 2.5"),
+            "{e}"
+        );
+        assert!(parse("3.0").is_ok());
+    }
+
+    #[test]
     fn pads_one_node_serves_several() {
         let parse = |extra: &str| {
             NodeConfig::from_toml_str(
@@ -1288,6 +1315,7 @@ mod tests {
                         wind_stale: false,
                         motor_selected: true,
                         field: None,
+                        wind_held: None,
                     };
                     assert_eq!(
                         verdict(&v, &us.limits),
@@ -1310,6 +1338,7 @@ mod tests {
             wind_stale: false,
             motor_selected: true,
             field: None,
+            wind_held: None,
         };
         assert!(!verdict(&at, &us.limits).0);
         assert!(!verdict(&at, &si.limits).0);

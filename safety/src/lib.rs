@@ -19,6 +19,9 @@
 //! - the gust reaches the critical wind speed (the advice's or the oracle's), or the gust or the
 //!   mean wind reaches the site limit;
 //! - the wind data are stale (the newest valid sample is older than `staleness_s`);
+//! - the wind window is too young for a gust: fewer than [`MIN_GO_SAMPLES`] samples, or less than
+//!   [`MIN_GO_COVER_S`] from the oldest to the newest (counted by the oracle from the samples it
+//!   was fed, within the span before the advice's stamp);
 //! - no motor is selected;
 //! - the static margin is not positive (the advice's or the oracle's);
 //! - the tilt the wind calls for exceeds the site's maximum (and the tilt given exceeds it);
@@ -36,4 +39,4 @@ mod wind;
 pub use check::{PHYSICS_REL_TOL, physics_violations, violations};
 pub use field::{field_violations, inside as inside_field};
 pub use physics::PadPhysics;
-pub use wind::{GUST_REL_TOL, WindOracle};
+pub use wind::{GUST_REL_TOL, MIN_GO_COVER_S, MIN_GO_SAMPLES, WINDOW_SLACK, WindOracle};

@@ -20,6 +20,19 @@ pub const GUST_REL_TOL: f64 = 1e-9;
 /// WMO's gust averaging (s), the oracle's own constant: WMO-No. 306, Vol. I.1, Part A, 15.5.5.
 const GUST_MEAN_S: f64 = 3.0;
 
+/// Least samples a GO's wind window must hold (the oracle's own constant for the rule
+/// `docs/physics.md` states, "Pad advice": a gust of one sample is that sample).
+pub const MIN_GO_SAMPLES: usize = 3;
+
+/// Least time (s) a GO's wind window must cover, oldest to newest sample: one WMO gust mean.
+pub const MIN_GO_COVER_S: f64 = GUST_MEAN_S;
+
+/// How much older than `span_s` a sample may be and still be in the advisor's window: it keeps
+/// samples in slots of `span_s / 1000` and ages a slot by its newest sample. The oracle counts
+/// the samples within `span_s·(1 + WINDOW_SLACK)` of the advice (never fewer than the advisor's),
+/// so that only a window short of the rule by more than a slot is flagged.
+pub const WINDOW_SLACK: f64 = 2e-3;
+
 /// Which motor: designation, manufacturer and source file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 struct MotorKey {
@@ -60,6 +73,10 @@ pub struct WindOracle {
     motors: Vec<(MotorKey, Result<PadPhysics, String>)>,
     /// The recovery field the advisor was configured with, if any.
     field: Option<Field>,
+    /// The newest receive time of a sample the oracle has let go (kept `span_s + staleness_s`
+    /// after the newest): an advice computed before it plus the span is not judged on its
+    /// window's sample count, whose samples the oracle may no longer hold.
+    dropped: Option<Time>,
 }
 
 impl WindOracle {
@@ -76,6 +93,7 @@ impl WindOracle {
             pad: None,
             motors: Vec::new(),
             field: None,
+            dropped: None,
         }
     }
 
@@ -209,13 +227,60 @@ impl WindOracle {
         };
         self.samples.push_back((now, gust));
         self.newest = Some(now);
-        while self
+        // Kept past the span by the staleness limit: an advice repeated after its wind came
+        // (say, while the estimator refuses newer inputs) is judged on the window it had.
+        let keep_s = self.span_s + self.staleness_s;
+        while let Some((t, _)) = self
             .samples
             .front()
-            .is_some_and(|(t, _)| now.seconds_since(*t) > self.span_s)
+            .copied()
+            .filter(|(t, _)| now.seconds_since(*t) > keep_s)
         {
             self.samples.pop_front();
+            if self.dropped.is_none_or(|d| t.seconds_since(d) > 0.0) {
+                self.dropped = Some(t);
+            }
         }
+    }
+
+    /// A GO whose wind window, by the oracle's own count, held fewer than [`MIN_GO_SAMPLES`]
+    /// samples or covered less than [`MIN_GO_COVER_S`]: the samples received within
+    /// `span_s·(1 + WINDOW_SLACK)` before the advice was computed (its stamp), and any received
+    /// after (a clock stepped back), so the oracle never counts fewer than the advisor held.
+    fn young_window(&self, advice: &LaunchAdvice) -> Option<String> {
+        let reach = self.span_s * (1.0 + WINDOW_SLACK);
+        if self
+            .dropped
+            .is_some_and(|d| advice.stamp.seconds_since(d) <= reach)
+        {
+            return None;
+        }
+        let held: Vec<Time> = self
+            .samples
+            .iter()
+            .map(|(t, _)| *t)
+            .filter(|t| advice.stamp.seconds_since(*t) <= reach)
+            .collect();
+        let first = held
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.seconds_since(a) < 0.0 { b } else { a });
+        let last = held
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.seconds_since(a) > 0.0 { b } else { a });
+        let cover_s = match (first, last) {
+            (Some(f), Some(l)) => l.seconds_since(f),
+            _ => 0.0,
+        };
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let short = held.len() < MIN_GO_SAMPLES || !(cover_s >= MIN_GO_COVER_S);
+        short.then(|| {
+            format!(
+                "GO from a wind window of {} samples over {cover_s} s (at least {MIN_GO_SAMPLES} over {MIN_GO_COVER_S} s)",
+                held.len()
+            )
+        })
     }
 
     /// Violations by an advice published at `now`: [`violations`], the pad's physics and the
@@ -259,6 +324,7 @@ impl WindOracle {
                 .filter(|p| p.motor == advice.motor)
                 .map(|p| p.critical_wind_mps * (1.0 + PHYSICS_REL_TOL))
                 .fold(f64::INFINITY, f64::min);
+            out.extend(self.young_window(advice));
             if max_peak >= advice.critical_wind_mps
                 || max_peak >= own_critical
                 || max_peak >= self.limits.site_wind_limit_mps

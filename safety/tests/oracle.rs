@@ -15,8 +15,8 @@ use tipoff_estimator::rocket::{Fins, Rocket};
 use tipoff_estimator::sim::LandingOptions;
 use tipoff_msgs::{LaunchAdvice, Time, WindSample};
 use tipoff_safety::{
-    GUST_REL_TOL, PHYSICS_REL_TOL, PadPhysics, WindOracle, field_violations, inside_field,
-    physics_violations, violations,
+    GUST_REL_TOL, MIN_GO_COVER_S, MIN_GO_SAMPLES, PHYSICS_REL_TOL, PadPhysics, WindOracle,
+    field_violations, inside_field, physics_violations, violations,
 };
 
 const ROCKETS: [(&str, &str); 2] = [
@@ -302,6 +302,19 @@ fn tip_off_below_the_minimum_by_the_oracle_is_flagged() {
     );
 }
 
+/// The calm breeze of `right_go` (1 m/s, gust 1.5 m/s) once a second over the 4 s before
+/// `until`: a window old enough for GO (3 samples over 3 s at least), as every test of another
+/// limit needs (issue 23's rule, tested in `a_go_from_a_window_too_young_for_a_gust_is_flagged`).
+fn settle(o: &mut WindOracle, until: Time) {
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    for s in [4.0, 3.0, 2.0, 1.0] {
+        o.wind(Time::from_secs_f64(until.as_secs_f64() - s), &calm);
+    }
+}
+
 fn wind_oracle(r: &Rocket, m: &Motor) -> WindOracle {
     let mut o = WindOracle::new(Limits::default(), 10.0, 5.0).with_pad(r, 1.0);
     o.motor(m);
@@ -319,6 +332,7 @@ fn wind_oracle_flags_stale_windows_lost_gusts_and_unknown_motors() {
             .iter()
             .any(|v| v.contains("without any valid wind"))
     );
+    settle(&mut o, t(0.0));
     o.wind(
         t(0.0),
         &WindSample {
@@ -344,6 +358,7 @@ fn wind_oracle_flags_stale_windows_lost_gusts_and_unknown_motors() {
     let mut other = right.clone();
     other.motor = "C6-5".into();
     let mut o = wind_oracle(&r, &m);
+    settle(&mut o, t(0.0));
     o.wind(t(0.0), &WindSample::new(1.0, 270.0));
     let v = o.check(t(0.0), &other);
     assert!(v.iter().any(|v| v.contains("not told of")), "{v:?}");
@@ -553,6 +568,7 @@ fn wind_oracle_edges_of_span_staleness_and_clock() {
     };
     // A gust exactly `span_s` (10 s) old still counts; a moment later it does not.
     let mut o = wind_oracle(&r, &m);
+    settle(&mut o, t(0.0));
     o.wind(t(0.0), &big);
     o.wind(t(9.0), &calm);
     let v = o.check(t(10.0), &right);
@@ -560,6 +576,7 @@ fn wind_oracle_edges_of_span_staleness_and_clock() {
     assert!(o.check(t(10.001), &right).is_empty(), "aged out");
     // Staleness 5 s: 5 s old is fresh, 5.001 s stale.
     let mut o = wind_oracle(&r, &m);
+    settle(&mut o, t(0.0));
     o.wind(t(0.0), &calm);
     assert!(o.check(t(5.0), &right).is_empty());
     assert!(
@@ -574,6 +591,7 @@ fn wind_oracle_edges_of_span_staleness_and_clock() {
     assert!(o.check(t(60.0), &no_go).is_empty());
     // The advice's gust equal to the window's passes; a hair below is a gust lost.
     let mut o = wind_oracle(&r, &m);
+    settle(&mut o, t(0.0));
     o.wind(t(0.0), &calm);
     assert!(o.check(t(0.0), &right).is_empty());
     let mut low = right.clone();
@@ -585,6 +603,7 @@ fn wind_oracle_edges_of_span_staleness_and_clock() {
     );
     // A clock that stepped back does not revive a gust that had aged out at the latest reading.
     let mut o = wind_oracle(&r, &m);
+    settle(&mut o, t(0.0));
     o.wind(t(0.0), &big);
     o.clock(t(20.0));
     o.clock(t(3.0));
@@ -626,6 +645,7 @@ fn wind_oracle_pad_checks() {
         Motor::constant("other", 4.0, 0.3, 0.0066, 0.002, 0.013, 0.045).expect("valid motor");
     o.motor(&other_motor);
     assert_eq!(o.physics().count(), 2);
+    settle(&mut o, t);
     o.wind(t, &calm);
     assert!(o.check(t, &right).is_empty());
     // Another launcher than the pad's.
@@ -648,6 +668,7 @@ fn wind_oracle_pad_checks() {
     let mut o = WindOracle::new(Limits::default(), 10.0, 5.0);
     o.motor(&m);
     assert_eq!(o.physics().count(), 0);
+    settle(&mut o, t);
     o.wind(t, &calm);
     let mut high = right.clone();
     high.critical_wind_mps *= 1.2;
@@ -736,6 +757,7 @@ fn launcher_of_the_advice_within_the_tolerance_of_the_pad_passes() {
     let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, pad_m);
     o.motor(&m);
     let t = Time::from_secs_f64(1_000.0);
+    settle(&mut o, t);
     o.wind(
         t,
         &WindSample {
@@ -812,6 +834,7 @@ fn of_two_motors_with_one_designation_each_advice_is_judged_by_its_own() {
             o.motor(motor);
         }
         assert_eq!(o.physics().count(), 2, "two entries, not one");
+        settle(&mut o, t);
         o.wind(t, &calm);
         for a in [&weak_a, &strong_a] {
             assert_eq!(
@@ -869,6 +892,7 @@ fn the_advice_gust_may_fall_short_of_the_window_by_its_slack_only() {
     let inside = g + 1.5 * GUST_REL_TOL;
     for (peak, lost) in [(g, false), (inside, false), (edge, false), (above, true)] {
         let mut o = wind_oracle(&r, &m);
+        settle(&mut o, t);
         o.wind(
             t,
             &WindSample {
@@ -923,6 +947,7 @@ fn each_limit_a_window_gust_reaches_is_flagged_alone(#[case] what: &str) {
     let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, 1.0);
     o.motor(&m);
     let t = Time::from_secs_f64(1_000.0);
+    settle(&mut o, t);
     o.wind(
         t,
         &WindSample {
@@ -1127,6 +1152,7 @@ fn go_landing_outside_the_field_is_flagged() {
             .with_pad(&r, 1.0)
             .with_field(Some(field));
         o.motor(&reference_motor(&r));
+        settle(&mut o, t);
         o.wind(t, &calm);
         o
     };
@@ -1169,6 +1195,7 @@ fn go_landing_outside_the_field_is_flagged() {
     let (r, _, _) = right_go();
     let mut o = WindOracle::new(limits, 10.0, 5.0).with_pad(&r, 1.0);
     o.motor(&reference_motor(&r));
+    settle(&mut o, t);
     o.wind(t, &calm);
     assert_eq!(o.check(t, &says_outside), Vec::<String>::new());
 }
@@ -1216,4 +1243,73 @@ fn wind_oracle_wmo_gust_is_its_own_3s_running_mean() {
     );
     assert!(lost(&o.check(last, &advice(2.9))));
     assert!(!lost(&o.check(last, &advice(3.0))));
+}
+
+/// GO needs a wind window of at least 3 samples over at least 3 s (issue 23: the first advice
+/// after the router came back was GO from one sample): the oracle counts them itself, from the
+/// samples received within the span before the advice's stamp, with a slot's width of slack.
+#[test]
+fn a_go_from_a_window_too_young_for_a_gust_is_flagged() {
+    let (r, _, right) = right_go();
+    let m = reference_motor(&r);
+    let t = |s: f64| Time::from_secs_f64(1_000.0 + s);
+    assert_eq!(right.stamp, t(0.0));
+    let calm = WindSample {
+        gust_mps: Some(1.5),
+        ..WindSample::new(1.0, 270.0)
+    };
+    let young = |o: &WindOracle| {
+        o.check(t(0.0), &right)
+            .iter()
+            .any(|v| v.starts_with("GO from a wind window of"))
+    };
+    assert_eq!((MIN_GO_SAMPLES, MIN_GO_COVER_S), (3, 3.0));
+    // (receive times before the advice, s; flagged)
+    for (times, flagged) in [
+        (&[0.0][..], true),
+        (&[-5.0, 0.0][..], true),
+        (&[-2.0, -1.0, 0.0][..], true),
+        (&[-2.99, -1.0, 0.0][..], true),
+        (&[-3.0, -1.0, 0.0][..], false),
+        (&[-9.0, -4.0, 0.0][..], false),
+        // Older than the span (10 s, and its slack) before the advice: not in its window.
+        (&[-10.5, -1.0, -0.5, 0.0][..], true),
+        // Within the slack of a slot (10 s · 0.2 %): counted.
+        (&[-10.01, -1.0, 0.0][..], false),
+    ] {
+        let mut o = wind_oracle(&r, &m);
+        for s in times {
+            o.wind(t(*s), &calm);
+        }
+        assert_eq!(young(&o), flagged, "samples at {times:?}");
+    }
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(0.0), &calm);
+    let v = o.check(t(0.0), &right);
+    assert_eq!(
+        v,
+        ["GO from a wind window of 1 samples over 0 s (at least 3 over 3 s)"],
+        "{v:?}"
+    );
+    // A NO-GO is never flagged.
+    let mut no_go = right.clone();
+    no_go.go = false;
+    no_go.reasons = vec!["wind window too young for a gust".into()];
+    assert!(o.check(t(0.0), &no_go).is_empty());
+    // An advice older than what the oracle still holds (kept span + staleness = 15 s past the
+    // newest): not judged on its count, whose samples are gone.
+    let mut o = wind_oracle(&r, &m);
+    o.wind(t(-30.0), &calm);
+    for s in [-3.0, -2.0, -1.0, 0.0] {
+        o.wind(t(s), &calm);
+    }
+    let mut old = right.clone();
+    old.stamp = t(-25.0);
+    assert!(
+        !o.check(t(0.0), &old)
+            .iter()
+            .any(|v| v.starts_with("GO from a wind window")),
+        "{:?}",
+        o.check(t(0.0), &old)
+    );
 }

@@ -179,8 +179,19 @@ async fn dashboard_api_go_then_nogo_then_no_data_within_2s() {
     let c = config("pad1");
     let rig = rig(&c).await;
     let addr = rig.dash.http_addr();
-    rig.send(2.0, 270.0, 2.5).await;
-    let p = until(addr, "pad1", "GO on the dashboard", |p| p["state"] == "go").await;
+    // Wind every 250 ms until GO (GO needs 3 samples over 3 s in the node's window).
+    let p = bounded("GO on the dashboard", async {
+        loop {
+            rig.send(2.0, 270.0, 2.5).await;
+            if let Some(p) = pads(addr).await.into_iter().find(|p| p["pad"] == "pad1")
+                && p["state"] == "go"
+            {
+                return p;
+            }
+            tokio::time::sleep(Duration::from_millis(250)).await;
+        }
+    })
+    .await;
     assert_eq!(p["go"], true);
     assert_eq!(p["stale"], false);
     for key in [

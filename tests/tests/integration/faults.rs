@@ -112,6 +112,29 @@ async fn wind_until_advice(session: &Session, pad: &str, wind: &WindSample, advi
     .await;
 }
 
+/// Puts `wind` every 250 ms until a GO advice arrives: GO needs the window to hold 3 samples
+/// over 3 s (`docs/physics.md`, "Pad advice").
+async fn wind_until_go(
+    session: &Session,
+    pad: &str,
+    wind: &WindSample,
+    advice: &Sub,
+) -> LaunchAdvice {
+    bounded("a GO advice", async {
+        loop {
+            put(session, pad, Topic::Wind, wind).await;
+            if let Ok(Ok(s)) =
+                tokio::time::timeout(Duration::from_millis(250), advice.recv_async()).await
+                && let Ok(a) = zt::decode_valid_sample::<LaunchAdvice>(&s, Encoding::Json)
+                && a.go
+            {
+                return a;
+            }
+        }
+    })
+    .await
+}
+
 async fn router(endpoint: &str) -> Session {
     open(&settings(ZenohMode::Router, &[endpoint.to_string()], &[])).await
 }
@@ -179,7 +202,7 @@ async fn wind_publisher_vanishes_advice_no_go_stale() {
     let advice = sub(&dash, "vpad", Topic::Advice).await;
     let anemometer = open(&settings(ZenohMode::Peer, &[], node.locators())).await;
     wind_until_advice(&anemometer, "vpad", &WindSample::new(1.0, 270.0), &advice).await;
-    let go = next::<LaunchAdvice>(&advice, Duration::from_secs(2), |a| a.go).await;
+    let go = wind_until_go(&anemometer, "vpad", &WindSample::new(1.0, 270.0), &advice).await;
     assert!(go.go, "a light breeze is GO for the validation rocket");
     bounded("anemometer vanishes", anemometer.close())
         .await

@@ -80,11 +80,12 @@ proptest! {
 const FIELD_GO_FLOOR_PPM: u64 = 20_000;
 
 /// Random byte streams through the advisor, every advice checked by the oracle; the runs that
-/// produced a GO are counted and must be at least 10 % of them (about 4 in 10 are: 155 of 400),
-/// or the check would be vacuous; so are the runs with a recovery field (about 3 in 8 of the
-/// setups) that produced a GO, each of which passed the oracle's field check, and they must be
-/// at least 2 % of the runs (29 of 400, of 162 with a field: a GO there needs a landing ellipse
-/// from a preview that fits the field).
+/// produced a GO are counted and must be at least 10 % of them (about 2 in 10 are: 77 of 400,
+/// since GO needs the window to hold 3 samples over 3 s; the harness repeats the last wind as a
+/// steady anemometer would), or the check would be vacuous; so are the runs with a recovery field
+/// (about 3 in 8 of the setups) that produced a GO, each of which passed the oracle's field
+/// check, and they must be at least 2 % of the runs (15 of 400, of 150 with a field: a GO there
+/// needs a landing ellipse from a preview that fits the field).
 #[test]
 fn advisor_random_operation_streams_keep_invariants() {
     let mut runner = proptest::test_runner::TestRunner::new(config(400));

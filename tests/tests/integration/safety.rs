@@ -61,6 +61,30 @@ fn wind_op() -> impl Strategy<Value = Op> {
         })
 }
 
+/// A steady wind: one sample 3 to 8 times, 0.25 to 1.5 s apart (GO needs the window to hold 3
+/// samples over 3 s, which independent random samples seldom allow).
+fn steady_wind() -> impl Strategy<Value = Vec<Op>> {
+    (wind_op(), 3..8usize, 0.25..1.5f64).prop_map(|(op, n, dt)| {
+        let Op::Wind { dt_s, sample } = op else {
+            unreachable!("wind_op makes winds")
+        };
+        (0..n)
+            .map(|i| Op::Wind {
+                dt_s: if i == 0 { dt_s } else { dt },
+                sample: sample.clone(),
+            })
+            .collect()
+    })
+}
+
+/// One operation, or a steady wind's few.
+fn ops() -> impl Strategy<Value = Vec<Op>> {
+    prop_oneof![
+        3 => op().prop_map(|o| vec![o]),
+        1 => steady_wind(),
+    ]
+}
+
 fn op() -> impl Strategy<Value = Op> {
     let motors = harness::catalog().motors().len();
     prop_oneof![
@@ -116,17 +140,18 @@ fn setup(
 
 /// Random rockets, motors, limits and wind histories through the advisor, every advice judged by
 /// the oracle (with its own physics of each motor); the runs that produced a GO are counted and
-/// must be at least 20 % of them (about 60 % are: 189 of 300), or the property would be vacuous.
+/// must be at least 20 % of them (about 28 % are: 85 of 300, GO needing 3 samples over 3 s in the
+/// window; a steady wind's few samples make that happen), or the property would be vacuous.
 #[test]
 fn random_rockets_motors_winds_never_go_when_unsafe() {
     let strategy = (
         variant(),
         prop::option::weighted(0.9, 0..64usize),
         limits(),
-        prop_oneof![Just(1.0), Just(5.0), Just(10.0)],
+        prop_oneof![Just(3.0), Just(5.0), Just(10.0)],
         prop_oneof![Just(2.0), Just(10.0)],
         prop::bool::ANY,
-        prop::collection::vec(op(), 1..60),
+        prop::collection::vec(ops(), 1..60).prop_map(|v| v.concat()),
     );
     let mut runner = proptest::test_runner::TestRunner::new(crate::fuzz::config(300));
     let counter = harness::GoCounter::new();
@@ -202,8 +227,12 @@ fn reference() -> (Setup, Advisor) {
 #[test]
 fn reference_rocket_light_breeze_go_so_the_properties_are_not_vacuous() {
     let (_, mut a) = reference();
+    // 1 Hz for 3 s: the window holds 4 samples over 3 s (GO needs 3 over 3 s).
+    for s in [1.0, 2.0, 3.0] {
+        a.on_wind(t(s), WindSample::new(1.0, 270.0));
+    }
     let adv = a
-        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
+        .on_wind(t(4.0), WindSample::new(1.0, 270.0))
         .advice
         .expect("advice");
     assert!(adv.go, "{:?}", adv.reasons);
@@ -212,14 +241,16 @@ fn reference_rocket_light_breeze_go_so_the_properties_are_not_vacuous() {
 #[test]
 fn gust_at_critical_wind_no_go() {
     let (_, mut a) = reference();
-    let first = a
-        .on_wind(t(1.0), WindSample::new(1.0, 270.0))
-        .advice
-        .expect("advice");
+    // A window old enough for GO first (4 samples over 3 s), so only the gust decides.
+    for s in [1.0, 2.0, 3.0, 4.0] {
+        a.on_wind(t(s), WindSample::new(1.0, 270.0));
+    }
+    let first = a.advice(t(4.0)).expect("advice");
+    assert!(first.go, "{:?}", first.reasons);
     let gust = first.critical_wind_mps.min(8.9);
     let adv = a
         .on_wind(
-            t(2.0),
+            t(5.0),
             WindSample {
                 gust_mps: Some(gust),
                 ..WindSample::new(1.0, 270.0)
@@ -229,7 +260,7 @@ fn gust_at_critical_wind_no_go() {
         .expect("recomputed");
     assert!(!adv.go);
     assert!(
-        adv.reasons.iter().any(|r| r.contains("gust")),
+        adv.reasons.iter().all(|r| r.contains("gust")),
         "{:?}",
         adv.reasons
     );
