@@ -232,6 +232,9 @@ pub struct Catalog {
     designations: HashMap<String, Vec<usize>>,
     /// Common-name key → indexes in `motors`.
     common_names: HashMap<String, Vec<usize>>,
+    /// The canonical manufacturers of the motors, each once (a name's manufacturer prefix is
+    /// checked against these, not every motor).
+    manufacturers: Vec<String>,
     /// Insertion counter (the last key of the rank).
     seq: u64,
 }
@@ -315,6 +318,10 @@ impl Catalog {
             None => {
                 let slot = self.motors.len();
                 self.identities.insert(key, slot);
+                let maker = canonical_manufacturer(&motor.manufacturer);
+                if !self.manufacturers.contains(&maker) {
+                    self.manufacturers.push(maker);
+                }
                 if let Some(k) = by_name {
                     self.identities.entry(k).or_insert(slot);
                 }
@@ -465,9 +472,9 @@ impl Catalog {
             && let Some((maker, motor)) = query.trim().rsplit_once(char::is_whitespace)
             && !maker.trim().is_empty()
             && self
-                .motors
+                .manufacturers
                 .iter()
-                .any(|m| manufacturer_matches(maker.trim(), &m.manufacturer))
+                .any(|m| manufacturer_matches(maker.trim(), m))
         {
             return self.find(motor, Some(maker.trim()));
         }
