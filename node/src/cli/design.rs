@@ -602,11 +602,17 @@ fn sweep_rows(sweep: &Sweep, chosen: f64) -> (Vec<String>, Vec<Vec<String>>) {
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let sim = match (&p.outcome_3dof, p.apogee_3dof_m) {
-                (Some(o), Some(a)) if o == "apogee" => {
-                    (format!("{a:.1}"), format!("{:+.1}", a - p.ymax_m))
+            // The estimate means nothing where the margin is not positive (no restoring moment:
+            // docs/physics.md, "Rotation axis") or where it has diverged below the ground (the
+            // thrust term's 1/|Zs| as the margin nears 0: "−513.2 m" at 0.00 cal): "—".
+            let estimate = (p.static_margin_cal > 0.0 && p.ymax_m.is_finite() && p.ymax_m > 0.0)
+                .then_some(p.ymax_m);
+            let sim = match (&p.outcome_3dof, p.apogee_3dof_m, estimate) {
+                (Some(o), Some(a), Some(y)) if o == "apogee" => {
+                    (format!("{a:.1}"), format!("{:+.1}", a - y))
                 }
-                (Some(o), _) => (o.clone(), "—".to_string()),
+                (Some(o), Some(a), None) if o == "apogee" => (format!("{a:.1}"), "—".to_string()),
+                (Some(o), _, _) => (o.clone(), "—".to_string()),
                 _ => ("—".to_string(), "—".to_string()),
             };
             vec![
@@ -615,7 +621,7 @@ fn sweep_rows(sweep: &Sweep, chosen: f64) -> (Vec<String>, Vec<Vec<String>>) {
                     p.value * scale,
                     if Some(i) == nearest { " ◀" } else { "" }
                 ),
-                format!("{:.1}", p.ymax_m),
+                estimate.map_or("—".to_string(), |y| format!("{y:.1}")),
                 sim.0,
                 sim.1,
                 format!("{:.1}", p.alpha_peak_rad.to_degrees()),
@@ -861,6 +867,7 @@ fn run_report(args: &ReportArgs) -> anyhow::Result<()> {
 mod tests {
     use super::*;
     use clap::Parser;
+    use tipoff_estimator::design::DesignPoint;
 
     #[derive(Debug, Parser)]
     struct Cli {
@@ -877,6 +884,40 @@ mod tests {
         Cli::try_parse_from(std::iter::once("design").chain(args.iter().copied()))
             .expect("flags parse")
             .cmd
+    }
+
+    /// A sweep row's estimate is "—" where the margin is not positive or the estimate has
+    /// diverged below the ground (issue 23: "estimate Ymax −513.2 m" at 0.00 cal).
+    #[test]
+    fn sweep_rows_print_no_estimate_where_it_is_undefined() {
+        let point = |value: f64, ymax_m: f64, margin: f64| -> DesignPoint {
+            serde_json::from_value(serde_json::json!({
+                "value": value, "ymax_m": ymax_m, "apogee_m": 300.0, "alpha_peak_rad": 0.1,
+                "alpha_crit_rad": 0.4, "alpha_limit_rad": 0.26, "static_margin_cal": margin,
+                "cd0": 0.3, "v_tip_mps": 20.0, "gamma_rad": 0.0, "turn_loss_m": 1.0,
+                "liftoff_mass_kg": 0.01, "feasible": margin > 0.0 && ymax_m > 0.0,
+                "apogee_3dof_m": 267.1, "outcome_3dof": "apogee"
+            }))
+            .expect("a design point")
+        };
+        let sweep = Sweep {
+            variable: Variable::FinSpan,
+            points: vec![
+                point(0.014, 276.2, -0.23),
+                point(0.016, -513.2, 0.0),
+                point(0.017, -40.0, 0.05),
+                point(0.020, 259.8, 0.36),
+            ],
+            optimum: None,
+            optimum_3dof: None,
+        };
+        let (_, rows) = sweep_rows(&sweep, 0.020);
+        let est: Vec<&str> = rows.iter().map(|r| r[1].as_str()).collect();
+        assert_eq!(est, ["—", "—", "—", "259.8"]);
+        let diff: Vec<&str> = rows.iter().map(|r| r[3].as_str()).collect();
+        assert_eq!(diff, ["—", "—", "—", "+7.3"]);
+        // The flight is shown either way.
+        assert!(rows.iter().all(|r| r[2] == "267.1"), "{rows:?}");
     }
 
     #[test]
