@@ -337,6 +337,8 @@ pub struct CardInForce {
     pub source: String,
     /// When it was accepted.
     pub accepted_at: Time,
+    /// The card itself, as it came (what `crate::card_state` keeps across a restart).
+    pub card: Arc<FlightCard>,
 }
 
 /// Longest rocket name a flight card may bring (bytes): it travels in every advice.
@@ -676,6 +678,7 @@ impl Advisor {
                     rocket_file: card.rocket_file.clone(),
                     source: card.source.clone(),
                     accepted_at: now,
+                    card: Arc::new(card),
                 });
                 self.verdict = CardVerdict {
                     card_id,

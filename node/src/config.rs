@@ -427,6 +427,11 @@ pub struct FlightCardSection {
     /// the motor and the advice are unchanged.
     #[serde(default)]
     pub allowed_sources: Vec<String>,
+    /// Folder where the accepted card is kept (`card-<pad>.json`) and read back at start, so a
+    /// restarted node advises for the day's card (relative to the config file's folder); none
+    /// (the default): not kept. `tipoff run --state-dir DIR` overrides it.
+    #[serde(default)]
+    pub state_dir: Option<PathBuf>,
 }
 
 impl FlightCardSection {
@@ -931,7 +936,10 @@ impl NodeConfig {
             transport: raw.transport,
             ros2: raw.ros2,
             motor_selection: raw.motor_selection,
-            flight_card: raw.flight_card,
+            flight_card: FlightCardSection {
+                state_dir: raw.flight_card.state_dir.clone().map(&resolve),
+                ..raw.flight_card
+            },
             record: RecordSection {
                 dir: raw.record.dir.map(resolve),
             },

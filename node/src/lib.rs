@@ -17,6 +17,7 @@
 //! - [`certs`]: the field's CA and device certificates (mutual TLS, `tipoff certs`).
 //! - [`rocket_file`]: rocket files, our TOML or an OpenRocket `.ork` (through `tipoff-ork`).
 //! - [`record`]: the flight-line record (MCAP, ROS 2 schemas) and its replay.
+//! - [`card_state`]: the accepted flight card kept across a restart.
 //! - [`wind_source`]: a fresh pad-specific wind wins over the site's (`tipoff/<site>/wind`).
 //! - [`safety`]: an independent check of the safety invariants on published advice (the oracle
 //!   of the fuzz and property tests, and of `tipoff replay`).
@@ -27,6 +28,7 @@
 
 pub mod advisor;
 pub mod anemometer;
+pub mod card_state;
 pub mod certs;
 pub mod cli;
 pub mod config;

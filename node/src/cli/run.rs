@@ -56,6 +56,11 @@ pub struct RunArgs {
     /// config's `[motors] dirs` (repeatable).
     #[arg(long = "motor-dir", value_name = "DIR")]
     pub motor_dirs: Vec<PathBuf>,
+    /// Keep the accepted flight card in this folder (`card-<pad>.json`) and read it back at
+    /// start, so a restarted node advises for the day's card (overrides `[flight_card]
+    /// state_dir`).
+    #[arg(long, value_name = "DIR")]
+    pub state_dir: Option<PathBuf>,
     /// Zenoh flags.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -183,6 +188,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         config.record.dir = Some(dir.clone());
     }
     config.motor_dirs.extend(args.motor_dirs.iter().cloned());
+    if let Some(dir) = &args.state_dir {
+        config.flight_card.state_dir = Some(dir.clone());
+    }
     if let Some(ros_args) = &args.ros_args {
         config.ros2.apply_ros_args(ros_args, &config.pad)?;
     }

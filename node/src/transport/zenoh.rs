@@ -36,6 +36,7 @@ use tipoff_msgs::{
 
 use crate::advisor::{Advisor, PreviewRequest, Update};
 use crate::anemometer::{Driver, SharedStats};
+use crate::card_state;
 use crate::config::{
     DEFAULT_NODE_LISTEN, DEFAULT_NODE_LISTEN_TLS, NodeConfig, ZenohMode, ZenohSettings,
 };
@@ -770,6 +771,12 @@ async fn start_pad(
     };
     let span = tracing::info_span!("pad", pad = %config.pad);
     let recorder = record.as_ref().map(RecordFile::recorder);
+    let mut advisor = advisor;
+    let state_dir = config.flight_card.state_dir.clone();
+    let mut kept_at = None;
+    if let Some(dir) = &state_dir {
+        kept_at = restore_card(&mut advisor, dir, pad, recorder.as_ref());
+    }
     let advisor = Arc::new(Mutex::new(advisor));
     let latest_preview: Arc<Mutex<Option<TrajectoryPreview>>> = Arc::new(Mutex::new(None));
     let (preview_tx, preview_rx) = watch::channel::<Option<PreviewRequest>>(None);
@@ -808,7 +815,13 @@ async fn start_pad(
                         Err(_) => break,
                     },
                     s = rocket.recv_async() => match s {
-                        Ok(s) => on_sample::<FlightCard>(&advisor, &s, enc.rocket, Topic::Rocket, rec.as_ref()),
+                        Ok(s) => {
+                            let update = on_sample::<FlightCard>(&advisor, &s, enc.rocket, Topic::Rocket, rec.as_ref());
+                            if let Some(dir) = &state_dir {
+                                keep_card(&advisor, dir, &mut kept_at);
+                            }
+                            update
+                        }
                         Err(_) => break,
                     },
                     _ = tick.tick() => {
@@ -1096,6 +1109,72 @@ fn on_sample<T: Message + Input>(
             warn!(topic = %topic, error = %e, "undecodable input");
             lock(advisor).on_undecodable(now, topic, &e.to_string())
         }
+    }
+}
+
+/// Reads the card kept in `dir` for `pad` ([`card_state`]) and hands it to `advisor` as a card
+/// arriving now (recorded, so a replay sees it). Returns when it was accepted; a missing file is
+/// nothing, a bad one or a refused card is a warning naming the file, and is ignored.
+fn restore_card(
+    advisor: &mut Advisor,
+    dir: &std::path::Path,
+    pad: &str,
+    rec: Option<&Recorder>,
+) -> Option<Time> {
+    let file = card_state::path(dir, pad);
+    let card = match card_state::load(&file) {
+        Ok(Some(card)) => card,
+        Ok(None) => return None,
+        Err(e) => {
+            warn!(error = %e, "the kept flight card is ignored");
+            return None;
+        }
+    };
+    let t = now();
+    if let Some(r) = rec {
+        r.record(t, Entry::FlightCard(card.clone()));
+    }
+    let update = advisor.on_flight_card(t, card);
+    if let Some(r) = rec {
+        r.update(t, &update);
+    }
+    match advisor.flight_card() {
+        Some(c) if c.accepted_at == t => {
+            info!(
+                file = %file.display(),
+                flyer = ?c.flyer,
+                rocket = ?advisor.rocket().name,
+                card_id = ?advisor.card_verdict().card_id,
+                "kept flight card restored"
+            );
+            Some(t)
+        }
+        _ => {
+            warn!(
+                file = %file.display(),
+                error = %advisor.card_verdict().error,
+                "the kept flight card is refused, and ignored"
+            );
+            None
+        }
+    }
+}
+
+/// Keeps the card in force in `dir` when it was accepted after `kept_at` (the last kept).
+fn keep_card(advisor: &Mutex<Advisor>, dir: &std::path::Path, kept_at: &mut Option<Time>) {
+    let (card, pad, at) = {
+        let a = lock(advisor);
+        match a.flight_card() {
+            Some(c) if Some(c.accepted_at) != *kept_at => {
+                (Arc::clone(&c.card), a.settings().pad.clone(), c.accepted_at)
+            }
+            _ => return,
+        }
+    };
+    *kept_at = Some(at);
+    match card_state::save(dir, &pad, &card) {
+        Ok(file) => debug!(file = %file.display(), "flight card kept"),
+        Err(e) => warn!(error = %e, "keeping the flight card failed"),
     }
 }
 

@@ -117,6 +117,11 @@ struct RunningNode {
 }
 
 fn start_node(dir: &Path) -> RunningNode {
+    start_node_keeping(dir, None)
+}
+
+/// A node as [`start_node`], keeping its card in `state_dir` when given (`--state-dir`).
+fn start_node_keeping(dir: &Path, state_dir: Option<&Path>) -> RunningNode {
     let port = crate::common::free_port(false);
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let records = dir.join("records");
@@ -140,6 +145,9 @@ fn start_node(dir: &Path) -> RunningNode {
         .arg(&cfg)
         .arg("--record-dir")
         .arg(&records);
+    if let Some(d) = state_dir {
+        cmd.arg("--state-dir").arg(d);
+    }
     let child = cmd
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -154,6 +162,13 @@ fn start_node(dir: &Path) -> RunningNode {
 }
 
 impl RunningNode {
+    /// SIGKILL: no chance to finish anything (a power cut, a crash).
+    fn kill(mut self) -> String {
+        self.child.kill().expect("kill -9 the node");
+        let out = self.child.wait_with_output().expect("the node is reaped");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    }
+
     /// SIGTERM (the node finishes its record), then its exit status and stderr.
     fn stop(self) -> (std::process::ExitStatus, String) {
         let pid = self.child.id().to_string();
@@ -597,4 +612,81 @@ async fn flight_card_verdict_reaches_the_sender_and_stays_on_the_status() {
     bounded("close", session.close()).await.expect("close");
     let (exit, stderr) = node.stop();
     assert!(exit.success(), "the node exits cleanly: {stderr}");
+}
+
+/// Issue 23 item 5: the accepted card is kept across a restart (`--state-dir`): a node killed
+/// with SIGKILL and started again advises for the card's rocket, not the config's; a kept file
+/// that is not a card is named and ignored.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn flight_card_kept_across_a_restart_and_a_bad_state_file_ignored() {
+    let dir = scratch("restart");
+    let state = dir.join("state");
+    let alpha = repo().join("config/rockets/estes-alpha-iii.toml");
+    let node = start_node_keeping(&dir, Some(&state));
+    let (session, advice, _status, wind_task) = attach(&node).await;
+    let first = next::<LaunchAdvice>(&advice, "the configured rocket's advice", |_| true).await;
+    assert_eq!(first.rocket, "Report validation rocket (Table 1)");
+    let out = pub_rocket(
+        &node.endpoint,
+        &[
+            alpha.to_str().expect("utf-8 path"),
+            "--motor",
+            "C6-5",
+            "--flyer",
+            "Grace Hopper",
+            "--source",
+            ALLOWED,
+        ],
+    );
+    assert_ok(&out, "the card accepted");
+    next::<LaunchAdvice>(&advice, "the card's advice", |a| {
+        a.rocket == "Estes Alpha III"
+    })
+    .await;
+    wind_task.abort();
+    drop(advice);
+    bounded("close", session.close()).await.expect("close");
+    let stderr = node.kill();
+    assert!(
+        state.join(format!("card-{PAD}.json")).is_file(),
+        "the card is kept: {stderr}"
+    );
+
+    // Restarted: the day's card, before any new card.
+    let node = start_node_keeping(&dir, Some(&state));
+    let (session, advice, status, wind_task) = attach(&node).await;
+    let a = next::<LaunchAdvice>(&advice, "the restarted node's advice", |_| true).await;
+    assert_eq!(
+        (a.rocket.as_str(), a.motor.as_str(), a.motor_delay.as_str()),
+        ("Estes Alpha III", "C6", "5"),
+        "{a:?}"
+    );
+    let s = next::<NodeStatus>(&status, "the restarted node's status", |_| true).await;
+    assert_eq!(
+        (s.rocket.as_str(), s.card_verdict.as_str()),
+        ("Estes Alpha III", "accepted")
+    );
+    wind_task.abort();
+    drop((advice, status));
+    bounded("close", session.close()).await.expect("close");
+    let stderr = node.kill();
+    assert!(stderr.contains("kept flight card restored"), "{stderr}");
+
+    // A kept file that is not a card: named in a warning, ignored; the config's rocket flies.
+    let kept = state.join(format!("card-{PAD}.json"));
+    std::fs::write(&kept, b"{\"flyer\": \"Eve\", \"rocket\": \"not bytes\"}").expect("spoil it");
+    let node = start_node_keeping(&dir, Some(&state));
+    let (session, advice, _status, wind_task) = attach(&node).await;
+    let a = next::<LaunchAdvice>(&advice, "the advice after a bad state file", |_| true).await;
+    assert_eq!(a.rocket, "Report validation rocket (Table 1)", "{a:?}");
+    wind_task.abort();
+    drop(advice);
+    bounded("close", session.close()).await.expect("close");
+    let (exit, stderr) = node.stop();
+    assert!(exit.success(), "{stderr}");
+    assert!(
+        stderr.contains("the kept flight card is ignored")
+            && stderr.contains(&kept.display().to_string()),
+        "the bad file is named: {stderr}"
+    );
 }
