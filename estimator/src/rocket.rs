@@ -254,6 +254,78 @@ pub struct ConstantMotorSpec {
     pub length_m: f64,
 }
 
+/// The motor mount (`[motor_mount]`): the tube the motor goes in. A pad node checks a flight
+/// card's (or a selection's) motor against it ([`MotorMount::check`]); a rocket file without one
+/// has its motors' size unchecked.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorMount {
+    /// Inner diameter (m): the casing it takes, e.g. 0.018 for an 18 mm mount.
+    pub diameter_m: f64,
+    /// Length of the tube (m).
+    pub length_m: f64,
+    /// How far a motor may stick out aft of the tube (m), OpenRocket's overhang; default 0. The
+    /// motor's aft end is at `mass.motor_aft_m`, so a longer motor than tube plus overhang would
+    /// reach forward past the tube's end (its engine block).
+    #[serde(default)]
+    pub overhang_m: f64,
+}
+
+/// Slack on a mount's diameter (m): data files round a casing to the millimetre (an Estes
+/// 18 mm motor is listed as 18, a BT-20 mount's bore is 18.0 mm).
+pub const MOUNT_DIAMETER_SLACK_M: f64 = 0.5e-3;
+/// Slack on the length (m), for the same rounding.
+pub const MOUNT_LENGTH_SLACK_M: f64 = 1.0e-3;
+/// A motor narrower than its mount by more than this (m) flies only in an adapter: a warning.
+pub const MOUNT_ADAPTER_GAP_M: f64 = 2.0e-3;
+
+/// Millimetres as a flyer writes them: `18 mm`, `123.8 mm`.
+fn mm(v_m: f64) -> String {
+    format!("{} mm", (v_m * 1e4).round() / 10.0)
+}
+
+impl MotorMount {
+    /// Whether a motor `designation` of casing `diameter_m` × `length_m` fits: `Ok(None)`,
+    /// `Ok(Some(warning))` when narrower than the mount (it needs an adapter), or the reason it
+    /// does not fit, naming the motor, its size and the mount's. A NaN size does not fit (hence
+    /// the negated comparisons).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn check(
+        &self,
+        designation: &str,
+        diameter_m: f64,
+        length_m: f64,
+    ) -> std::result::Result<Option<String>, String> {
+        if !(diameter_m <= self.diameter_m + MOUNT_DIAMETER_SLACK_M) {
+            return Err(format!(
+                "{designation} is {} across and does not fit the {} motor mount",
+                mm(diameter_m),
+                mm(self.diameter_m)
+            ));
+        }
+        let room = self.length_m + self.overhang_m;
+        if !(length_m <= room + MOUNT_LENGTH_SLACK_M) {
+            return Err(format!(
+                "{designation} is {} long and does not fit the motor mount, which takes {} \
+                 (a {} tube, {} overhang)",
+                mm(length_m),
+                mm(room),
+                mm(self.length_m),
+                mm(self.overhang_m)
+            ));
+        }
+        Ok(
+            (diameter_m < self.diameter_m - MOUNT_ADAPTER_GAP_M).then(|| {
+                format!(
+                    "{designation} is {} across in a {} motor mount: it flies only in an adapter",
+                    mm(diameter_m),
+                    mm(self.diameter_m)
+                )
+            }),
+        )
+    }
+}
+
 /// Most recovery devices a rocket file may list.
 pub const MAX_RECOVERY_DEVICES: usize = 8;
 
@@ -401,6 +473,9 @@ pub struct Rocket {
     /// Reference motor.
     #[serde(default)]
     pub motor: Option<MotorSpec>,
+    /// The motor mount (`[motor_mount]`), for the check that a motor fits; none: unchecked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor_mount: Option<MotorMount>,
     /// Recovery devices (`[[recovery]]`), in the order listed; none: the rocket lands
     /// ballistically.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -484,6 +559,7 @@ impl Rocket {
             mass,
             aero,
             motor,
+            motor_mount: None,
             recovery,
             cg_override_m: None,
             resolved: None,
@@ -636,6 +712,11 @@ impl Rocket {
                 format!("must be within the body (0 to {total} m, +50 mm overhang)"),
                 v,
             ));
+        }
+        if let Some(mount) = &self.motor_mount {
+            check_positive(&mut errs, "motor_mount.diameter_m", "m", mount.diameter_m);
+            check_positive(&mut errs, "motor_mount.length_m", "m", mount.length_m);
+            check_non_negative(&mut errs, "motor_mount.overhang_m", "m", mount.overhang_m);
         }
         let has_airframe = m.airframe_cg_m.is_some() && m.airframe_inertia_kg_m2.is_some();
         let has_loaded = m.loaded_cg_m.is_some() && m.loaded_inertia_kg_m2.is_some();
@@ -1094,6 +1175,39 @@ fn rename_field(e: Error, from: &str, to: &str) -> Error {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn motor_mount_check_names_motor_and_sizes() {
+        let mount = MotorMount {
+            diameter_m: 0.018,
+            length_m: 0.070,
+            overhang_m: 0.003,
+        };
+        assert_eq!(mount.check("C6", 0.018, 0.070), Ok(None));
+        assert_eq!(
+            mount.check("C6", 0.0184, 0.0735),
+            Ok(None),
+            "within the rounding"
+        );
+        assert_eq!(
+            mount.check("D12", 0.024, 0.070),
+            Err("D12 is 24 mm across and does not fit the 18 mm motor mount".into())
+        );
+        assert_eq!(
+            mount.check("X", 0.018, 0.095),
+            Err(
+                "X is 95 mm long and does not fit the motor mount, which takes 73 mm (a 70 mm \
+                 tube, 3 mm overhang)"
+                    .into()
+            )
+        );
+        assert!(mount.check("N", f64::NAN, 0.07).is_err());
+        let w = mount
+            .check("1/2A3T", 0.013, 0.045)
+            .expect("fits")
+            .expect("a warning");
+        assert!(w.contains("13 mm across in a 18 mm motor mount"), "{w}");
+    }
     use super::*;
     use approx::assert_relative_eq;
 

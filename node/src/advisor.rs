@@ -23,7 +23,8 @@
 //! - **Flight cards** ([`Advisor::on_flight_card`]): a card brings the next flight's rocket file
 //!   (TOML or .ork), its motor and delay, and the flyer's name. It is accepted only from
 //!   `allowed_card_sources` (when any are named), and only whole: the file must load, the motor
-//!   must be in the catalog and fit the rocket, a delay it names must be one a motor can have
+//!   must be in the catalog and fit the rocket and its motor mount (diameter, and length with
+//!   the overhang: `[motor_mount]`, an .ork's mount tube), a delay it names must be one a motor can have
 //!   (0 to [`MAX_DELAY_S`] s, or `P`); else a named error and nothing changes. A delay the
 //!   motor's data does not list is accepted with a warning naming the listed ones (a flyer
 //!   drills or adjusts a reload's delay). The status names the verdict on each card (its
@@ -634,6 +635,11 @@ impl Advisor {
         let active = found.map_err(|e| e.to_string()).and_then(|motor| {
             let name = motor.designation.clone();
             let (delay, named) = delay_of(&selection.motor, &motor)?;
+            if let Some(mount) = self.rocket.motor_mount {
+                mount
+                    .check(&motor.designation, motor.diameter_m, motor.length_m)
+                    .map_err(|e| format!("motor: {e} of rocket {:?}", self.rocket.name))?;
+            }
             self.activate(&self.rocket, motor, Some(now), delay, named.label())
                 .map_err(|e| format!("motor: {name} does not fit this rocket: {e}"))
         });
@@ -778,7 +784,24 @@ impl Advisor {
             let (delay, named) = delay_of(&card.motor, &found)?;
             (found, delay, named)
         };
-        let warnings: Vec<String> = named.warning(&motor).into_iter().collect();
+        let mut warnings: Vec<String> = named.warning(&motor).into_iter().collect();
+        match rocket.motor_mount {
+            Some(mount) => {
+                match mount.check(&motor.designation, motor.diameter_m, motor.length_m) {
+                    Ok(w) => warnings.extend(w),
+                    Err(e) => {
+                        return Err(format!(
+                            "motor: {e} of rocket {:?} (rocket_file {:?})",
+                            rocket.name, card.rocket_file
+                        ));
+                    }
+                }
+            }
+            None => warnings.push(format!(
+                "rocket_file {:?} names no motor mount: the motor's size is not checked",
+                card.rocket_file
+            )),
+        }
         let name = motor.designation.clone();
         let active = self
             .activate(&rocket, motor, Some(now), delay, named.label())

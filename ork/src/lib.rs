@@ -224,6 +224,7 @@ pub fn import_config(
         warnings: Vec::new(),
         components: 0,
         config_id,
+        mount: None,
     };
     p.run(file_name)
 }

@@ -55,6 +55,8 @@ pub(crate) struct Parser<'a, 'i> {
     pub(crate) warnings: Vec<Warning>,
     pub(crate) components: usize,
     pub(crate) config_id: Option<&'a str>,
+    /// The motor mount: the one holding the chosen motor, else the first one seen.
+    pub(crate) mount: Option<tipoff_estimator::rocket::MotorMount>,
 }
 
 pub(crate) fn child<'a, 'i>(n: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
@@ -469,7 +471,7 @@ impl<'a, 'i> Parser<'a, 'i> {
                     && Self::flag(n, "overridesubcomponentscd"),
             };
             if let Some(mm) = child(n, "motormount") {
-                self.motor_mount(n, mm, b.x, b.length, &mut ctx)?;
+                self.motor_mount(n, mm, b.x, b.length, inner_r.max(0.0), &mut ctx)?;
             }
             let kids = self.children(n, b.x, b.length, inner_r.max(0.0), b.aft_r, 1, &mut ctx)?;
             items.extend(kids);
@@ -781,6 +783,7 @@ impl<'a, 'i> Parser<'a, 'i> {
             Vec::new(),
         );
         rocket_out.recovery = self.recovery_for_sim(&recovery);
+        rocket_out.motor_mount = self.mount;
         rocket_out.validate()?;
         rocket_out.resolve()?;
         Ok(Import {
@@ -1219,7 +1222,7 @@ impl<'a, 'i> Parser<'a, 'i> {
                         i: rho * v * ((ro * ro + (ro - t).powi(2)) / 4.0 + len * len / 12.0),
                     });
                     if let Some(mm) = child(k, "motormount") {
-                        self.motor_mount(k, mm, x, len, ctx)?;
+                        self.motor_mount(k, mm, x, len, (ro - t).max(0.0), ctx)?;
                     }
                     let kids = self.children(k, x, len, (ro - t).max(0.0), ro, depth + 1, ctx)?;
                     items.extend(kids);
@@ -1374,6 +1377,7 @@ impl<'a, 'i> Parser<'a, 'i> {
         mm: Node<'a, 'i>,
         x: f64,
         len: f64,
+        inner_r: f64,
         ctx: &mut ChildCtx<'_, 'a, 'i>,
     ) -> Result<(), ImportError> {
         let motors: Vec<Node> = mm.children().filter(|c| c.has_tag_name("motor")).collect();
@@ -1381,6 +1385,15 @@ impl<'a, 'i> Parser<'a, 'i> {
             Some(id) => motors.iter().find(|m| m.attribute("configid") == Some(id)),
             None => motors.first(),
         };
+        let overhang = self.num(mm, "overhang")?.unwrap_or(0.0);
+        // The tube's bore and length, and the overhang OpenRocket allows the motor.
+        if (chosen.is_some() || self.mount.is_none()) && inner_r > 0.0 && len > 0.0 {
+            self.mount = Some(tipoff_estimator::rocket::MotorMount {
+                diameter_m: 2.0 * inner_r,
+                length_m: len,
+                overhang_m: overhang.max(0.0),
+            });
+        }
         let Some(m) = chosen else {
             return Ok(());
         };
@@ -1390,7 +1403,6 @@ impl<'a, 'i> Parser<'a, 'i> {
                 "a second motor mount with a motor: a single-motor 3DOF cannot fly it",
             ));
         }
-        let overhang = self.num(mm, "overhang")?.unwrap_or(0.0);
         *ctx.motor_aft = Some((x + len + overhang, k));
         let manufacturer: String = text(*m, "manufacturer")
             .unwrap_or("")

@@ -690,3 +690,102 @@ async fn flight_card_kept_across_a_restart_and_a_bad_state_file_ignored() {
         "the bad file is named: {stderr}"
     );
 }
+
+/// Issue 23 item 4: a card's motor must fit the rocket's motor mount (`[motor_mount]` in our
+/// TOML, the mount tube of an .ork): a D12 (24 mm) in the 18 mm Alpha III, an M1670 (75 mm) in
+/// the 18 mm mount of the sport .ork and in a 54 mm airframe, an H669N (152 mm long) in a
+/// 70 mm tube are refused naming the motor, its size and the mount's; a narrower motor is
+/// accepted with the adapter it needs as a warning.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn flight_card_motor_must_fit_the_mount() {
+    let dir = scratch("mount");
+    let ork = zipped_ork(&dir);
+    let alpha_text =
+        std::fs::read_to_string(repo().join("config/rockets/estes-alpha-iii.toml")).expect("alpha");
+    assert!(
+        alpha_text.contains("[motor_mount]\ndiameter_m = 0.018\n"),
+        "the kit's mount"
+    );
+    let write = |name: &str, diameter: &str| {
+        let p = dir.join(name);
+        let text = alpha_text.replace(
+            "[motor_mount]\ndiameter_m = 0.018\n",
+            &format!("[motor_mount]\ndiameter_m = {diameter}\n"),
+        );
+        std::fs::write(&p, text).expect("write the rocket");
+        p.to_str().expect("utf-8").to_string()
+    };
+    let alpha = write("alpha.toml", "0.018");
+    let alpha54 = write("alpha54.toml", "0.054");
+    let alpha38 = write("alpha38.toml", "0.038");
+    let node = start_node(&dir);
+    let (session, advice, _status, wind_task) = attach(&node).await;
+    next::<LaunchAdvice>(&advice, "the configured rocket's advice", |_| true).await;
+    let send = |file: &str, motor: &str| {
+        pub_rocket(
+            &node.endpoint,
+            &[
+                file,
+                "--motor",
+                motor,
+                "--source",
+                ALLOWED,
+                "--verdict-timeout-s",
+                "10",
+            ],
+        )
+    };
+    for (file, motor, part) in [
+        (
+            alpha.as_str(),
+            "D12-5",
+            "motor: D12 is 24 mm across and does not fit the 18 mm motor mount of rocket \"Estes Alpha III\"",
+        ),
+        (
+            ork.to_str().expect("utf-8"),
+            "M1670",
+            "is 75 mm across and does not fit the 18 mm motor mount of rocket \"Tipoff Sport\"",
+        ),
+        (
+            alpha54.as_str(),
+            "M1670",
+            "is 75 mm across and does not fit the 54 mm motor mount",
+        ),
+        (
+            alpha38.as_str(),
+            "H669N-P",
+            "motor: H669N is 152 mm long and does not fit the motor mount, which takes 70 mm",
+        ),
+    ] {
+        let out = send(file, motor);
+        let err = stderr_of(&out);
+        assert!(
+            !out.status.success(),
+            "{motor} in {file} must be refused: {err}"
+        );
+        assert!(
+            err.contains(part),
+            "{motor} in {file}: {part:?} missing in {err}"
+        );
+    }
+    while advice.try_recv().ok().flatten().is_some() {}
+    let a = next::<LaunchAdvice>(&advice, "the advice after the refusals", |_| true).await;
+    assert_eq!(
+        a.rocket, "Report validation rocket (Table 1)",
+        "nothing changed: {a:?}"
+    );
+    // 13 mm in the 18 mm mount: it flies, in an adapter.
+    let out = send(&alpha, "1/2A3T");
+    assert_ok(&out, "a 1/2A3 in the Alpha III");
+    assert!(
+        stderr_of(&out)
+            .contains("is 13 mm across in a 18 mm motor mount: it flies only in an adapter"),
+        "{}",
+        stderr_of(&out)
+    );
+    wind_task.abort();
+    drop(advice);
+    bounded("close", session.close()).await.expect("close");
+    let (exit, stderr) = node.stop();
+    assert!(exit.success(), "{stderr}");
+}
