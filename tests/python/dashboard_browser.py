@@ -421,9 +421,18 @@ def main():
                            period=0.5)
         assert refused.startswith("Card refused: "), refused
         assert driver.find_elements(By.TAG_NAME, "img") == [], "an <img> element was created"
-        wait_for("the accepted card clears it", lambda: send_card("") or card_note() == "",
-                 period=0.5)
-        checks.append(f"pad2's tile: '{refused}' until an accepted card cleared it")
+        # The accepted card clears the refusal; what the tile shows then is the accepted card's
+        # own warning, if any (this rocket file names no motor mount, so the node warns that the
+        # motor's size is not checked).
+        cleared = wait_for("the accepted card clears it",
+                           lambda: send_card("") or ("ok" if not card_note().startswith("Card refused")
+                                                     else None),
+                           period=0.5)
+        assert cleared == "ok"
+        after = card_note()
+        assert "Card refused" not in after, after
+        checks.append(f"pad2's tile: '{refused}' until an accepted card cleared it"
+                      f" (then: '{after}')")
         wind.gust["pad1"] = critical + 1.0
         t0 = time.monotonic()
         wait_for("pad1 NO-GO after the gust", lambda: tile_state(driver, "pad1") == "no-go")
